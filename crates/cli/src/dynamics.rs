@@ -1,0 +1,82 @@
+//! `idlab dynamics`: every matrix of the equations of motion at one state.
+
+use clap::Args;
+use idlab_core::{dynamics, rnea, Workspace};
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::{args, InputError};
+
+/// Arguments of `idlab dynamics`.
+#[derive(Args)]
+pub struct DynamicsArgs {
+    /// A preset (scara-horizontal, scara-vertical, planar-2r, puma560) or a robot JSON file.
+    #[arg(long)]
+    robot: String,
+    /// Joint positions, comma-separated (rad or m).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Joint velocities, comma-separated (rad/s or m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    qd: String,
+    /// Joint accelerations; adds tau = M qdd + C qd + B qd + phi to the output.
+    #[arg(long, allow_hyphen_values = true)]
+    qdd: Option<String>,
+}
+
+#[derive(Serialize)]
+#[allow(non_snake_case)]
+struct Output {
+    robot: String,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    M: Vec<Vec<f64>>,
+    D: Vec<Vec<f64>>,
+    C: Vec<Vec<f64>>,
+    phi: Vec<f64>,
+    B: Vec<Vec<f64>>,
+    Cqd: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    qdd: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tau: Option<Vec<f64>>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// Runs the command and returns its JSON.
+pub fn run(a: &DynamicsArgs) -> Result<String, InputError> {
+    let robot = args::robot(&a.robot)?;
+    let n = robot.dof();
+    let q = args::vector("--q", &a.q, n)?;
+    let qd = args::vector("--qd", &a.qd, n)?;
+    let qdd = a.qdd.as_deref().map(|s| args::vector("--qdd", s, n)).transpose()?;
+    let mut ws = Workspace::new(&robot);
+    dynamics(&robot, &mut ws, &q, &qd);
+    let tau = qdd.as_ref().map(|qdd| {
+        // rnea gives D qdd + C qd + phi; add the motor terms J qdd + B qd.
+        rnea(&robot, &mut ws, &qd, qdd);
+        (0..n)
+            .map(|k| {
+                let motor = &robot.links()[k].motor;
+                ws.tau[k] + motor.reflected_inertia() * qdd[k] + ws.b[(k, k)] * qd[k]
+            })
+            .collect::<Vec<f64>>()
+    });
+    let out = Output {
+        robot: robot.name().to_string(),
+        q,
+        qd,
+        M: rows(&ws.m),
+        D: rows(&ws.d),
+        C: rows(&ws.c),
+        phi: ws.phi.iter().copied().collect(),
+        B: rows(&ws.b),
+        Cqd: ws.cqd.iter().copied().collect(),
+        qdd,
+        tau,
+    };
+    serde_json::to_string(&out).map_err(|e| InputError(format!("cannot write JSON: {e}")))
+}

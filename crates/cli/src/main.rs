@@ -1,0 +1,60 @@
+//! `idlab`: the lab's dynamics and simulations from the command line.
+//!
+//! Every command prints one JSON object on stdout. Bad input exits with status 2 and one line
+//! on stderr that says what was wrong and where.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod args;
+mod dynamics;
+
+/// The idlab command line.
+#[derive(Parser)]
+#[command(name = "idlab", version, about = "idlab, the inverse dynamics lab, without the browser")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// M, D, C, phi, B and C qd at one state (and tau with --qdd), as one JSON object.
+    Dynamics(dynamics::DynamicsArgs),
+}
+
+/// An input error: the message says what and where; the process exits with status 2.
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One line: clap's first line says what was wrong.
+            let text = e.to_string();
+            let line = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("idlab: {}", line.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Dynamics(a) => dynamics::run(&a),
+    };
+    match result {
+        Ok(json) => {
+            println!("{json}");
+            ExitCode::SUCCESS
+        }
+        Err(InputError(msg)) => {
+            eprintln!("idlab: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,88 @@
+//! Christoffel symbols of the first kind and the Coriolis matrix (seed eq. 19-22; Spong 6.3).
+
+use nalgebra::{DVectorView, Matrix3, Vector3};
+
+use crate::robot::Robot;
+use crate::workspace::Workspace;
+
+/// Every c_ijk = 1/2 (dd_kj/dq_i + dd_ki/dq_j - dd_ij/dq_k) (eq. 20), from the exact partial
+/// derivatives of D(q).
+///
+/// dD/dq_k differentiates the textbook sum (eq. 14) with the Jacobian derivatives of a serial
+/// chain: for link i and columns a, k <= i, dJv_a/dq_k = Jw_k x Jv_a when k <= a and Jw_a x Jv_k
+/// when k > a; dJw_a/dq_k = Jw_k x Jw_a when k < a, else 0; d(R I R^T)/dq_k = [Jw_k]x RIR^T -
+/// RIR^T [Jw_k]x. Needs [`crate::forward_kinematics`] and [`crate::jacobians`]. Lands in
+/// `ws.dd` and `ws.christoffel`.
+pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
+    let n = robot.dof();
+    for m in ws.dd.iter_mut() {
+        m.fill(0.0);
+    }
+    for (i, link) in robot.links().iter().enumerate() {
+        let base = i * n;
+        let inertia: Matrix3<f64> = ws.inertia_world[i];
+        for k in 0..=i {
+            let wk = ws.jw[base + k];
+            for a in 0..=i {
+                let (dva, dwa) = column_derivative(ws, base, a, k);
+                for b in a..=i {
+                    let (dvb, dwb) = column_derivative(ws, base, b, k);
+                    let (va, vb) = (ws.jv[base + a], ws.jv[base + b]);
+                    let (wa, wb) = (ws.jw[base + a], ws.jw[base + b]);
+                    let iwb = inertia * wb;
+                    let d_inertia_wb = wk.cross(&iwb) - inertia * wk.cross(&wb);
+                    let v = link.mass * (dva.dot(&vb) + va.dot(&dvb))
+                        + dwa.dot(&iwb)
+                        + wa.dot(&(inertia * dwb))
+                        + wa.dot(&d_inertia_wb);
+                    ws.dd[k][(a, b)] += v;
+                    if a != b {
+                        ws.dd[k][(b, a)] += v;
+                    }
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                ws.christoffel[(i * n + j) * n + k] =
+                    0.5 * (ws.dd[i][(k, j)] + ws.dd[j][(k, i)] - ws.dd[k][(i, j)]);
+            }
+        }
+    }
+}
+
+/// d/dq_k of column a of link i's (Jv, Jw), `base` = i * n.
+#[inline]
+fn column_derivative(ws: &Workspace, base: usize, a: usize, k: usize) -> (Vector3<f64>, Vector3<f64>) {
+    let wk = ws.jw[base + k];
+    let wa = ws.jw[base + a];
+    if k <= a {
+        let dw = if k < a { wk.cross(&wa) } else { Vector3::zeros() };
+        (wk.cross(&ws.jv[base + a]), dw)
+    } else {
+        (wa.cross(&ws.jv[base + k]), Vector3::zeros())
+    }
+}
+
+/// C(q, qd) with C_kj = sum_i c_ijk qd_i (eq. 22).
+///
+/// Needs [`christoffel`] at the same q. Lands in `ws.c`.
+///
+/// # Panics
+/// If `qd.len()` differs from the workspace's number of joints.
+pub fn coriolis_matrix(ws: &mut Workspace, qd: &[f64]) {
+    let n = ws.dof();
+    assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
+    let qd = DVectorView::from_slice(qd, n);
+    for k in 0..n {
+        for j in 0..n {
+            let mut s = 0.0;
+            for i in 0..n {
+                s += ws.christoffel[(i * n + j) * n + k] * qd[i];
+            }
+            ws.c[(k, j)] = s;
+        }
+    }
+}

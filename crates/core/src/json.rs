@@ -1,0 +1,168 @@
+//! Robot files: the JSON format of DESIGN.md, read strictly and written back.
+
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ModelError;
+use crate::robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    name: String,
+    gravity: [f64; 3],
+    links: Vec<LinkFile>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkFile {
+    joint: JointKind,
+    #[serde(default)]
+    theta: f64,
+    #[serde(default)]
+    d: f64,
+    #[serde(default)]
+    a: f64,
+    #[serde(default)]
+    alpha: f64,
+    mass: f64,
+    #[serde(default)]
+    com: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    inertia: Option<[[f64; 3]; 3]>,
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    size: Option<[f64; 3]>,
+    motor: MotorFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    limits: Option<LimitsFile>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MotorFile {
+    gear_ratio: f64,
+    km: f64,
+    kb: f64,
+    #[serde(default)]
+    jm: f64,
+    #[serde(default)]
+    bm: f64,
+    resistance: f64,
+    v_max: f64,
+    i_max: f64,
+    #[serde(default)]
+    coulomb: f64,
+    /// A/s; absent means no slew limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    current_rate_max: Option<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsFile {
+    min: f64,
+    max: f64,
+}
+
+/// Reads and validates a robot file. Unknown keys, wrong types and every check of
+/// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field.
+pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
+    let file: RobotFile = serde_json::from_str(text).map_err(|e| ModelError::Json {
+        message: e.to_string(),
+    })?;
+    let mut links = Vec::with_capacity(file.links.len());
+    for (i, l) in file.links.into_iter().enumerate() {
+        let n = i + 1;
+        let inertia = match (l.inertia, l.size) {
+            (Some(rows), None) => Matrix3::from_fn(|r, c| rows[r][c]),
+            (None, Some(size)) => {
+                if !size.iter().all(|s| s.is_finite()) {
+                    return Err(ModelError::NonFinite {
+                        field: format!("link {n} box"),
+                    });
+                }
+                if size.iter().any(|&s| s <= 0.0) {
+                    return Err(ModelError::NonPositiveBox {
+                        link: n,
+                        lx: size[0],
+                        ly: size[1],
+                        lz: size[2],
+                    });
+                }
+                box_inertia(l.mass, size)
+            }
+            _ => return Err(ModelError::InertiaSpec { link: n }),
+        };
+        let m = l.motor;
+        links.push(Link {
+            joint: l.joint,
+            theta: l.theta,
+            d: l.d,
+            a: l.a,
+            alpha: l.alpha,
+            mass: l.mass,
+            com: Vector3::from(l.com),
+            inertia,
+            motor: Motor {
+                gear_ratio: m.gear_ratio,
+                km: m.km,
+                kb: m.kb,
+                jm: m.jm,
+                bm: m.bm,
+                resistance: m.resistance,
+                v_max: m.v_max,
+                i_max: m.i_max,
+                coulomb: m.coulomb,
+                current_rate_max: m.current_rate_max.unwrap_or(f64::INFINITY),
+            },
+            limits: l.limits.map(|x| Limits { min: x.min, max: x.max }),
+        });
+    }
+    Robot::new(file.name, Vector3::from(file.gravity), links)
+}
+
+/// Writes a robot in the file format (inertia as a full tensor), so that
+/// `robot_from_json(&robot_to_json(r))` gives `r` back.
+pub fn robot_to_json(robot: &Robot) -> String {
+    let file = RobotFile {
+        name: robot.name().to_string(),
+        gravity: robot.gravity().into(),
+        links: robot
+            .links()
+            .iter()
+            .map(|l| LinkFile {
+                joint: l.joint,
+                theta: l.theta,
+                d: l.d,
+                a: l.a,
+                alpha: l.alpha,
+                mass: l.mass,
+                com: l.com.into(),
+                inertia: Some(core::array::from_fn(|r| core::array::from_fn(|c| l.inertia[(r, c)]))),
+                size: None,
+                motor: MotorFile {
+                    gear_ratio: l.motor.gear_ratio,
+                    km: l.motor.km,
+                    kb: l.motor.kb,
+                    jm: l.motor.jm,
+                    bm: l.motor.bm,
+                    resistance: l.motor.resistance,
+                    v_max: l.motor.v_max,
+                    i_max: l.motor.i_max,
+                    coulomb: l.motor.coulomb,
+                    current_rate_max: l
+                        .motor
+                        .current_rate_max
+                        .is_finite()
+                        .then_some(l.motor.current_rate_max),
+                },
+                limits: l.limits.map(|x| LimitsFile { min: x.min, max: x.max }),
+            })
+            .collect(),
+    };
+    serde_json::to_string_pretty(&file).unwrap_or_default()
+}

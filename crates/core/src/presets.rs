@@ -1,0 +1,192 @@
+//! Sample robots shared by the tests, the docs, the command line and the page.
+
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+
+/// Gravity in the lab script's model, m/s^2 (the SimTwo engine itself uses 9.81).
+pub const G_SCRIPT: f64 = 9.8;
+/// Gravity of the SimTwo engine, m/s^2.
+pub const G_ENGINE: f64 = 9.81;
+
+/// How the SCARA stands on its table (SimTwo's hinge "RotUp" about the base x axis).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Orientation {
+    /// RotUp 0 deg: gravity along -z0.
+    Horizontal,
+    /// RotUp 90 deg: gravity along -y0.
+    Vertical,
+}
+
+impl Orientation {
+    /// Gravity in frame 0 for acceleration magnitude `g`.
+    pub fn gravity(self, g: f64) -> Vector3<f64> {
+        match self {
+            Orientation::Horizontal => Vector3::new(0.0, 0.0, -g),
+            Orientation::Vertical => Vector3::new(0.0, -g, 0.0),
+        }
+    }
+}
+
+/// Link lengths of the lab's SCARA, m.
+pub const SCARA_L1: f64 = 0.6;
+/// Second link length, m.
+pub const SCARA_L2: f64 = 0.4;
+
+/// The lab's SCARA (RRP) as the controller models it (seed Table 1, g = 9.8): links as uniform
+/// boxes 0.6 x 0.04 x 0.04 m and 0.4 x 0.04 x 0.04 m of 0.2 kg with lc = l/2, the pen as a
+/// 0.02 x 0.02 x 0.05 m box of 0.1 kg, SimTwo's motors ([`Motor::SIMTWO`]).
+pub fn scara(orientation: Orientation) -> Robot {
+    scara_with_gravity(orientation, G_SCRIPT)
+}
+
+/// [`scara`] with gravity of magnitude `g` (9.81 for the SimTwo engine's plant).
+pub fn scara_with_gravity(orientation: Orientation, g: f64) -> Robot {
+    let link = |joint, a: f64, alpha, mass: f64, com: Vector3<f64>, size| Link {
+        joint,
+        theta: 0.0,
+        d: 0.0,
+        a,
+        alpha,
+        mass,
+        com,
+        inertia: box_inertia(mass, size),
+        motor: Motor::SIMTWO,
+        limits: None,
+    };
+    let links = alloc::vec![
+        link(
+            JointKind::Revolute,
+            SCARA_L1,
+            0.0,
+            0.2,
+            Vector3::new(-SCARA_L1 / 2.0, 0.0, 0.0),
+            [SCARA_L1, 0.04, 0.04]
+        ),
+        link(
+            JointKind::Revolute,
+            SCARA_L2,
+            PI,
+            0.2,
+            Vector3::new(-SCARA_L2 / 2.0, 0.0, 0.0),
+            [SCARA_L2, 0.04, 0.04]
+        ),
+        link(
+            JointKind::Prismatic,
+            0.0,
+            0.0,
+            0.1,
+            Vector3::zeros(),
+            [0.02, 0.02, 0.05]
+        ),
+    ];
+    let name = match orientation {
+        Orientation::Horizontal => "scara-horizontal",
+        Orientation::Vertical => "scara-vertical",
+    };
+    Robot::new(name, orientation.gravity(g), links).expect("the SCARA preset is valid")
+}
+
+/// A planar two-link arm moving in a vertical plane (gravity along -y0): two 1 m, 1 kg rods
+/// (boxes 1 x 0.05 x 0.05 m) on direct-drive motors.
+pub fn planar_2r() -> Robot {
+    let motor = Motor {
+        gear_ratio: 1.0,
+        km: 1.0,
+        kb: 1.0,
+        jm: 0.0,
+        bm: 0.0,
+        resistance: 1.0,
+        v_max: 100.0,
+        i_max: 100.0,
+        coulomb: 0.0,
+        current_rate_max: f64::INFINITY,
+    };
+    let rod = Link {
+        joint: JointKind::Revolute,
+        theta: 0.0,
+        d: 0.0,
+        a: 1.0,
+        alpha: 0.0,
+        mass: 1.0,
+        com: Vector3::new(-0.5, 0.0, 0.0),
+        inertia: box_inertia(1.0, [1.0, 0.05, 0.05]),
+        motor,
+        limits: None,
+    };
+    Robot::new(
+        "planar-2r",
+        Vector3::new(0.0, -G_ENGINE, 0.0),
+        alloc::vec![rod.clone(), rod],
+    )
+    .expect("the planar 2R preset is valid")
+}
+
+/// The classic PUMA 560 (standard DH, Armstrong/Corke inertial parameters, gravity -z0).
+///
+/// Two adjustments make the published tensors physical without changing the dynamics that
+/// matter: link 1 (whose centre of mass is on the fixed base axis) gets a nominal 1 kg mass and
+/// Ixx = Izz = 0.175 kg m^2 beside its Iyy = 0.35 (only Iyy acts: the link turns about y1);
+/// link 3's Izz is raised from 0.0125 to 0.02 kg m^2 to satisfy the triangle inequality. Gear
+/// ratios, rotor inertias, viscous and Coulomb friction are the published motor-side values;
+/// Km = Kb = 0.22 and R = 2.1 ohm are nominal.
+pub fn puma560() -> Robot {
+    // (d, a, alpha, mass, com, [Ixx, Iyy, Izz], gear, jm, bm, coulomb)
+    type Row = (f64, f64, f64, f64, [f64; 3], [f64; 3], f64, f64, f64, f64);
+    let rows: [Row; 6] = [
+        (0.0, 0.0, PI / 2.0, 1.0, [0.0, 0.0, 0.0], [0.175, 0.35, 0.175], 62.6111, 200e-6, 1.48e-3, 0.395),
+        (0.0, 0.4318, 0.0, 17.4, [-0.3638, 0.006, 0.2275], [0.13, 0.524, 0.539], 107.815, 200e-6, 0.817e-3, 0.126),
+        (0.15005, 0.0203, -PI / 2.0, 4.8, [-0.0203, -0.0141, 0.070], [0.066, 0.086, 0.02], 53.7063, 200e-6, 1.38e-3, 0.132),
+        (0.4318, 0.0, PI / 2.0, 0.82, [0.0, 0.019, 0.0], [1.8e-3, 1.3e-3, 1.8e-3], 76.0364, 33e-6, 71.2e-6, 11.2e-3),
+        (0.0, 0.0, -PI / 2.0, 0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.4e-3, 0.3e-3], 71.923, 33e-6, 82.6e-6, 9.26e-3),
+        (0.0, 0.0, 0.0, 0.09, [0.0, 0.0, 0.032], [0.15e-3, 0.15e-3, 0.04e-3], 76.686, 33e-6, 36.7e-6, 3.96e-3),
+    ];
+    let links: Vec<Link> = rows
+        .iter()
+        .map(|&(d, a, alpha, mass, com, inertia, gear, jm, bm, coulomb)| Link {
+            joint: JointKind::Revolute,
+            theta: 0.0,
+            d,
+            a,
+            alpha,
+            mass,
+            com: Vector3::from(com),
+            inertia: Matrix3::from_diagonal(&Vector3::from(inertia)),
+            motor: Motor {
+                gear_ratio: gear,
+                km: 0.22,
+                kb: 0.22,
+                jm,
+                bm,
+                resistance: 2.1,
+                v_max: 40.0,
+                i_max: 6.0,
+                coulomb,
+                current_rate_max: f64::INFINITY,
+            },
+            limits: Some(Limits {
+                min: -PI,
+                max: PI,
+            }),
+        })
+        .collect();
+    Robot::new("puma560", Vector3::new(0.0, 0.0, -G_ENGINE), links).expect("the PUMA 560 preset is valid")
+}
+
+/// The preset names the command line and the page accept.
+pub const NAMES: [&str; 4] = ["scara-horizontal", "scara-vertical", "planar-2r", "puma560"];
+
+/// A preset by name (see [`NAMES`]).
+pub fn by_name(name: &str) -> Option<Robot> {
+    match name {
+        "scara-horizontal" => Some(scara(Orientation::Horizontal)),
+        "scara-vertical" => Some(scara(Orientation::Vertical)),
+        "planar-2r" => Some(planar_2r()),
+        "puma560" => Some(puma560()),
+        _ => None,
+    }
+}
