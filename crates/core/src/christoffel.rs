@@ -21,20 +21,38 @@ pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
     for (i, link) in robot.links().iter().enumerate() {
         let base = i * n;
         let inertia: Matrix3<f64> = ws.inertia_world[i];
+        for b in 0..=i {
+            ws.scratch_a[b] = inertia * ws.jw[base + b];
+        }
         for k in 0..=i {
             let wk = ws.jw[base + k];
             for a in 0..=i {
-                let (dva, dwa) = column_derivative(ws, base, a, k);
+                let (dv, dw) = column_derivative(ws, base, a, k);
+                ws.scratch_dv[a] = dv;
+                ws.scratch_dw[a] = dw;
+            }
+            for a in 0..=i {
+                let (va, wa, dva, dwa) = (
+                    ws.jv[base + a],
+                    ws.jw[base + a],
+                    ws.scratch_dv[a],
+                    ws.scratch_dw[a],
+                );
+                let iwa = ws.scratch_a[a];
                 for b in a..=i {
-                    let (dvb, dwb) = column_derivative(ws, base, b, k);
-                    let (va, vb) = (ws.jv[base + a], ws.jv[base + b]);
-                    let (wa, wb) = (ws.jw[base + a], ws.jw[base + b]);
-                    let iwb = inertia * wb;
-                    let d_inertia_wb = wk.cross(&iwb) - inertia * wk.cross(&wb);
+                    let (vb, wb, dvb, dwb) = (
+                        ws.jv[base + b],
+                        ws.jw[base + b],
+                        ws.scratch_dv[b],
+                        ws.scratch_dw[b],
+                    );
+                    let iwb = ws.scratch_a[b];
+                    // wa . ([wk]x RIR^T - RIR^T [wk]x) wb, RIR^T symmetric.
+                    let d_inertia = wa.dot(&wk.cross(&iwb)) - iwa.dot(&wk.cross(&wb));
                     let v = link.mass * (dva.dot(&vb) + va.dot(&dvb))
                         + dwa.dot(&iwb)
-                        + wa.dot(&(inertia * dwb))
-                        + wa.dot(&d_inertia_wb);
+                        + iwa.dot(&dwb)
+                        + d_inertia;
                     ws.dd[k][(a, b)] += v;
                     if a != b {
                         ws.dd[k][(b, a)] += v;
@@ -55,11 +73,20 @@ pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
 
 /// d/dq_k of column a of link i's (Jv, Jw), `base` = i * n.
 #[inline]
-fn column_derivative(ws: &Workspace, base: usize, a: usize, k: usize) -> (Vector3<f64>, Vector3<f64>) {
+fn column_derivative(
+    ws: &Workspace,
+    base: usize,
+    a: usize,
+    k: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
     let wk = ws.jw[base + k];
     let wa = ws.jw[base + a];
     if k <= a {
-        let dw = if k < a { wk.cross(&wa) } else { Vector3::zeros() };
+        let dw = if k < a {
+            wk.cross(&wa)
+        } else {
+            Vector3::zeros()
+        };
         (wk.cross(&ws.jv[base + a]), dw)
     } else {
         (wa.cross(&ws.jv[base + k]), Vector3::zeros())

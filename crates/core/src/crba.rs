@@ -42,7 +42,11 @@ impl Composite {
 /// Spatial motion axis of joint j (0-based) in frame 0 at the origin: (z, o x z) for a revolute
 /// joint through o, (0, z) for a prismatic one.
 #[inline]
-pub(crate) fn motion_axis(kind: JointKind, ws: &Workspace, j: usize) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn motion_axis(
+    kind: JointKind,
+    ws: &Workspace,
+    j: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
     let z = ws.rot[j].column(2).into_owned();
     match kind {
         JointKind::Revolute => (z, ws.pos[j].cross(&z)),

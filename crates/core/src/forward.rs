@@ -55,7 +55,7 @@ fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), DynamicsError
         for k in 0..j {
             diag -= a[(j, k)] * a[(j, k)];
         }
-        if !(diag > PIVOT_RTOL * scale) {
+        if diag.is_nan() || diag <= PIVOT_RTOL * scale {
             return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
         }
         let l = sqrt(diag);

@@ -71,8 +71,15 @@ struct LimitsFile {
 /// Reads and validates a robot file. Unknown keys, wrong types and every check of
 /// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field.
 pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
-    let file: RobotFile = serde_json::from_str(text).map_err(|e| ModelError::Json {
-        message: e.to_string(),
+    let file: RobotFile = serde_json::from_str(text).map_err(|e| {
+        let place = locate(text, e.line(), e.column());
+        ModelError::Json {
+            message: if place.is_empty() {
+                e.to_string()
+            } else {
+                format!("{place}: {e}")
+            },
+        }
     })?;
     let mut links = Vec::with_capacity(file.links.len());
     for (i, l) in file.links.into_iter().enumerate() {
@@ -119,10 +126,111 @@ pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
                 coulomb: m.coulomb,
                 current_rate_max: m.current_rate_max.unwrap_or(f64::INFINITY),
             },
-            limits: l.limits.map(|x| Limits { min: x.min, max: x.max }),
+            limits: l.limits.map(|x| Limits {
+                min: x.min,
+                max: x.max,
+            }),
         });
     }
     Robot::new(file.name, Vector3::from(file.gravity), links)
+}
+
+/// One step of the path from the file's root to a value.
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// Where serde stopped in `text` (its 1-based `line` and `column`), as a path a person reads:
+/// `link 2 motor.km`, `link 1 inertia[0][2]`, `gravity[1]`, or empty at the top level.
+/// serde_json's errors carry only a line and column; this names the link and field.
+fn locate(text: &str, line: usize, column: usize) -> String {
+    enum Frame {
+        Object { key: Option<String>, in_value: bool },
+        Array { index: usize },
+    }
+    // Byte offset of the error: serde_json counts columns in bytes from the line's start.
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let mut end = start.saturating_add(column).min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let bytes = &text.as_bytes()[..end];
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                let first = i + 1;
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+                let s = text.get(first..i.min(bytes.len())).unwrap_or("");
+                if let Some(Frame::Object {
+                    key,
+                    in_value: false,
+                }) = stack.last_mut()
+                {
+                    *key = Some(s.to_string());
+                }
+            }
+            b'{' => stack.push(Frame::Object {
+                key: None,
+                in_value: false,
+            }),
+            b'[' => stack.push(Frame::Array { index: 0 }),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b':' => {
+                if let Some(Frame::Object { in_value, .. }) = stack.last_mut() {
+                    *in_value = true;
+                }
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Object { key, in_value }) => {
+                    *key = None;
+                    *in_value = false;
+                }
+                Some(Frame::Array { index }) => *index += 1,
+                None => {}
+            },
+            _ => {}
+        }
+        i += 1;
+    }
+    let steps: Vec<Step> = stack
+        .into_iter()
+        .filter_map(|f| match f {
+            Frame::Object { key, .. } => key.map(Step::Key),
+            Frame::Array { index } => Some(Step::Index(index)),
+        })
+        .collect();
+    let (mut out, rest) = match steps.as_slice() {
+        [Step::Key(k), Step::Index(n), rest @ ..] if k == "links" => {
+            (format!("link {}", n + 1), rest)
+        }
+        _ => (String::new(), steps.as_slice()),
+    };
+    for (j, step) in rest.iter().enumerate() {
+        match step {
+            Step::Key(k) => {
+                if j > 0 {
+                    out.push('.');
+                } else if !out.is_empty() {
+                    out.push(' ');
+                }
+                out.push_str(k);
+            }
+            Step::Index(n) => out.push_str(&format!("[{n}]")),
+        }
+    }
+    out
 }
 
 /// Writes a robot in the file format (inertia as a full tensor), so that
@@ -142,7 +250,9 @@ pub fn robot_to_json(robot: &Robot) -> String {
                 alpha: l.alpha,
                 mass: l.mass,
                 com: l.com.into(),
-                inertia: Some(core::array::from_fn(|r| core::array::from_fn(|c| l.inertia[(r, c)]))),
+                inertia: Some(core::array::from_fn(|r| {
+                    core::array::from_fn(|c| l.inertia[(r, c)])
+                })),
                 size: None,
                 motor: MotorFile {
                     gear_ratio: l.motor.gear_ratio,
@@ -160,7 +270,10 @@ pub fn robot_to_json(robot: &Robot) -> String {
                         .is_finite()
                         .then_some(l.motor.current_rate_max),
                 },
-                limits: l.limits.map(|x| LimitsFile { min: x.min, max: x.max }),
+                limits: l.limits.map(|x| LimitsFile {
+                    min: x.min,
+                    max: x.max,
+                }),
             })
             .collect(),
     };

@@ -25,7 +25,7 @@ pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
             JointKind::Prismatic => (link.theta, link.d + q[i]),
         };
         let (st, ct) = sin_cos(theta);
-        let (sa, ca) = sin_cos(link.alpha);
+        let (sa, ca) = robot.alpha_trig(i);
         #[rustfmt::skip]
         let r_local = Matrix3::new(
             ct, -st * ca,  st * sa,

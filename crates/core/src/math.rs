@@ -1,16 +1,36 @@
-//! Float functions that work with and without std.
+//! Float functions that work with and without std (the platform's libm when std is on, the
+//! `libm` crate on bare metal).
 
-#[inline]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
+#[cfg(feature = "std")]
+mod imp {
+    #[inline]
+    pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline]
+    pub(crate) fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline]
+    pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
 }
 
-#[inline]
-pub(crate) fn sqrt(x: f64) -> f64 {
-    libm::sqrt(x)
+#[cfg(not(feature = "std"))]
+mod imp {
+    #[inline]
+    pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+        libm::sincos(x)
+    }
+    #[inline]
+    pub(crate) fn sqrt(x: f64) -> f64 {
+        libm::sqrt(x)
+    }
+    #[inline]
+    pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+        libm::atan2(y, x)
+    }
 }
 
-#[inline]
-pub(crate) fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
-}
+pub(crate) use imp::{atan2, sin_cos, sqrt};

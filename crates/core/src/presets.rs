@@ -138,43 +138,109 @@ pub fn puma560() -> Robot {
     // (d, a, alpha, mass, com, [Ixx, Iyy, Izz], gear, jm, bm, coulomb)
     type Row = (f64, f64, f64, f64, [f64; 3], [f64; 3], f64, f64, f64, f64);
     let rows: [Row; 6] = [
-        (0.0, 0.0, PI / 2.0, 1.0, [0.0, 0.0, 0.0], [0.175, 0.35, 0.175], 62.6111, 200e-6, 1.48e-3, 0.395),
-        (0.0, 0.4318, 0.0, 17.4, [-0.3638, 0.006, 0.2275], [0.13, 0.524, 0.539], 107.815, 200e-6, 0.817e-3, 0.126),
-        (0.15005, 0.0203, -PI / 2.0, 4.8, [-0.0203, -0.0141, 0.070], [0.066, 0.086, 0.02], 53.7063, 200e-6, 1.38e-3, 0.132),
-        (0.4318, 0.0, PI / 2.0, 0.82, [0.0, 0.019, 0.0], [1.8e-3, 1.3e-3, 1.8e-3], 76.0364, 33e-6, 71.2e-6, 11.2e-3),
-        (0.0, 0.0, -PI / 2.0, 0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.4e-3, 0.3e-3], 71.923, 33e-6, 82.6e-6, 9.26e-3),
-        (0.0, 0.0, 0.0, 0.09, [0.0, 0.0, 0.032], [0.15e-3, 0.15e-3, 0.04e-3], 76.686, 33e-6, 36.7e-6, 3.96e-3),
+        (
+            0.0,
+            0.0,
+            PI / 2.0,
+            1.0,
+            [0.0, 0.0, 0.0],
+            [0.175, 0.35, 0.175],
+            62.6111,
+            200e-6,
+            1.48e-3,
+            0.395,
+        ),
+        (
+            0.0,
+            0.4318,
+            0.0,
+            17.4,
+            [-0.3638, 0.006, 0.2275],
+            [0.13, 0.524, 0.539],
+            107.815,
+            200e-6,
+            0.817e-3,
+            0.126,
+        ),
+        (
+            0.15005,
+            0.0203,
+            -PI / 2.0,
+            4.8,
+            [-0.0203, -0.0141, 0.070],
+            [0.066, 0.086, 0.02],
+            53.7063,
+            200e-6,
+            1.38e-3,
+            0.132,
+        ),
+        (
+            0.4318,
+            0.0,
+            PI / 2.0,
+            0.82,
+            [0.0, 0.019, 0.0],
+            [1.8e-3, 1.3e-3, 1.8e-3],
+            76.0364,
+            33e-6,
+            71.2e-6,
+            11.2e-3,
+        ),
+        (
+            0.0,
+            0.0,
+            -PI / 2.0,
+            0.34,
+            [0.0, 0.0, 0.0],
+            [0.3e-3, 0.4e-3, 0.3e-3],
+            71.923,
+            33e-6,
+            82.6e-6,
+            9.26e-3,
+        ),
+        (
+            0.0,
+            0.0,
+            0.0,
+            0.09,
+            [0.0, 0.0, 0.032],
+            [0.15e-3, 0.15e-3, 0.04e-3],
+            76.686,
+            33e-6,
+            36.7e-6,
+            3.96e-3,
+        ),
     ];
     let links: Vec<Link> = rows
         .iter()
-        .map(|&(d, a, alpha, mass, com, inertia, gear, jm, bm, coulomb)| Link {
-            joint: JointKind::Revolute,
-            theta: 0.0,
-            d,
-            a,
-            alpha,
-            mass,
-            com: Vector3::from(com),
-            inertia: Matrix3::from_diagonal(&Vector3::from(inertia)),
-            motor: Motor {
-                gear_ratio: gear,
-                km: 0.22,
-                kb: 0.22,
-                jm,
-                bm,
-                resistance: 2.1,
-                v_max: 40.0,
-                i_max: 6.0,
-                coulomb,
-                current_rate_max: f64::INFINITY,
+        .map(
+            |&(d, a, alpha, mass, com, inertia, gear, jm, bm, coulomb)| Link {
+                joint: JointKind::Revolute,
+                theta: 0.0,
+                d,
+                a,
+                alpha,
+                mass,
+                com: Vector3::from(com),
+                inertia: Matrix3::from_diagonal(&Vector3::from(inertia)),
+                motor: Motor {
+                    gear_ratio: gear,
+                    km: 0.22,
+                    kb: 0.22,
+                    jm,
+                    bm,
+                    resistance: 2.1,
+                    v_max: 40.0,
+                    i_max: 6.0,
+                    coulomb,
+                    current_rate_max: f64::INFINITY,
+                },
+                limits: Some(Limits { min: -PI, max: PI }),
             },
-            limits: Some(Limits {
-                min: -PI,
-                max: PI,
-            }),
-        })
+        )
         .collect();
-    Robot::new("puma560", Vector3::new(0.0, 0.0, -G_ENGINE), links).expect("the PUMA 560 preset is valid")
+    Robot::new("puma560", Vector3::new(0.0, 0.0, -G_ENGINE), links)
+        .expect("the PUMA 560 preset is valid")
 }
 
 /// The preset names the command line and the page accept.

@@ -30,7 +30,13 @@ pub(crate) fn rnea_with_gravity(
 ) {
     let n = robot.dof();
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    assert_eq!(qdd.len(), n, "qdd has {} values for {} joints", qdd.len(), n);
+    assert_eq!(
+        qdd.len(),
+        n,
+        "qdd has {} values for {} joints",
+        qdd.len(),
+        n
+    );
     let links = robot.links();
     ws.omega[0] = Vector3::zeros();
     ws.omega_dot[0] = Vector3::zeros();

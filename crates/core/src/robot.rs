@@ -6,6 +6,7 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::ModelError;
+use crate::math::sin_cos;
 
 /// How a joint moves: its variable adds to the DH `theta` (revolute) or `d` (prismatic).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -128,6 +129,8 @@ pub struct Robot {
     name: String,
     gravity: Vector3<f64>,
     links: Vec<Link>,
+    /// (sin alpha_i, cos alpha_i), computed once.
+    alpha_trig: Vec<(f64, f64)>,
 }
 
 /// Relative tolerance of the inertia checks (symmetry, semi-definiteness, triangle inequality).
@@ -152,10 +155,12 @@ impl Robot {
         for (i, link) in links.iter().enumerate() {
             validate_link(i + 1, link)?;
         }
+        let alpha_trig = links.iter().map(|l| sin_cos(l.alpha)).collect();
         Ok(Robot {
             name: name.into(),
             gravity,
             links,
+            alpha_trig,
         })
     }
 
@@ -186,6 +191,12 @@ impl Robot {
     /// The links, from the base out.
     pub fn links(&self) -> &[Link] {
         &self.links
+    }
+
+    /// (sin alpha_i, cos alpha_i) of link i (0-based).
+    #[inline]
+    pub(crate) fn alpha_trig(&self, i: usize) -> (f64, f64) {
+        self.alpha_trig[i]
     }
 
     /// Number of joints.
@@ -297,7 +308,8 @@ fn validate_motor(n: usize, m: &Motor) -> Result<(), ModelError> {
         ),
     ];
     for (field, value, ok, rule) in checks {
-        let finite_ok = value.is_finite() || (field == "current_rate_max" && value == f64::INFINITY);
+        let finite_ok =
+            value.is_finite() || (field == "current_rate_max" && value == f64::INFINITY);
         if !ok || !finite_ok {
             return Err(ModelError::BadMotor {
                 link: n,

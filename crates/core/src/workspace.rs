@@ -54,6 +54,9 @@ pub struct Workspace {
     pub(crate) force: Vec<Vector3<f64>>,
     pub(crate) moment: Vec<Vector3<f64>>,
     pub(crate) chol: DMatrix<f64>,
+    pub(crate) scratch_a: Vec<Vector3<f64>>,
+    pub(crate) scratch_dv: Vec<Vector3<f64>>,
+    pub(crate) scratch_dw: Vec<Vector3<f64>>,
 }
 
 impl Workspace {
@@ -86,6 +89,9 @@ impl Workspace {
             force: vec![zero3; n + 1],
             moment: vec![zero3; n + 1],
             chol: DMatrix::zeros(n, n),
+            scratch_a: vec![zero3; n],
+            scratch_dv: vec![zero3; n],
+            scratch_dw: vec![zero3; n],
         }
     }
 
