@@ -54,7 +54,9 @@ fn run(program: &str, args: &[&str]) -> Result<(), ()> {
 
 fn output(program: &str, args: &[&str]) -> Option<String> {
     let out = Command::new(program).args(args).output().ok()?;
-    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).into_owned())
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
 /// Installs the rust targets and components the tests need, when missing.
@@ -84,7 +86,14 @@ fn test() -> Result<(), ()> {
     run("cargo", &["fmt", "--all", "--check"])?;
     run(
         "cargo",
-        &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"],
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
     )?;
     run("cargo", &["test", "--workspace"])?;
     // The proof that the core is no_std: a target that has no std at all.
@@ -103,7 +112,13 @@ fn test() -> Result<(), ()> {
     )?;
     run(
         "cargo",
-        &["build", "-p", "idlab-core", "--target", "wasm32-unknown-unknown"],
+        &[
+            "build",
+            "-p",
+            "idlab-core",
+            "--target",
+            "wasm32-unknown-unknown",
+        ],
     )?;
     eprintln!("xtask: all checks passed");
     Ok(())

@@ -52,7 +52,11 @@ pub fn run(a: &DynamicsArgs) -> Result<String, InputError> {
     let n = robot.dof();
     let q = args::vector("--q", &a.q, n)?;
     let qd = args::vector("--qd", &a.qd, n)?;
-    let qdd = a.qdd.as_deref().map(|s| args::vector("--qdd", s, n)).transpose()?;
+    let qdd = a
+        .qdd
+        .as_deref()
+        .map(|s| args::vector("--qdd", s, n))
+        .transpose()?;
     let mut ws = Workspace::new(&robot);
     dynamics(&robot, &mut ws, &q, &qd);
     let tau = qdd.as_ref().map(|qdd| {

@@ -12,7 +12,11 @@ mod dynamics;
 
 /// The idlab command line.
 #[derive(Parser)]
-#[command(name = "idlab", version, about = "idlab, the inverse dynamics lab, without the browser")]
+#[command(
+    name = "idlab",
+    version,
+    about = "idlab, the inverse dynamics lab, without the browser"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -28,6 +32,28 @@ enum Command {
 #[derive(Debug)]
 pub struct InputError(pub String);
 
+/// clap's error as one line: its first paragraph (e.g. "the following required arguments were
+/// not provided:" and the list of them) joined, without the usage and tips after it.
+fn clap_error_line(e: &clap::Error) -> String {
+    use clap::error::ErrorKind;
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        return String::from("missing command (dynamics); see idlab --help");
+    }
+    let text = e.to_string();
+    let line = text
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .map(str::trim)
+        .collect::<Vec<_>>()
+        .join(" ");
+    let line = line.trim_start_matches("error: ");
+    if line.is_empty() {
+        String::from("bad arguments; see idlab --help")
+    } else {
+        line.to_string()
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -37,10 +63,7 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            // One line: clap's first line says what was wrong.
-            let text = e.to_string();
-            let line = text.lines().next().unwrap_or("error: bad arguments");
-            eprintln!("idlab: {}", line.trim_start_matches("error: "));
+            eprintln!("idlab: {}", clap_error_line(&e));
             return ExitCode::from(2);
         }
     };
