@@ -24,9 +24,48 @@ pub fn forward_dynamics(
     qd: &[f64],
     u: &[f64],
 ) -> Result<(), DynamicsError> {
+    solve(robot, ws, q, qd, u, true)
+}
+
+/// Solves (D(q) + J) qdd = tau - C(q, qd) qd - phi(q): [`forward_dynamics`] without the motor
+/// damping B, for a plant whose motor model produces the net joint force `tau` itself
+/// (electrical braking and viscous friction included). Lands in `ws.qdd`.
+///
+/// # Panics
+/// If a slice has the wrong length.
+pub fn rigid_forward_dynamics(
+    robot: &Robot,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<(), DynamicsError> {
+    solve(robot, ws, q, qd, tau, false)
+}
+
+fn solve(
+    robot: &Robot,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    u: &[f64],
+    damped: bool,
+) -> Result<(), DynamicsError> {
+    forward_kinematics(robot, ws, q);
+    solve_after_kinematics(robot, ws, qd, u, damped)
+}
+
+/// The solve of [`forward_dynamics`] (`damped`) or [`rigid_forward_dynamics`] with the
+/// kinematics of q already in `ws`.
+pub(crate) fn solve_after_kinematics(
+    robot: &Robot,
+    ws: &mut Workspace,
+    qd: &[f64],
+    u: &[f64],
+    damped: bool,
+) -> Result<(), DynamicsError> {
     let n = robot.dof();
     assert_eq!(u.len(), n, "u has {} values for {} joints", u.len(), n);
-    forward_kinematics(robot, ws, q);
     crba(robot, ws);
     motor_terms(robot, ws);
     // Reuse qdd as the zero acceleration of the bias computation, then as the solution.
@@ -35,12 +74,18 @@ pub fn forward_dynamics(
     rnea(robot, ws, qd, zeros.as_slice());
     ws.qdd = zeros;
     for k in 0..n {
-        ws.qdd[k] = u[k] - ws.tau[k] - ws.b[(k, k)] * qd[k];
+        let damping = if damped { ws.b[(k, k)] * qd[k] } else { 0.0 };
+        ws.qdd[k] = u[k] - ws.tau[k] - damping;
     }
     ws.chol.copy_from(&ws.m);
     cholesky_in_place(&mut ws.chol)?;
     cholesky_solve(&ws.chol, ws.qdd.as_mut_slice());
     Ok(())
+}
+
+/// Solves M x = b in place with the factor of the last forward dynamics call (b becomes x).
+pub(crate) fn solve_last_mass_matrix(ws: &Workspace, b: &mut [f64]) {
+    cholesky_solve(&ws.chol, b);
 }
 
 /// Smallest pivot accepted, relative to the largest diagonal entry.

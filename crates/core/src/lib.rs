@@ -33,6 +33,7 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+mod actuator;
 mod christoffel;
 mod crba;
 mod energy;
@@ -48,7 +49,11 @@ mod rnea;
 mod robot;
 mod workspace;
 
+pub mod control;
 pub mod ik;
+pub mod metrics;
+pub mod reference;
+pub mod session;
 #[cfg(feature = "serde")]
 pub mod json;
 pub mod presets;
@@ -56,8 +61,9 @@ pub mod presets;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
-pub use error::{DynamicsError, IkError, ModelError};
-pub use forward::forward_dynamics;
+pub use actuator::{torque_drive, voltage_drive, MotorOutput};
+pub use error::{DynamicsError, IkError, ModelError, ReferenceError};
+pub use forward::{forward_dynamics, rigid_forward_dynamics};
 pub use gravity::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;
@@ -66,6 +72,7 @@ pub use motor::motor_terms;
 pub use presets::Orientation;
 pub use rnea::rnea;
 pub use robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+pub use session::{Session, SessionConfig, SessionError};
 pub use workspace::Workspace;
 
 /// Every matrix the sheet shows, at one state: kinematics, Jacobians, D (CRBA), C (Christoffel

@@ -256,3 +256,60 @@ pub fn by_name(name: &str) -> Option<Robot> {
         _ => None,
     }
 }
+
+/// The unmodelled effects of a SCARA plant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct PlantOptions {
+    /// Gravity magnitude, m/s^2 (SimTwo's engine: 9.81).
+    pub g: f64,
+    /// Coulomb friction on every joint (SimTwo: 0.03 N m).
+    pub coulomb: bool,
+    /// Extra mass carried at the pen tip, kg.
+    pub payload_kg: f64,
+}
+
+impl Default for PlantOptions {
+    /// SimTwo's scene: g = 9.81, Coulomb friction on, no payload.
+    fn default() -> PlantOptions {
+        PlantOptions {
+            g: G_ENGINE,
+            coulomb: true,
+            payload_kg: 0.0,
+        }
+    }
+}
+
+impl PlantOptions {
+    /// The controller's own model as the plant: g = 9.8, no friction, no payload.
+    pub fn exact() -> PlantOptions {
+        PlantOptions {
+            g: G_SCRIPT,
+            coulomb: false,
+            payload_kg: 0.0,
+        }
+    }
+}
+
+/// The lab's SCARA as the simulated plant: [`scara`] with the options' gravity, Coulomb
+/// friction on or off and a payload added to the pen's mass (at its tip, the pen's centre of
+/// mass, so it adds no rotational inertia about it).
+pub fn scara_plant(orientation: Orientation, options: PlantOptions) -> Result<Robot, crate::ModelError> {
+    let base = scara_with_gravity(orientation, options.g);
+    let mut links: Vec<Link> = base.links().to_vec();
+    for link in links.iter_mut() {
+        if !options.coulomb {
+            link.motor.coulomb = 0.0;
+        }
+    }
+    if let Some(pen) = links.last_mut() {
+        pen.mass += options.payload_kg;
+    }
+    Robot::new(base.name(), base.gravity(), links)
+}
+
+/// The controller's model of the SCARA (g = 9.8; Coulomb friction is not in its equations).
+pub fn scara_model(orientation: Orientation) -> Robot {
+    scara(orientation)
+}

@@ -1,0 +1,466 @@
+//! Desired motions: set points, quintic point-to-point moves, circles and polylines, in joint or
+//! task space, each giving q_d, qd_d, qdd_d and the tool's X_d, Xd_d, Xdd_d consistently.
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::error::ReferenceError;
+use crate::ik::{Elbow, Scara};
+use crate::math::{sin_cos, sqrt};
+use crate::robot::{JointKind, Robot};
+use crate::workspace::Workspace;
+
+/// The desired motion at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceSample {
+    /// q_d.
+    pub q: Vec<f64>,
+    /// qd_d.
+    pub qd: Vec<f64>,
+    /// qdd_d.
+    pub qdd: Vec<f64>,
+    /// X_d: desired tool position in frame 0, m.
+    pub x: [f64; 3],
+    /// Xd_d, m/s.
+    pub xd: [f64; 3],
+    /// Xdd_d, m/s^2.
+    pub xdd: [f64; 3],
+    started: bool,
+}
+
+impl ReferenceSample {
+    /// A sample for `n` joints, all zero.
+    pub fn new(n: usize) -> ReferenceSample {
+        ReferenceSample {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            x: [0.0; 3],
+            xd: [0.0; 3],
+            xdd: [0.0; 3],
+            started: false,
+        }
+    }
+}
+
+/// A task-space path of the tool point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskPath {
+    /// Hold one point.
+    SetPoint([f64; 3]),
+    /// Straight line with quintic timing, at rest at both ends.
+    Quintic {
+        /// Start point.
+        from: [f64; 3],
+        /// End point.
+        to: [f64; 3],
+        /// When the move starts, s.
+        start_s: f64,
+        /// How long it takes, s.
+        duration_s: f64,
+    },
+    /// x = cx + r cos(2 pi t / T), y = cy + r sin(2 pi t / T), constant z.
+    Circle {
+        /// Centre (x, y), m.
+        center: [f64; 2],
+        /// Height, m.
+        z: f64,
+        /// Radius, m.
+        radius: f64,
+        /// Time of one turn, s.
+        period_s: f64,
+    },
+    /// Straight segments, each with quintic timing whose mean speed is `speed`.
+    Polyline {
+        /// The vertices.
+        points: Vec<[f64; 3]>,
+        /// Mean speed along each segment, m/s.
+        speed: f64,
+        /// Start time of each segment, s (one more entry: the end).
+        times: Vec<f64>,
+    },
+}
+
+/// The desired motion of a session.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Reference {
+    /// Hold joint values.
+    JointSetPoint(Vec<f64>),
+    /// Joint-space quintic from `from` to `to`.
+    JointQuintic {
+        /// Start joint values.
+        from: Vec<f64>,
+        /// End joint values.
+        to: Vec<f64>,
+        /// Start time, s.
+        start_s: f64,
+        /// Duration, s.
+        duration_s: f64,
+    },
+    /// A tool path through the SCARA's analytic IK.
+    Task {
+        /// The path.
+        path: TaskPath,
+        /// Which arm solution.
+        elbow: Elbow,
+        /// The geometry used for the IK.
+        scara: Scara,
+    },
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), ReferenceError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ReferenceError::BadParameter {
+            name,
+            rule: "a finite number > 0",
+            value,
+        })
+    }
+}
+
+fn finite(name: &'static str, values: &[f64]) -> Result<(), ReferenceError> {
+    for &value in values {
+        if !value.is_finite() {
+            return Err(ReferenceError::BadParameter {
+                name,
+                rule: "finite",
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Quintic time scaling s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 and its first two derivatives
+/// with respect to time, for a move of `duration_s` started at `start_s`.
+fn quintic(t: f64, start_s: f64, duration_s: f64) -> (f64, f64, f64) {
+    let tau = ((t - start_s) / duration_s).clamp(0.0, 1.0);
+    if tau <= 0.0 || tau >= 1.0 {
+        return (tau, 0.0, 0.0);
+    }
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    let s = 10.0 * t3 - 15.0 * t2 * t2 + 6.0 * t3 * t2;
+    let ds = (30.0 * t2 - 60.0 * t3 + 30.0 * t2 * t2) / duration_s;
+    let dds = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (duration_s * duration_s);
+    (s, ds, dds)
+}
+
+fn check_point(scara: &Scara, what: String, p: [f64; 3], elbow: Elbow) -> Result<(), ReferenceError> {
+    scara
+        .inverse(p[0], p[1], p[2], elbow)
+        .map(|_| ())
+        .map_err(|source| ReferenceError::Unreachable {
+            what,
+            x_m: p[0],
+            y_m: p[1],
+            z_m: p[2],
+            source,
+        })
+}
+
+/// Points checked along each straight segment of a path.
+const SEGMENT_CHECKS: usize = 64;
+
+impl Reference {
+    /// Hold joint values `q`.
+    pub fn joint_set_point(model: &Robot, q: &[f64]) -> Result<Reference, ReferenceError> {
+        check_len("set point", model, q)?;
+        finite("set point", q)?;
+        Ok(Reference::JointSetPoint(q.to_vec()))
+    }
+
+    /// A joint-space quintic move.
+    pub fn joint_quintic(
+        model: &Robot,
+        from: &[f64],
+        to: &[f64],
+        start_s: f64,
+        duration_s: f64,
+    ) -> Result<Reference, ReferenceError> {
+        check_len("start", model, from)?;
+        check_len("end", model, to)?;
+        finite("joint values", from)?;
+        finite("joint values", to)?;
+        finite("start time", &[start_s])?;
+        positive("duration", duration_s)?;
+        Ok(Reference::JointQuintic {
+            from: from.to_vec(),
+            to: to.to_vec(),
+            start_s,
+            duration_s,
+        })
+    }
+
+    /// A task-space path, checked for reachability before it is used.
+    pub fn task(model: &Robot, path: TaskPath, elbow: Elbow) -> Result<Reference, ReferenceError> {
+        let scara = Scara::from_robot(model).ok_or_else(|| ReferenceError::NotScara {
+            robot: String::from(model.name()),
+        })?;
+        let path = match path {
+            TaskPath::SetPoint(p) => {
+                check_point(&scara, String::from("set point"), p, elbow)?;
+                TaskPath::SetPoint(p)
+            }
+            TaskPath::Quintic {
+                from,
+                to,
+                start_s,
+                duration_s,
+            } => {
+                finite("start time", &[start_s])?;
+                positive("duration", duration_s)?;
+                check_segment(&scara, 1, from, to, elbow)?;
+                TaskPath::Quintic {
+                    from,
+                    to,
+                    start_s,
+                    duration_s,
+                }
+            }
+            TaskPath::Circle {
+                center,
+                z,
+                radius,
+                period_s,
+            } => {
+                finite("circle centre", &[center[0], center[1], z])?;
+                positive("radius", radius)?;
+                positive("period", period_s)?;
+                for k in 0..SEGMENT_CHECKS * 4 {
+                    let a = 2.0 * PI * k as f64 / (SEGMENT_CHECKS * 4) as f64;
+                    let (s, c) = sin_cos(a);
+                    let p = [center[0] + radius * c, center[1] + radius * s, z];
+                    check_point(&scara, String::from("circle point"), p, elbow)?;
+                }
+                TaskPath::Circle {
+                    center,
+                    z,
+                    radius,
+                    period_s,
+                }
+            }
+            TaskPath::Polyline { points, speed, .. } => {
+                if points.len() < 2 {
+                    return Err(ReferenceError::TooFewPoints { got: points.len() });
+                }
+                positive("speed", speed)?;
+                let mut times = Vec::with_capacity(points.len());
+                times.push(0.0);
+                for (i, p) in points.iter().enumerate() {
+                    finite("path point", p)?;
+                    check_point(&scara, format!("point {}", i + 1), *p, elbow)?;
+                }
+                for i in 1..points.len() {
+                    check_segment(&scara, i, points[i - 1], points[i], elbow)?;
+                    let len = distance(points[i - 1], points[i]);
+                    let last = times[i - 1];
+                    times.push(last + (len / speed).max(1e-3));
+                }
+                TaskPath::Polyline {
+                    points,
+                    speed,
+                    times,
+                }
+            }
+        };
+        Ok(Reference::Task { path, elbow, scara })
+    }
+
+    /// The time at which the reference stops moving (infinite for a circle).
+    pub fn end_s(&self) -> f64 {
+        match self {
+            Reference::JointSetPoint(_) => 0.0,
+            Reference::JointQuintic {
+                start_s,
+                duration_s,
+                ..
+            } => start_s + duration_s,
+            Reference::Task { path, .. } => match path {
+                TaskPath::SetPoint(_) => 0.0,
+                TaskPath::Quintic {
+                    start_s,
+                    duration_s,
+                    ..
+                } => start_s + duration_s,
+                TaskPath::Circle { .. } => f64::INFINITY,
+                TaskPath::Polyline { times, .. } => times.last().copied().unwrap_or(0.0),
+            },
+        }
+    }
+
+    /// True for a reference that moves (a trajectory), false for a set point.
+    pub fn is_trajectory(&self) -> bool {
+        !matches!(
+            self,
+            Reference::JointSetPoint(_)
+                | Reference::Task {
+                    path: TaskPath::SetPoint(_),
+                    ..
+                }
+        )
+    }
+
+    /// The desired tool position at `t_s` for a task path (None for joint references).
+    pub fn task_point(&self, t_s: f64) -> Option<[f64; 3]> {
+        match self {
+            Reference::Task { path, .. } => Some(task_motion(path, t_s).0),
+            _ => None,
+        }
+    }
+
+    /// The desired motion at `t_s` into `out`. `ws` is a workspace of `model` for the
+    /// kinematics (not the controller's: the sheet reads that one).
+    pub fn sample(&self, model: &Robot, ws: &mut Workspace, t_s: f64, out: &mut ReferenceSample) {
+        let n = model.dof();
+        match self {
+            Reference::JointSetPoint(q) => {
+                out.q.copy_from_slice(q);
+                out.qd.fill(0.0);
+                out.qdd.fill(0.0);
+                joint_to_task(model, ws, out);
+            }
+            Reference::JointQuintic {
+                from,
+                to,
+                start_s,
+                duration_s,
+            } => {
+                let (s, ds, dds) = quintic(t_s, *start_s, *duration_s);
+                for k in 0..n {
+                    let delta = to[k] - from[k];
+                    out.q[k] = from[k] + delta * s;
+                    out.qd[k] = delta * ds;
+                    out.qdd[k] = delta * dds;
+                }
+                joint_to_task(model, ws, out);
+            }
+            Reference::Task { path, elbow, scara } => {
+                let (x, xd, xdd) = task_motion(path, t_s);
+                out.x = x;
+                out.xd = xd;
+                out.xdd = xdd;
+                // Reachability was checked when the reference was made.
+                let q = scara.inverse(x[0], x[1], x[2], *elbow).unwrap_or([0.0; 3]);
+                for k in 0..3 {
+                    let mut v = q[k];
+                    if out.started && model.links()[k].joint == JointKind::Revolute {
+                        // Keep revolute references continuous across +-pi.
+                        v += 2.0 * PI * libm::round((out.q[k] - v) / (2.0 * PI));
+                    }
+                    out.q[k] = v;
+                }
+                task_to_joint_rates(model, ws, out);
+            }
+        }
+        out.started = true;
+    }
+}
+
+fn check_len(what: &'static str, model: &Robot, q: &[f64]) -> Result<(), ReferenceError> {
+    if q.len() == model.dof() {
+        Ok(())
+    } else {
+        Err(ReferenceError::WrongLength {
+            what,
+            expected: model.dof(),
+            got: q.len(),
+        })
+    }
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    sqrt((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2))
+}
+
+fn check_segment(scara: &Scara, index: usize, a: [f64; 3], b: [f64; 3], elbow: Elbow) -> Result<(), ReferenceError> {
+    for k in 0..=SEGMENT_CHECKS {
+        let s = k as f64 / SEGMENT_CHECKS as f64;
+        let p = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])];
+        check_point(scara, format!("a point of segment {index}"), p, elbow)?;
+    }
+    Ok(())
+}
+
+type Motion = ([f64; 3], [f64; 3], [f64; 3]);
+
+fn line(from: [f64; 3], to: [f64; 3], (s, ds, dds): (f64, f64, f64)) -> Motion {
+    let mut m = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    for a in 0..3 {
+        let d = to[a] - from[a];
+        m.0[a] = from[a] + d * s;
+        m.1[a] = d * ds;
+        m.2[a] = d * dds;
+    }
+    m
+}
+
+fn task_motion(path: &TaskPath, t: f64) -> Motion {
+    match path {
+        TaskPath::SetPoint(p) => (*p, [0.0; 3], [0.0; 3]),
+        TaskPath::Quintic {
+            from,
+            to,
+            start_s,
+            duration_s,
+        } => line(*from, *to, quintic(t, *start_s, *duration_s)),
+        TaskPath::Circle {
+            center,
+            z,
+            radius,
+            period_s,
+        } => {
+            let w = 2.0 * PI / period_s;
+            let (s, c) = sin_cos(w * t);
+            (
+                [center[0] + radius * c, center[1] + radius * s, *z],
+                [-radius * w * s, radius * w * c, 0.0],
+                [-radius * w * w * c, -radius * w * w * s, 0.0],
+            )
+        }
+        TaskPath::Polyline { points, times, .. } => {
+            let last = points.len() - 1;
+            let seg = times.iter().rposition(|&start| t >= start).unwrap_or(0).min(last - 1);
+            let (t0, t1) = (times[seg], times[seg + 1]);
+            line(points[seg], points[seg + 1], quintic(t, t0, t1 - t0))
+        }
+    }
+}
+
+/// X = FK(q), Xd = J qd, Xdd = J qdd + Jdot qd for a joint-space reference.
+fn joint_to_task(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
+    let n = model.dof();
+    crate::forward_kinematics(model, ws, &out.q);
+    crate::rnea::rnea_with_gravity(model, ws, &out.qd, &out.qdd, Vector3::zeros());
+    // The tool's acceleration with the reference's qdd is exactly J qdd + Jdot qd.
+    let acc = ws.acc[n];
+    crate::jacobians(model, ws);
+    let x = ws.tool_position();
+    for a in 0..3 {
+        out.x[a] = x[a];
+        out.xd[a] = (0..n).map(|k| ws.jacobian[(a, k)] * out.qd[k]).sum();
+        out.xdd[a] = acc[a];
+    }
+}
+
+/// qd = J^-1 Xd and qdd = J^-1 (Xdd - Jdot qd) at q for a 3-joint task reference.
+fn task_to_joint_rates(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
+    let n = model.dof();
+    crate::forward_kinematics(model, ws, &out.q);
+    crate::jacobians(model, ws);
+    let j: Matrix3<f64> = ws.jacobian.fixed_view::<3, 3>(0, 0).into_owned();
+    // At a singular pose the rates are left at zero (the reference path avoids them).
+    let inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
+    let qd = inv * Vector3::from(out.xd);
+    out.qd.copy_from_slice(qd.as_slice());
+    out.qdd.fill(0.0);
+    crate::rnea::rnea_with_gravity(model, ws, &out.qd, &out.qdd, Vector3::zeros());
+    let jdot_qd = ws.acc[n];
+    let qdd = inv * (Vector3::from(out.xdd) - jdot_qd);
+    out.qdd.copy_from_slice(qdd.as_slice());
+}
