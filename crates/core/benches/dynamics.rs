@@ -113,6 +113,73 @@ fn bench_robot(robot: &Robot, filter: Option<&str>) {
     }
 }
 
+/// Physics steps per second of the SCARA lab with each controller (1 ms steps, 10 ms control
+/// period, a circle reference, SimTwo's plant with Coulomb friction).
+fn bench_simulation(filter: Option<&str>) {
+    use idlab_core::control::{
+        ComputedTorque, Controller, GravityCompensation, PdGravity, Pid, PidGains, TaskSpace,
+    };
+    use idlab_core::ik::Elbow;
+    use idlab_core::presets::PlantOptions;
+    use idlab_core::reference::{Reference, TaskPath};
+    use idlab_core::{Session, SessionConfig};
+
+    let v = Orientation::Vertical;
+    let model = presets::scara_model(v);
+    let plant = presets::scara_plant(v, PlantOptions::default()).expect("plant");
+    let q0 = [0.3, -0.6, 0.0];
+    let circle = TaskPath::Circle {
+        center: [0.6, 0.2],
+        z: 0.0,
+        radius: 0.15,
+        period_s: 4.0,
+    };
+    let reference = Reference::task(&model, circle, Elbow::Negative).expect("reachable");
+    let controllers = [
+        Controller::Pid(Pid::new(PidGains::critically_damped(
+            &model,
+            &[3.0, 4.0, 5.0],
+            &q0,
+        ))),
+        Controller::ComputedTorque(ComputedTorque::new(&[5.0; 3])),
+        Controller::Gravity(GravityCompensation),
+        Controller::PdGravity(PdGravity::from_wn(&model, &[5.0; 3], &q0)),
+        Controller::TaskSpace(TaskSpace::new([5.0; 3], 3)),
+    ];
+    for controller in controllers {
+        let label = format!("session step, {}", controller.name());
+        if filter.is_some_and(|p| !label.contains(p)) {
+            continue;
+        }
+        let config = SessionConfig {
+            control_period_s: 0.01,
+            ..SessionConfig::default()
+        };
+        let mut s = Session::new(
+            plant.clone(),
+            model.clone(),
+            controller,
+            reference.clone(),
+            config,
+            &q0,
+        )
+        .expect("session");
+        let ns = time(|| {
+            if s.step().is_err() || s.t_s() > 60.0 {
+                let _ = s.reset(&q0);
+            }
+        });
+        println!(
+            "{:<18} {:<32} {:>10.1} ns  {:>6.2} M steps/s  {:>6.0}x real time",
+            "scara-vertical",
+            label,
+            ns,
+            1e3 / ns,
+            1e6 / ns
+        );
+    }
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; any other argument filters rows.
     let filter = std::env::args().skip(1).find(|a| !a.starts_with("--"));
@@ -120,4 +187,5 @@ fn main() {
     for robot in [presets::scara(Orientation::Vertical), presets::puma560()] {
         bench_robot(&robot, filter.as_deref());
     }
+    bench_simulation(filter.as_deref());
 }

@@ -36,15 +36,18 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
 }
 
 /// A torque reference is applied directly, bypassing the supply and current limits (SimTwo's
-/// SetAxisTorqueRef); the motor itself sits at 0 V and still brakes through its back-EMF
-/// (limited as in [`voltage_drive`]) and its viscous friction.
+/// SetAxisTorqueRef). The motor itself sits at 0 V and still brakes through its back-EMF,
+/// I = -Kb r w / R, and its viscous friction: the B = r^2 (Bm + Kb Km / R) of the controller's
+/// model (seed eq. 23). The drive's limits belong to the voltage path, so they do not cap this
+/// braking current.
 #[inline]
-pub fn torque_drive(motor: &Motor, torque_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
-    let idle = voltage_drive(motor, 0.0, w, i_prev_a, dt_s);
+pub fn torque_drive(motor: &Motor, torque_ref: f64, w: f64) -> MotorOutput {
+    let r = motor.gear_ratio;
+    let current = -motor.kb * r * w / motor.resistance;
     MotorOutput {
         voltage: 0.0,
-        current: idle.current,
-        torque: torque_ref + idle.torque,
+        current,
+        torque: torque_ref + r * motor.km * current - r * r * motor.bm * w,
         saturated: false,
     }
 }

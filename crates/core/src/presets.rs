@@ -295,7 +295,10 @@ impl PlantOptions {
 /// The lab's SCARA as the simulated plant: [`scara`] with the options' gravity, Coulomb
 /// friction on or off and a payload added to the pen's mass (at its tip, the pen's centre of
 /// mass, so it adds no rotational inertia about it).
-pub fn scara_plant(orientation: Orientation, options: PlantOptions) -> Result<Robot, crate::ModelError> {
+pub fn scara_plant(
+    orientation: Orientation,
+    options: PlantOptions,
+) -> Result<Robot, crate::ModelError> {
     let base = scara_with_gravity(orientation, options.g);
     let mut links: Vec<Link> = base.links().to_vec();
     for link in links.iter_mut() {
@@ -309,7 +312,8 @@ pub fn scara_plant(orientation: Orientation, options: PlantOptions) -> Result<Ro
     Robot::new(base.name(), base.gravity(), links)
 }
 
-/// The controller's model of the SCARA (g = 9.8; Coulomb friction is not in its equations).
+/// The controller's model of the SCARA: the lab script's g = 9.8 and no friction, so that
+/// [`PlantOptions::exact`] makes the plant equal to it.
 pub fn scara_model(orientation: Orientation) -> Robot {
-    scara(orientation)
+    scara_plant(orientation, PlantOptions::exact()).expect("the SCARA model is valid")
 }

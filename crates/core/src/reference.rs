@@ -151,7 +151,12 @@ fn quintic(t: f64, start_s: f64, duration_s: f64) -> (f64, f64, f64) {
     (s, ds, dds)
 }
 
-fn check_point(scara: &Scara, what: String, p: [f64; 3], elbow: Elbow) -> Result<(), ReferenceError> {
+fn check_point(
+    scara: &Scara,
+    what: String,
+    p: [f64; 3],
+    elbow: Elbow,
+) -> Result<(), ReferenceError> {
     scara
         .inverse(p[0], p[1], p[2], elbow)
         .map(|_| ())
@@ -378,10 +383,20 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     sqrt((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2))
 }
 
-fn check_segment(scara: &Scara, index: usize, a: [f64; 3], b: [f64; 3], elbow: Elbow) -> Result<(), ReferenceError> {
+fn check_segment(
+    scara: &Scara,
+    index: usize,
+    a: [f64; 3],
+    b: [f64; 3],
+    elbow: Elbow,
+) -> Result<(), ReferenceError> {
     for k in 0..=SEGMENT_CHECKS {
         let s = k as f64 / SEGMENT_CHECKS as f64;
-        let p = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])];
+        let p = [
+            a[0] + s * (b[0] - a[0]),
+            a[1] + s * (b[1] - a[1]),
+            a[2] + s * (b[2] - a[2]),
+        ];
         check_point(scara, format!("a point of segment {index}"), p, elbow)?;
     }
     Ok(())
@@ -425,7 +440,11 @@ fn task_motion(path: &TaskPath, t: f64) -> Motion {
         }
         TaskPath::Polyline { points, times, .. } => {
             let last = points.len() - 1;
-            let seg = times.iter().rposition(|&start| t >= start).unwrap_or(0).min(last - 1);
+            let seg = times
+                .iter()
+                .rposition(|&start| t >= start)
+                .unwrap_or(0)
+                .min(last - 1);
             let (t0, t1) = (times[seg], times[seg + 1]);
             line(points[seg], points[seg + 1], quintic(t, t0, t1 - t0))
         }

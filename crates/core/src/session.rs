@@ -2,9 +2,9 @@
 //!
 //! Each physics step (1 ms by default) turns the held command into joint torque through the
 //! motor model, adds external forces, solves the forward dynamics of the plant and integrates
-//! with classical RK4; Coulomb friction is applied afterwards as a bounded impulse (a
-//! time-stepping stick-slip model that holds a joint exactly at rest while the other torques on
-//! it stay below Fc, so it never chatters). At each control sample (40 ms by default, the PID
+//! with classical RK4; Coulomb friction is a bounded impulse found at the start of each step
+//! (a time-stepping stick-slip model that holds a joint exactly at rest while the other torques
+//! on it stay below Fc, so it never chatters). At each control sample (40 ms by default, the PID
 //! every 10 ms) the controller reads the sampled state and reference and writes the command,
 //! held until the next sample.
 
@@ -61,8 +61,10 @@ impl Default for SessionConfig {
 pub const DIVERGED_SPEED: f64 = 1e3;
 /// A joint position beyond which the state is taken as diverged, rad or m.
 pub const DIVERGED_POSITION: f64 = 1e6;
-/// Projected Gauss-Seidel sweeps of the Coulomb friction impulse.
-const FRICTION_SWEEPS: usize = 12;
+/// Most projected Gauss-Seidel sweeps of the Coulomb friction impulse.
+const FRICTION_SWEEPS: usize = 100;
+/// The sweeps stop when no impulse changes by more than this fraction of its bound.
+const FRICTION_TOLERANCE: f64 = 1e-12;
 
 /// Why a session stopped or could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -319,6 +321,9 @@ pub struct Session {
     minv: DMatrix<f64>,
     impulse: Vec<f64>,
     column: Vec<f64>,
+    start_q: Vec<f64>,
+    start_v: Vec<f64>,
+    friction: Vec<f64>,
     pen_color: [u8; 3],
     pen_down: bool,
     trace: VecDeque<TracePoint>,
@@ -382,6 +387,9 @@ impl Session {
             tau: zeros.clone(),
             minv: DMatrix::zeros(n, n),
             impulse: zeros.clone(),
+            start_q: zeros.clone(),
+            start_v: zeros.clone(),
+            friction: zeros.clone(),
             column: zeros,
             pen_color: [128, 0, 0],
             pen_down: false,
@@ -424,8 +432,12 @@ impl Session {
             .controller
             .own_period_s()
             .unwrap_or(self.config.control_period_s);
-        self.reference
-            .sample(&self.model, &mut self.reference_ws, self.t_s, &mut self.sample);
+        self.reference.sample(
+            &self.model,
+            &mut self.reference_ws,
+            self.t_s,
+            &mut self.sample,
+        );
         let input = ControlInput {
             t_s: self.t_s,
             period_s: period,
@@ -478,7 +490,7 @@ impl Session {
         let i_prev = self.motor[k].current;
         match self.command.kind {
             CommandKind::Voltage => voltage_drive(motor, self.command.values[k], w, i_prev, dt),
-            CommandKind::Torque => torque_drive(motor, self.command.values[k], w, i_prev, dt),
+            CommandKind::Torque => torque_drive(motor, self.command.values[k], w),
         }
     }
 
@@ -491,9 +503,26 @@ impl Session {
             self.tau[k] = self.drive(k, self.stage_v[k], dt).torque;
         }
         if let Some(f) = self.force {
-            add_point_force(&self.plant, &self.plant_ws, &f, &self.stage_v, &mut self.tau);
+            add_point_force(
+                &self.plant,
+                &self.plant_ws,
+                &f,
+                &self.stage_v,
+                &mut self.tau,
+            );
         }
-        solve_after_kinematics(&self.plant, &mut self.plant_ws, &self.stage_v, &self.tau, false)?;
+        if stage > 0 {
+            for k in 0..n {
+                self.tau[k] += self.friction[k];
+            }
+        }
+        solve_after_kinematics(
+            &self.plant,
+            &mut self.plant_ws,
+            &self.stage_v,
+            &self.tau,
+            false,
+        )?;
         self.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
         self.k_v[stage].copy_from_slice(&self.stage_v);
         Ok(())
@@ -504,6 +533,8 @@ impl Session {
         let dt = self.config.dt_s;
         let t_s = self.t_s;
         let wrap = |source| SessionError::Dynamics { t_s, source };
+        self.start_q.copy_from_slice(&self.q);
+        self.start_v.copy_from_slice(&self.qd);
         // Classical RK4 on (q, qd) with the command held over the step.
         for stage in 0..4 {
             let h = match stage {
@@ -521,12 +552,17 @@ impl Session {
                 self.stage_v[k] = self.qd[k] + h * dv;
             }
             self.acceleration(stage).map_err(wrap)?;
+            if stage == 0 {
+                self.coulomb_friction();
+            }
         }
         for k in 0..n {
-            self.q[k] += dt / 6.0 * (self.k_v[0][k] + 2.0 * self.k_v[1][k] + 2.0 * self.k_v[2][k] + self.k_v[3][k]);
-            self.qd[k] += dt / 6.0 * (self.k_a[0][k] + 2.0 * self.k_a[1][k] + 2.0 * self.k_a[2][k] + self.k_a[3][k]);
+            self.q[k] += dt / 6.0
+                * (self.k_v[0][k] + 2.0 * self.k_v[1][k] + 2.0 * self.k_v[2][k] + self.k_v[3][k]);
+            self.qd[k] += dt / 6.0
+                * (self.k_a[0][k] + 2.0 * self.k_a[1][k] + 2.0 * self.k_a[2][k] + self.k_a[3][k]);
         }
-        self.coulomb_impulse();
+        self.settle_stuck_joints();
         for k in 0..n {
             let out = self.drive(k, self.qd[k], dt);
             if out.saturated {
@@ -540,15 +576,17 @@ impl Session {
         Ok(())
     }
 
-    /// Coulomb friction over the step as an impulse lambda with |lambda_k| <= Fc_k dt that
-    /// stops each joint if it can (stick) and otherwise opposes its motion (slip); solved by
-    /// projected Gauss-Seidel on qd+ = qd + M^-1 lambda, with M from the last RK4 stage. The
-    /// position takes half the velocity change (the impulse acts across the step), so a
-    /// sticking joint does not creep.
-    fn coulomb_impulse(&mut self) {
+    /// Coulomb friction for the coming step, from the first RK4 stage: the impulse lambda with
+    /// |lambda_k| <= Fc_k dt that stops each joint if it can (stick) and otherwise opposes its
+    /// motion (slip), found by projected Gauss-Seidel on qd + dt qdd_0 + M^-1 lambda = 0. Its
+    /// force lambda / dt then acts, constant, through the whole step (added to stage 1 here and
+    /// to the later stages in [`Session::acceleration`]), so that a sticking joint sees no speed,
+    /// hence no back-EMF braking, and holds exactly.
+    fn coulomb_friction(&mut self) {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
         let links = self.plant.links();
+        self.friction.fill(0.0);
         if links.iter().all(|l| l.motor.coulomb == 0.0) {
             return;
         }
@@ -560,35 +598,65 @@ impl Session {
                 self.minv[(i, j)] = self.column[i];
             }
         }
-        self.impulse.fill(0.0);
-        for _ in 0..FRICTION_SWEEPS {
+        // The common case at rest: every joint can stick, lambda = -M (qd + dt qdd_0).
+        let all_stick = (0..n).all(|k| {
+            let mut lambda = 0.0;
+            for j in 0..n {
+                lambda -= self.plant_ws.m[(k, j)] * (self.qd[j] + dt * self.k_a[0][j]);
+            }
+            self.impulse[k] = lambda;
+            lambda.abs() < links[k].motor.coulomb * dt * (1.0 - FRICTION_TOLERANCE)
+        });
+        if !all_stick {
+            self.impulse.fill(0.0);
+        }
+        for _ in 0..if all_stick { 0 } else { FRICTION_SWEEPS } {
+            let mut change: f64 = 0.0;
             for k in 0..n {
                 let bound = links[k].motor.coulomb * dt;
                 if bound == 0.0 {
                     continue;
                 }
-                let mut v = self.qd[k];
+                let mut v = self.qd[k] + dt * self.k_a[0][k];
                 for j in 0..n {
                     v += self.minv[(k, j)] * self.impulse[j];
                 }
-                let updated = self.impulse[k] - v / self.minv[(k, k)];
-                self.impulse[k] = updated.clamp(-bound, bound);
+                let updated = (self.impulse[k] - v / self.minv[(k, k)]).clamp(-bound, bound);
+                change = change.max((updated - self.impulse[k]).abs() / bound);
+                self.impulse[k] = updated;
+            }
+            if change < FRICTION_TOLERANCE {
+                break;
             }
         }
         for k in 0..n {
-            let mut dv = 0.0;
+            self.friction[k] = self.impulse[k] / dt;
+        }
+        for k in 0..n {
             for j in 0..n {
-                dv += self.minv[(k, j)] * self.impulse[j];
+                self.k_a[0][k] += self.minv[(k, j)] * self.friction[j];
             }
-            self.qd[k] += dv;
-            self.q[k] += 0.5 * dt * dv;
+        }
+    }
+
+    /// A joint that friction stopped ends the step at rest, its position on the trapezoid of
+    /// its start and end speeds (the round-off of the coupled stages would otherwise creep).
+    fn settle_stuck_joints(&mut self) {
+        let dt = self.config.dt_s;
+        for (k, link) in self.plant.links().iter().enumerate() {
+            let bound = link.motor.coulomb * dt;
+            if bound > 0.0 && self.impulse[k].abs() < bound * (1.0 - FRICTION_TOLERANCE) {
+                self.qd[k] = 0.0;
+                self.q[k] = self.start_q[k] + 0.5 * dt * self.start_v[k];
+            }
         }
     }
 
     fn update_pen(&mut self) {
         let n = self.plant.dof();
         let last = &self.plant.links()[n - 1];
-        let touching = last.joint == JointKind::Prismatic && self.q[n - 1] >= self.config.pen_contact_m;
+        let touching =
+            last.joint == JointKind::Prismatic && self.q[n - 1] >= self.config.pen_contact_m;
         if !touching {
             self.pen_down = false;
             return;
@@ -837,8 +905,15 @@ fn validate_config(c: &SessionConfig) -> Result<(), SessionError> {
     if !(c.dt_s.is_finite() && c.dt_s > 0.0 && c.dt_s <= 0.01) {
         return bad("dt", "in (0, 0.01] s", c.dt_s);
     }
-    if !(c.control_period_s.is_finite() && c.control_period_s >= c.dt_s * 0.999 && c.control_period_s <= 1.0) {
-        return bad("control period", "between the physics step and 1 s", c.control_period_s);
+    if !(c.control_period_s.is_finite()
+        && c.control_period_s >= c.dt_s * 0.999
+        && c.control_period_s <= 1.0)
+    {
+        return bad(
+            "control period",
+            "between the physics step and 1 s",
+            c.control_period_s,
+        );
     }
     if !(c.trace_spacing_m.is_finite() && c.trace_spacing_m >= 0.0) {
         return bad("trace spacing", "a finite number >= 0", c.trace_spacing_m);

@@ -3,7 +3,7 @@
 #![allow(unsafe_code, clippy::unwrap_used)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use idlab_core::{
     christoffel, coriolis_matrix, crba, dynamics, forward_dynamics, forward_kinematics,
@@ -13,19 +13,30 @@ use idlab_core::{
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread, so that tests running side by side do not count each other.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 // SAFETY: forwards to the system allocator and only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -45,7 +56,7 @@ fn algorithms_do_not_allocate() {
         let qdd: Vec<f64> = (0..n).map(|i| 0.5 * i as f64).collect();
         let u: Vec<f64> = vec![0.1; n];
         let mut sink = 0.0;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for k in 0..EVALUATIONS {
             let mut stack = [0.0; 8];
             stack[..n].copy_from_slice(&q);
@@ -65,13 +76,76 @@ fn algorithms_do_not_allocate() {
             dynamics(&robot, &mut ws, qk, &qd);
             sink += ws.qdd[0] + ws.cqd[0];
         }
-        let after = ALLOCATIONS.load(Ordering::Relaxed);
+        let after = allocations();
         assert!(sink.is_finite());
         assert_eq!(
             after - before,
             0,
             "{}: {} allocations",
             robot.name(),
+            after - before
+        );
+    }
+}
+
+#[test]
+fn simulation_steps_do_not_allocate() {
+    use idlab_core::control::{
+        CommandKind, ComputedTorque, Controller, GravityCompensation, Manual, PdGravity, Pid,
+        PidGains, TaskSpace,
+    };
+    use idlab_core::ik::Elbow;
+    use idlab_core::presets::PlantOptions;
+    use idlab_core::reference::{Reference, TaskPath};
+    use idlab_core::{Session, SessionConfig};
+
+    let v = Orientation::Vertical;
+    let model = presets::scara_model(v);
+    let plant = presets::scara_plant(v, PlantOptions::default()).unwrap();
+    let q0 = [0.3, -0.6, 0.0];
+    let controllers = [
+        Controller::Pid(Pid::new(PidGains::critically_damped(
+            &model,
+            &[3.0, 4.0, 5.0],
+            &q0,
+        ))),
+        Controller::ComputedTorque(ComputedTorque::new(&[5.0; 3])),
+        Controller::Gravity(GravityCompensation),
+        Controller::PdGravity(PdGravity::from_wn(&model, &[5.0; 3], &q0)),
+        Controller::TaskSpace(TaskSpace::new([5.0; 3], 3)),
+        Controller::Manual(Manual::pulse(CommandKind::Voltage, &[1.0, 1.0, 0.0])),
+    ];
+    let circle = TaskPath::Circle {
+        center: [0.6, 0.2],
+        z: 0.0,
+        radius: 0.15,
+        period_s: 4.0,
+    };
+    let reference = Reference::task(&model, circle, Elbow::Negative).unwrap();
+    for controller in controllers {
+        let name = controller.name();
+        let config = SessionConfig {
+            control_period_s: 0.01,
+            ..SessionConfig::default()
+        };
+        let mut s = Session::new(
+            plant.clone(),
+            model.clone(),
+            controller,
+            reference.clone(),
+            config,
+            &q0,
+        )
+        .unwrap();
+        let before = allocations();
+        for _ in 0..EVALUATIONS {
+            s.step().unwrap();
+        }
+        let after = allocations();
+        assert_eq!(
+            after - before,
+            0,
+            "{name}: {} allocations in {EVALUATIONS} steps",
             after - before
         );
     }

@@ -34,7 +34,13 @@ impl ComputedTorque {
         }
     }
 
-    pub(crate) fn update(&mut self, model: &Robot, ws: &mut Workspace, input: &ControlInput, out: &mut Command) {
+    pub(crate) fn update(
+        &mut self,
+        model: &Robot,
+        ws: &mut Workspace,
+        input: &ControlInput,
+        out: &mut Command,
+    ) {
         let reference = input.reference;
         for k in 0..model.dof() {
             let (k0, k1) = (self.wn[k] * self.wn[k], 2.0 * self.wn[k]);
@@ -48,7 +54,14 @@ impl ComputedTorque {
 }
 
 /// u = M(q) aq + C(q, qd) qd + B qd + phi(q); leaves M, C, B, phi of (q, qd) in `ws`.
-pub(crate) fn inner_loop(model: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64], aq: &[f64], u: &mut [f64]) {
+pub(crate) fn inner_loop(
+    model: &Robot,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    aq: &[f64],
+    u: &mut [f64],
+) {
     crate::dynamics(model, ws, q, qd);
     let n = model.dof();
     for k in 0..n {

@@ -9,7 +9,13 @@ use crate::workspace::Workspace;
 pub struct GravityCompensation;
 
 impl GravityCompensation {
-    pub(crate) fn update(&mut self, model: &Robot, ws: &mut Workspace, input: &ControlInput, out: &mut Command) {
+    pub(crate) fn update(
+        &mut self,
+        model: &Robot,
+        ws: &mut Workspace,
+        input: &ControlInput,
+        out: &mut Command,
+    ) {
         // The whole sheet set (M, C, B, phi) so that the page shows them in this mode too.
         crate::dynamics(model, ws, input.q, input.qd);
         out.kind = CommandKind::Torque;

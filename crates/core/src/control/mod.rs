@@ -109,7 +109,13 @@ impl Controller {
     /// Computes the command for this sample. `model` is the controller's own model of the
     /// robot and `ws` its workspace (left holding M, C, B, phi of this sample for the
     /// model-based controllers).
-    pub fn update(&mut self, model: &Robot, ws: &mut Workspace, input: &ControlInput, out: &mut Command) {
+    pub fn update(
+        &mut self,
+        model: &Robot,
+        ws: &mut Workspace,
+        input: &ControlInput,
+        out: &mut Command,
+    ) {
         match self {
             Controller::Pid(c) => c.update(model, input, out),
             Controller::ComputedTorque(c) => c.update(model, ws, input, out),

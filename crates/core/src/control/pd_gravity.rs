@@ -35,7 +35,13 @@ impl PdGravity {
         }
     }
 
-    pub(crate) fn update(&mut self, model: &Robot, ws: &mut Workspace, input: &ControlInput, out: &mut Command) {
+    pub(crate) fn update(
+        &mut self,
+        model: &Robot,
+        ws: &mut Workspace,
+        input: &ControlInput,
+        out: &mut Command,
+    ) {
         crate::dynamics(model, ws, input.q, input.qd);
         out.kind = CommandKind::Torque;
         let r = input.reference;

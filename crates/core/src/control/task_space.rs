@@ -44,7 +44,13 @@ impl TaskSpace {
         }
     }
 
-    pub(crate) fn update(&mut self, model: &Robot, ws: &mut Workspace, input: &ControlInput, out: &mut Command) {
+    pub(crate) fn update(
+        &mut self,
+        model: &Robot,
+        ws: &mut Workspace,
+        input: &ControlInput,
+        out: &mut Command,
+    ) {
         let n = model.dof();
         crate::forward_kinematics(model, ws, input.q);
         // Jdot qd: the tool's acceleration at qdd = 0 without gravity.
@@ -52,7 +58,8 @@ impl TaskSpace {
         let jdot_qd = ws.acc[n];
         crate::jacobians(model, ws);
         let x = ws.tool_position();
-        let column = |k: usize| -> Vector3<f64> { ws.jacobian.fixed_view::<3, 1>(0, k).into_owned() };
+        let column =
+            |k: usize| -> Vector3<f64> { ws.jacobian.fixed_view::<3, 1>(0, k).into_owned() };
         let mut xd = Vector3::zeros();
         let mut jjt = Matrix3::zeros();
         for k in 0..n {
