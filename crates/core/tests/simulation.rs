@@ -8,7 +8,7 @@ use idlab_core::control::{
 };
 use idlab_core::ik::{Elbow, Scara};
 use idlab_core::metrics::metrics;
-use idlab_core::presets::{self, PlantOptions, SCARA_L1};
+use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::{Reference, TaskPath};
 use idlab_core::session::{ForceKind, LogColumn, PointForce};
 use idlab_core::{
@@ -692,7 +692,6 @@ fn references_are_consistent_and_unreachable_ones_are_refused_by_name() {
         Elbow::Negative
     )
     .is_err());
-    assert!(SCARA_L1 > 0.0);
 }
 
 #[test]

@@ -1,0 +1,172 @@
+//! The sheet's semantics and checks, natively: what the page's buttons and cells do.
+#![allow(clippy::unwrap_used)]
+
+use idlab_core::lab::{Lab, Mode};
+
+const TENTH_DEGREE: f64 = 0.1;
+
+fn vertical_lab(friction: bool) -> Lab {
+    let mut lab = Lab::new();
+    lab.set_vertical(true);
+    lab.set_friction(friction);
+    lab
+}
+
+#[test]
+fn id_on_brings_the_errors_below_a_tenth_of_a_degree_in_vertical_orientation() {
+    let mut lab = vertical_lab(false);
+    lab.press("id-toggle").unwrap();
+    assert_eq!(lab.mode(), Mode::InverseDynamics);
+    lab.advance(10.0).unwrap();
+    let r = lab.readouts();
+    assert!(r.id_on);
+    assert!(
+        r.error[0].abs() < TENTH_DEGREE
+            && r.error[1].abs() < TENTH_DEGREE
+            && r.error[2].abs() < 1e-4,
+        "{:?}",
+        r.error
+    );
+    assert!(
+        (r.pen[0] - 0.6).abs() < 1e-3 && (r.pen[1] - 0.4).abs() < 1e-3,
+        "{:?}",
+        r.pen
+    );
+}
+
+#[test]
+fn pid_alone_droops_under_gravity_and_vertical_switches_it() {
+    let mut lab = vertical_lab(true);
+    lab.press("change-ref").unwrap();
+    assert_eq!(lab.mode(), Mode::Pid);
+    lab.advance(10.0).unwrap();
+    let droop = -lab.readouts().error[0];
+    assert!((7.0..8.5).contains(&droop), "joint 1 droops {droop} deg");
+    // Horizontal: no gravity on the revolute joints, the PID gets there (within friction).
+    lab.set_vertical(false);
+    lab.advance(10.0).unwrap();
+    let e = lab.readouts().error;
+    assert!(e[0].abs() < 0.5 && e[1].abs() < 0.5, "{e:?}");
+    assert_eq!(lab.readouts().phi[0], 0.0);
+}
+
+#[test]
+fn bad_cells_are_refused_and_the_old_value_stays() {
+    let mut lab = Lab::new();
+    for (cell, text, says) in [
+        ("wn-1", "abc", "not a number"),
+        ("wn-2", "-3", "wn must be"),
+        ("wn-3", "1e9", "wn must be"),
+        ("wn-1", "NaN", "finite"),
+        ("setpoint-x", "1.5", "out of reach"),
+        ("setpoint-y", "", "not a number"),
+        ("volt-1", "1000", "voltage"),
+        ("payload", "-1", "payload"),
+        ("control-period", "0", "control period"),
+        ("nonsense", "1", "no such cell"),
+    ] {
+        let before = lab.cells().clone();
+        let err = lab.set_cell(cell, text).unwrap_err();
+        assert_eq!(err.cell, cell);
+        assert!(err.to_string().contains(says), "{cell} {text:?}: {err}");
+        assert_eq!(lab.cells(), &before, "{cell}: the old value must stay");
+    }
+    lab.set_cell("wn-2", " 7.5 ").unwrap();
+    assert_eq!(lab.cells().wn[1], 7.5);
+    // wn only takes effect at ID on or Change Ref.
+    assert_eq!(lab.active().0[1], 5.0);
+    lab.press("change-ref").unwrap();
+    assert_eq!(lab.active().0[1], 7.5);
+    assert!(lab.press("no-such-button").is_err());
+}
+
+#[test]
+fn dk_and_ik_fill_their_outputs() {
+    let mut lab = Lab::new();
+    lab.press("dk-go").unwrap();
+    let dk = lab.dk().unwrap().clone();
+    // q = (50 deg, -20 deg, 0.12 m): the pen at l1 (c1, s1) + l2 (c12, s12), z = -0.12.
+    let (a, b) = (50f64.to_radians(), 30f64.to_radians());
+    assert!((dk.pen[0] - (0.6 * a.cos() + 0.4 * b.cos())).abs() < 1e-12);
+    assert!((dk.pen[1] - (0.6 * a.sin() + 0.4 * b.sin())).abs() < 1e-12);
+    assert!((dk.pen[2] + 0.12).abs() < 1e-12);
+    assert!(
+        (dk.r03[2][2] + 1.0).abs() < 1e-12,
+        "the pen axis points down"
+    );
+    // DK also drives the joints there by PID.
+    lab.advance(6.0).unwrap();
+    let q = lab.readouts().q;
+    // The pen axis sags under its own weight by m3 g / (Kp K) = 0.98 N / (5 V/m * 4.67 N/V).
+    let sag = 0.1 * 9.81 / (5.0 * 0.56 / 0.12);
+    assert!(
+        (q[0] - 50.0).abs() < 1.0 && (q[1] + 20.0).abs() < 1.0 && (q[2] - 0.12 - sag).abs() < 3e-3,
+        "{q:?}"
+    );
+    lab.press("ik-go").unwrap();
+    let ik = lab.ik().unwrap();
+    let x = 0.6 * ik[0].cos() + 0.4 * (ik[0] + ik[1]).cos();
+    let y = 0.6 * ik[0].sin() + 0.4 * (ik[0] + ik[1]).sin();
+    assert!((x - 0.6).abs() < 1e-12 && (y - 0.2).abs() < 1e-12);
+    lab.set_cell("ik-x", "2").unwrap();
+    assert!(lab
+        .press("ik-go")
+        .unwrap_err()
+        .to_string()
+        .contains("out of reach"));
+    assert!(lab.ik().is_none());
+}
+
+#[test]
+fn the_trace_grows_while_the_pen_is_down() {
+    let mut lab = Lab::new();
+    lab.set_cell("control-period", "10").unwrap();
+    lab.press("pen-down").unwrap();
+    lab.advance(2.0).unwrap();
+    assert!(lab.readouts().pen_touching);
+    let before = lab.session().trace().len();
+    lab.press("dk-go").unwrap();
+    lab.advance(3.0).unwrap();
+    let after = lab.session().trace().len();
+    assert!(after > before + 100, "trace {before} -> {after}");
+    lab.press("pen-up").unwrap();
+    lab.advance(2.0).unwrap();
+    assert!(!lab.readouts().pen_touching);
+    let lifted = lab.session().trace().len();
+    lab.press("zero").unwrap();
+    lab.advance(2.0).unwrap();
+    assert_eq!(
+        lab.session().trace().len(),
+        lifted,
+        "no trace with the pen up"
+    );
+    lab.press("trace-clear").unwrap();
+    assert!(lab.session().trace().is_empty());
+}
+
+#[test]
+fn a_manual_set_switches_the_pids_off_for_one_pulse() {
+    let mut lab = Lab::new();
+    lab.press("volt-set-2").unwrap();
+    assert_eq!(lab.mode(), Mode::Manual);
+    lab.advance(0.04).unwrap();
+    assert!(lab.readouts().voltage[1] > 19.0);
+    lab.advance(0.08).unwrap();
+    assert_eq!(lab.readouts().voltage, [0.0; 3]);
+    assert!(lab.readouts().q[1].abs() > 1.0, "the pulse moved joint 2");
+    lab.press("zero").unwrap();
+    assert_eq!(lab.mode(), Mode::Pid);
+}
+
+#[test]
+fn gravity_only_floats_the_arm_where_it_is() {
+    let mut lab = vertical_lab(true);
+    lab.set_gravity_only(true);
+    lab.press("id-toggle").unwrap();
+    lab.advance(3.0).unwrap();
+    let q = lab.readouts().q;
+    assert!(q[0].abs() < 0.1 && q[1].abs() < 0.1, "{q:?}");
+    let u = lab.readouts().u;
+    let phi = lab.readouts().phi;
+    assert_eq!(u, phi, "the inner loop is u = phi(q)");
+}
