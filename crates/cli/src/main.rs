@@ -1,14 +1,18 @@
 //! `idlab`: the lab's dynamics and simulations from the command line.
 //!
-//! Every command prints one JSON object on stdout. Bad input exits with status 2 and one line
-//! on stderr that says what was wrong and where.
+//! `dynamics` and `simulate` print one JSON object on stdout, `compare` a markdown report. Bad
+//! input exits with status 2 and one line on stderr that says what was wrong and where; a
+//! simulation that diverges exits with status 1, its JSON still printed and the error on one
+//! stderr line.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
 mod args;
+mod compare;
 mod dynamics;
+mod simulate;
 
 /// The idlab command line.
 #[derive(Parser)]
@@ -26,6 +30,29 @@ struct Cli {
 enum Command {
     /// M, D, C, phi, B and C qd at one state (and tau with --qdd), as one JSON object.
     Dynamics(dynamics::DynamicsArgs),
+    /// Runs one simulation (robot, plant, controller, reference) and prints its metrics as JSON.
+    Simulate(Box<simulate::SimulateArgs>),
+    /// Runs the lab's experiments and prints their metrics as a markdown report.
+    Compare(compare::CompareArgs),
+}
+
+/// What a command produced: its output, and the error that stopped it after the output was
+/// made (exit status 1).
+pub struct Report {
+    /// Printed on stdout.
+    pub stdout: String,
+    /// Printed on stderr (one line) when the run failed.
+    pub failure: Option<String>,
+}
+
+impl Report {
+    /// A successful output.
+    pub fn ok(stdout: String) -> Report {
+        Report {
+            stdout,
+            failure: None,
+        }
+    }
 }
 
 /// An input error: the message says what and where; the process exits with status 2.
@@ -37,7 +64,7 @@ pub struct InputError(pub String);
 fn clap_error_line(e: &clap::Error) -> String {
     use clap::error::ErrorKind;
     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-        return String::from("missing command (dynamics); see idlab --help");
+        return String::from("missing command (dynamics, simulate, compare); see idlab --help");
     }
     let text = e.to_string();
     let line = text
@@ -68,12 +95,20 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Dynamics(a) => dynamics::run(&a),
+        Command::Dynamics(a) => dynamics::run(&a).map(Report::ok),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Compare(a) => compare::run(&a),
     };
     match result {
-        Ok(json) => {
-            println!("{json}");
-            ExitCode::SUCCESS
+        Ok(report) => {
+            println!("{}", report.stdout.trim_end());
+            match report.failure {
+                Some(msg) => {
+                    eprintln!("idlab: {msg}");
+                    ExitCode::from(1)
+                }
+                None => ExitCode::SUCCESS,
+            }
         }
         Err(InputError(msg)) => {
             eprintln!("idlab: {msg}");

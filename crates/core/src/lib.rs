@@ -51,17 +51,20 @@ mod workspace;
 
 pub mod control;
 pub mod ik;
-pub mod metrics;
-pub mod reference;
-pub mod session;
 #[cfg(feature = "serde")]
 pub mod json;
+pub mod lab;
+pub mod metrics;
 pub mod presets;
+pub mod reference;
+#[cfg(feature = "serde")]
+pub mod scenario;
+pub mod session;
 
+pub use actuator::{torque_drive, voltage_drive, MotorOutput};
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
-pub use actuator::{torque_drive, voltage_drive, MotorOutput};
 pub use error::{DynamicsError, IkError, ModelError, ReferenceError};
 pub use forward::{forward_dynamics, rigid_forward_dynamics};
 pub use gravity::gravity_torque;

@@ -93,7 +93,9 @@ pub fn metrics(session: &Session) -> Metrics {
                     ws.tool_position().into()
                 }
             };
-            let d2: f64 = (0..3).map(|a| (row[cpen + a] - desired[a]).powi(2)).sum();
+            let d2: f64 = (0..3)
+                .map(|a| (row[cpen + a] - desired[a]) * (row[cpen + a] - desired[a]))
+                .sum();
             sum += d2;
             count += 1;
         }

@@ -380,7 +380,8 @@ fn check_len(what: &'static str, model: &Robot, q: &[f64]) -> Result<(), Referen
 }
 
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    sqrt((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2))
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
 }
 
 fn check_segment(

@@ -1,0 +1,411 @@
+//! `idlab compare`: the lab's experiments, run headlessly, as a student's lab report would show
+//! them (one markdown table and the findings under it).
+
+use std::fmt::Write;
+
+use clap::builder::PossibleValuesParser;
+use clap::Args;
+use idlab_core::metrics::{metrics, Metrics};
+use idlab_core::presets::{self, PlantOptions};
+use idlab_core::reference::ReferenceSample;
+use idlab_core::scenario::{
+    CircleSpec, ControllerKind, ControllerSpec, ReferenceSpec, RobotPreset, Scenario,
+};
+use idlab_core::{forward_kinematics, gravity_torque, JointKind, Robot, Workspace};
+
+use crate::{InputError, Report};
+
+/// Arguments of `idlab compare`.
+#[derive(Args, Debug)]
+#[command(after_help = "\
+Runs, for each robot: PID, computed torque (wn = 5), gravity compensation only and PD + gravity \
+(wn = 5) on the set point (0.6, 0.4, 0) m from q = 0 and on the circle of centre (0.6, 0.2) m, \
+radius 0.15 m, period 4 s; then computed torque on the circle at control periods 1, 10 and \
+40 ms, with wn = 2, 5 and 10, and PID against computed torque with a 0.02 kg payload the model \
+does not know (20% of the pen's 0.1 kg). The plant is SimTwo's (g = 9.81, Coulomb friction \
+0.03 N m), the controllers' model the script's (g = 9.8, no friction); the model-based \
+controllers run every 10 ms, the PID's own period, unless the row says otherwise. Prints a \
+markdown report.")]
+pub struct CompareArgs {
+    /// Only this robot [default: both].
+    #[arg(long, value_parser = PossibleValuesParser::new(["scara-horizontal", "scara-vertical"]))]
+    robot: Option<String>,
+    /// Length of every run, s [default: 5 for the set point, 8 for the circle].
+    #[arg(long, allow_hyphen_values = true, value_name = "S")]
+    duration: Option<f64>,
+}
+
+/// Default length of the set-point runs, s.
+pub const SET_POINT_S: f64 = 5.0;
+/// Default length of the circle runs (two turns), s.
+pub const CIRCLE_S: f64 = 8.0;
+/// The control period of the comparison (the PID's own), s.
+pub const PERIOD_S: f64 = 0.01;
+/// The payload of the model-error experiment, kg: a 20% error on the pen's 0.1 kg.
+pub const PAYLOAD_KG: f64 = 0.02;
+
+/// The experiments, as the table's first column names them.
+pub const SET_POINT: &str = "set point";
+/// The circle on SimTwo's plant.
+pub const CIRCLE: &str = "circle";
+/// The circle with the plant equal to the controllers' model.
+pub const CIRCLE_EXACT: &str = "circle, exact model";
+/// The circle with the exact model's plant carrying the payload.
+pub const CIRCLE_PAYLOAD: &str = "circle, exact model + 0.02 kg payload";
+/// Computed torque's control period on the exact model's circle.
+pub const CIRCLE_PERIOD: &str = "circle, exact model, control period";
+/// Computed torque's wn on the exact model's circle.
+pub const CIRCLE_WN: &str = "circle, exact model, wn";
+
+/// The circle of the lab's experiments.
+fn circle() -> ReferenceSpec {
+    ReferenceSpec::Circle(CircleSpec {
+        center: [0.6, 0.2],
+        z: 0.0,
+        radius: 0.15,
+        period_s: 4.0,
+    })
+}
+
+fn set_point() -> ReferenceSpec {
+    ReferenceSpec::Target([0.6, 0.4, 0.0])
+}
+
+/// One row of the table.
+struct Row {
+    experiment: &'static str,
+    robot: RobotPreset,
+    kind: ControllerKind,
+    label: String,
+    period_s: f64,
+    metrics: Metrics,
+    error: Option<String>,
+}
+
+/// The runs of one robot.
+fn experiments(robot: RobotPreset, duration: Option<f64>) -> Vec<(&'static str, String, Scenario)> {
+    let base = |reference: ReferenceSpec, default_s: f64| Scenario {
+        robot,
+        reference,
+        control_period_s: PERIOD_S,
+        duration_s: duration.unwrap_or(default_s),
+        ..Scenario::default()
+    };
+    let with = |s: &Scenario, kind: ControllerKind, wn: Option<f64>| Scenario {
+        controller: ControllerSpec {
+            kind,
+            wn: wn.map(|w| vec![w; 3]),
+            ..ControllerSpec::default()
+        },
+        ..s.clone()
+    };
+    let four = [
+        (ControllerKind::Pid, "PID"),
+        (ControllerKind::ComputedTorque, "computed torque, wn 5"),
+        (ControllerKind::Gravity, "gravity only"),
+        (ControllerKind::PdGravity, "PD + gravity, wn 5"),
+    ];
+    let mut runs = Vec::new();
+    for (experiment, reference, default_s) in [
+        (SET_POINT, set_point(), SET_POINT_S),
+        (CIRCLE, circle(), CIRCLE_S),
+    ] {
+        let s = base(reference, default_s);
+        for (kind, label) in four {
+            runs.push((experiment, label.to_string(), with(&s, kind, None)));
+        }
+    }
+    let exact = Scenario {
+        exact_model: true,
+        ..base(circle(), CIRCLE_S)
+    };
+    for (kind, label) in four {
+        runs.push((CIRCLE_EXACT, label.to_string(), with(&exact, kind, None)));
+    }
+    // The exact model's plant with a payload the model does not know.
+    let mut loaded = base(circle(), CIRCLE_S);
+    loaded.plant = PlantOptions {
+        payload_kg: PAYLOAD_KG,
+        ..PlantOptions::exact()
+    };
+    for (kind, label) in &four[..2] {
+        runs.push((
+            CIRCLE_PAYLOAD,
+            label.to_string(),
+            with(&loaded, *kind, None),
+        ));
+    }
+    for period in [0.001, 0.01, 0.04] {
+        let s = Scenario {
+            control_period_s: period,
+            ..with(&exact, ControllerKind::ComputedTorque, Some(5.0))
+        };
+        runs.push((CIRCLE_PERIOD, "computed torque, wn 5".to_string(), s));
+    }
+    for wn in [2.0, 5.0, 10.0] {
+        runs.push((
+            CIRCLE_WN,
+            format!("computed torque, wn {wn}"),
+            with(&exact, ControllerKind::ComputedTorque, Some(wn)),
+        ));
+    }
+    runs
+}
+
+/// A number with about three significant digits.
+fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return String::from("-");
+    }
+    let a = x.abs();
+    if a < 1e-9 {
+        // Round-off (e.g. the torque on a pen axis that gravity does not load).
+        return String::from("0");
+    }
+    if !(1e-3..1e4).contains(&a) {
+        return format!("{x:.1e}");
+    }
+    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
+/// Joint values in the sheet's units: degrees for revolute joints, mm for prismatic ones.
+fn joint_values(robot: &Robot, values: &[f64]) -> String {
+    robot
+        .links()
+        .iter()
+        .zip(values)
+        .map(|(link, v)| match link.joint {
+            JointKind::Revolute => num(v.to_degrees()),
+            JointKind::Prismatic => num(v * 1e3),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn plain(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| num(*v))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The PID's predicted steady-state error q - q_d at a set point: -e, e the fixed point of
+/// e = phi(q_d - e) / (Kp r Km / R) on the plant (friction left out), per joint.
+fn pid_steady_state(plant: &Robot, q_d: &[f64], kp: &[f64]) -> Vec<f64> {
+    let n = plant.dof();
+    let mut ws = Workspace::new(plant);
+    let mut e = vec![0.0; n];
+    let gain: Vec<f64> = plant
+        .links()
+        .iter()
+        .zip(kp)
+        .map(|(l, kp)| kp * l.motor.gear_ratio * l.motor.km / l.motor.resistance)
+        .collect();
+    for _ in 0..200 {
+        let q: Vec<f64> = (0..n).map(|k| q_d[k] - e[k]).collect();
+        forward_kinematics(plant, &mut ws, &q);
+        gravity_torque(plant, &mut ws);
+        for k in 0..n {
+            e[k] = ws.phi[k] / gain[k];
+        }
+    }
+    e.iter().map(|e| -e).collect()
+}
+
+fn path_mm(row: &Row) -> Option<f64> {
+    row.metrics.path_rms_error_m.map(|m| m * 1e3)
+}
+
+/// Runs the experiments and returns the report.
+pub fn run(a: &CompareArgs) -> Result<Report, InputError> {
+    let robots = match a.robot.as_deref() {
+        Some(name) => vec![name
+            .parse::<RobotPreset>()
+            .map_err(|e| InputError(e.to_string()))?],
+        None => vec![RobotPreset::ScaraHorizontal, RobotPreset::ScaraVertical],
+    };
+    let mut rows = Vec::new();
+    for &robot in &robots {
+        for (experiment, label, s) in experiments(robot, a.duration) {
+            let session = s.run().map_err(|e| match (e.field(), a.duration) {
+                (Some("duration_s"), Some(d)) => InputError(format!("--duration {d}: {e}")),
+                _ => InputError(format!("{experiment}, {label}: {e}")),
+            })?;
+            rows.push(Row {
+                experiment,
+                robot,
+                kind: s.controller.kind,
+                label,
+                period_s: s.sample_period_s(),
+                metrics: metrics(&session),
+                error: session.error().map(|e| e.to_string()),
+            });
+        }
+    }
+    let mut out = String::new();
+    let durations = match a.duration {
+        Some(d) => format!("{d} s runs"),
+        None => format!("{SET_POINT_S} s set-point runs, {CIRCLE_S} s circle runs"),
+    };
+    let _ = writeln!(
+        out,
+        "# idlab compare: independent joint against multivariable control\n"
+    );
+    let _ = writeln!(
+        out,
+        "SimTwo's plant (g = 9.81 m/s^2, Coulomb friction 0.03 N m) under the script's model \
+         (g = 9.8, no friction); set point (0.6, 0.4, 0) m and circle centre (0.6, 0.2) m, \
+         radius 0.15 m, period 4 s, from q = 0; {durations}, 1 ms physics. Errors are \
+         q - q_d (deg, deg, mm); the path error is the pen's RMS distance from the circle over \
+         the second half of each run; settling is the slowest joint's (- if one never settles).\n"
+    );
+    let _ = writeln!(
+        out,
+        "| experiment | robot | controller | T (ms) | final error (deg, deg, mm) | RMS error (deg, deg, mm) | settling (s) | path RMS (mm) | max \\|u\\| (N m, N m, N) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---:|---|---|---:|---:|---|");
+    for row in &rows {
+        let model = presets::scara_model(row.robot.orientation());
+        let m = &row.metrics;
+        let settling = if m.settling_time_s.iter().all(Option::is_some) {
+            num(m
+                .settling_time_s
+                .iter()
+                .flatten()
+                .fold(0.0, |a: f64, b| a.max(*b)))
+        } else {
+            String::from("-")
+        };
+        let final_error = match &row.error {
+            Some(e) => format!("stopped: {e}"),
+            None => joint_values(&model, &m.final_error),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            row.experiment,
+            row.robot.name(),
+            row.label,
+            ms(row.period_s),
+            final_error,
+            joint_values(&model, &m.rms_error),
+            settling,
+            path_mm(row).map(num).unwrap_or_else(|| String::from("-")),
+            plain(&m.max_abs_u),
+        );
+    }
+    let _ = writeln!(out, "\n## Findings\n");
+    for &robot in &robots {
+        findings(&mut out, robot, &rows);
+    }
+    Ok(Report::ok(out))
+}
+
+/// A period in ms: 1, 10, 40.
+fn ms(period_s: f64) -> String {
+    format!("{}", (period_s * 1e6).round() / 1e3)
+}
+
+/// The report's conclusions for one robot, from its rows.
+fn findings(out: &mut String, robot: RobotPreset, rows: &[Row]) {
+    let name = robot.name();
+    let model = presets::scara_model(robot.orientation());
+    let find = |experiment: &str, kind: ControllerKind| {
+        rows.iter()
+            .find(|r| r.robot == robot && r.experiment == experiment && r.kind == kind)
+    };
+    if let (Some(pid), Some(ct)) = (
+        find(SET_POINT, ControllerKind::Pid),
+        find(SET_POINT, ControllerKind::ComputedTorque),
+    ) {
+        let s = Scenario {
+            robot,
+            ..Scenario::default()
+        };
+        if let Ok(session) = s.build() {
+            // The set point's joint values, from the reference itself.
+            let mut ws = Workspace::new(session.model());
+            let mut sample = ReferenceSample::new(session.model().dof());
+            session
+                .reference()
+                .sample(session.model(), &mut ws, 0.0, &mut sample);
+            let kp = idlab_core::control::PidGains::simtwo().kp;
+            let predicted = pid_steady_state(session.plant(), &sample.q, &kp);
+            let _ = writeln!(
+                out,
+                "- {name}, set point: PID stops at ({}) (deg, deg, mm); its gains predict ({}), \
+                 the fixed point of e = phi(q_d - e) / (Kp Km / R), which Coulomb friction widens \
+                 into a dead band. Computed torque ends at ({}), inside the dead band of \
+                 friction against its gains (about Fc / (M_kk wn^2)).",
+                joint_values(&model, &pid.metrics.final_error),
+                joint_values(&model, &predicted),
+                joint_values(&model, &ct.metrics.final_error),
+            );
+        }
+    }
+    let paths = |experiment: &str| -> Option<(f64, f64)> {
+        let pid = path_mm(find(experiment, ControllerKind::Pid)?)?;
+        let ct = path_mm(find(experiment, ControllerKind::ComputedTorque)?)?;
+        Some((pid, ct))
+    };
+    if let Some((pid, ct)) = paths(CIRCLE) {
+        let _ = writeln!(
+            out,
+            "- {name}, circle on SimTwo's plant: path RMS error {} mm under PID, {} mm under \
+             computed torque at the same 10 ms period ({}x less); friction, unknown to the \
+             model, sets most of what is left.",
+            num(pid),
+            num(ct),
+            num(pid / ct)
+        );
+    }
+    if let Some((pid, ct)) = paths(CIRCLE_EXACT) {
+        let _ = writeln!(
+            out,
+            "- {name}, circle with the exact model: {} mm under PID, {} mm under computed torque, \
+             {}x less.",
+            num(pid),
+            num(ct),
+            num(pid / ct)
+        );
+        if let Some((pid_l, ct_l)) = paths(CIRCLE_PAYLOAD) {
+            let verdict = if ct_l < pid_l {
+                format!(
+                    "computed torque's advantage shrinks from {}x to {}x",
+                    num(pid / ct),
+                    num(pid_l / ct_l)
+                )
+            } else {
+                format!(
+                    "computed torque loses its {}x advantage: its gains, wn^2 M_kk of the model, \
+                     are softer than the PID's against a load the model does not know",
+                    num(pid / ct)
+                )
+            };
+            let _ = writeln!(
+                out,
+                "- {name}, the same with a 0.02 kg payload the model does not know (20% of the \
+                 pen's mass): {} mm under PID, {} mm under computed torque; {verdict}.",
+                num(pid_l),
+                num(ct_l),
+            );
+        }
+    }
+    let sweep = |experiment: &str, what: &dyn Fn(&Row) -> String| -> String {
+        rows.iter()
+            .filter(|r| r.robot == robot && r.experiment == experiment)
+            .filter_map(|r| Some(format!("{} mm at {}", num(path_mm(r)?), what(r))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ =
+        writeln!(
+        out,
+        "- {name}, computed torque on the circle with the exact model: {} (the held torque goes \
+         stale between samples); {} at 10 ms (stiffer gains, less error).",
+        sweep(CIRCLE_PERIOD, &|r| format!("{} ms", ms(r.period_s))),
+        sweep(CIRCLE_WN, &|r| r.label.trim_start_matches("computed torque, ").to_string()),
+    );
+}

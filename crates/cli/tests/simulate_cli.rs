@@ -1,0 +1,777 @@
+//! `idlab simulate` and `idlab compare` end to end: the built binary, its JSON (or markdown) on
+//! stdout, its CSV log, its scenario files, its one-line errors with exit status 2, and the
+//! lab's headline result (computed torque tracks a circle far better than the PID).
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde_json::Value;
+
+fn idlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_idlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Runs a command that must succeed and returns its one JSON object.
+fn ok_json(args: &[&str]) -> Value {
+    let out = idlab(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{args:?} failed: {stderr}");
+    assert!(stderr.is_empty(), "{args:?} wrote to stderr: {stderr}");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        stdout.trim_end().lines().count(),
+        1,
+        "one JSON object on one line: {stdout}"
+    );
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert!(v.is_object(), "{v}");
+    v
+}
+
+/// Runs a command that must fail with status 2 and returns its single stderr line.
+fn bad(args: &[&str]) -> String {
+    let out = idlab(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {out:?}");
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?}: nothing on stdout: {out:?}"
+    );
+    one_line(args, &out.stderr)
+}
+
+fn one_line(args: &[&str], stderr: &[u8]) -> String {
+    let stderr = String::from_utf8(stderr.to_vec()).unwrap();
+    assert!(stderr.ends_with('\n'), "{stderr:?}");
+    let body = stderr.strip_suffix('\n').unwrap();
+    assert!(
+        !body.contains('\n'),
+        "{args:?}: exactly one line on stderr, got {stderr:?}"
+    );
+    assert!(!body.trim().is_empty(), "{args:?}: empty stderr line");
+    body.to_string()
+}
+
+fn assert_names(line: &str, words: &[&str]) {
+    for w in words {
+        assert!(line.contains(w), "{line:?} does not name {w:?}");
+    }
+}
+
+fn vector(v: &Value, key: &str) -> Vec<f64> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{key} is not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn path_rms(v: &Value) -> f64 {
+    v["path_rms_error_m"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no path_rms_error_m: {v}"))
+}
+
+/// A file in the temp directory with a name no other test (or run) uses; removed on drop.
+struct TempFile(PathBuf);
+
+impl TempFile {
+    fn new(tag: &str, contents: &str) -> TempFile {
+        let f = TempFile::empty(tag);
+        std::fs::write(&f.0, contents).unwrap();
+        f
+    }
+    /// A fresh name; the file does not exist yet.
+    fn empty(tag: &str) -> TempFile {
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .subsec_nanos();
+        TempFile(std::env::temp_dir().join(format!(
+            "idlab-simulate-test-{}-{n}-{nanos}-{tag}",
+            std::process::id()
+        )))
+    }
+    fn path(&self) -> &str {
+        self.0.to_str().unwrap()
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+const CIRCLE: &str = "circle:0.6,0.2,0.15,4";
+const PER_JOINT: [&str; 6] = [
+    "final_error",
+    "rms_error",
+    "max_abs_error",
+    "settling_time_s",
+    "max_abs_u",
+    "saturated_s",
+];
+
+#[test]
+fn output_has_every_metric_per_joint() {
+    let v = ok_json(&[
+        "simulate",
+        "--robot",
+        "scara-vertical",
+        "--controller",
+        "computed-torque",
+        "--wn",
+        "5,5,5",
+        "--target",
+        "0.6,0.4,0",
+        "--duration",
+        "2",
+    ]);
+    for key in PER_JOINT {
+        let a = v[key].as_array().unwrap_or_else(|| panic!("{key}: {v}"));
+        assert_eq!(a.len(), 3, "{key}: one value per joint");
+        for x in a {
+            assert!(
+                x.is_f64() || (key == "settling_time_s" && x.is_null()),
+                "{key}: {x}"
+            );
+        }
+    }
+    assert_eq!(v["steps"], 2000);
+    assert_eq!(v["controller"], "computed-torque");
+    assert_eq!(v["robot"], "scara-vertical");
+    assert_eq!(v["duration_s"], 2.0);
+    assert!(v.get("error").is_none(), "{v}");
+    assert!(
+        v.get("path_rms_error_m").is_none(),
+        "a set point has no path error: {v}"
+    );
+    // The arm moved towards the target: the final error is below the largest.
+    let (fin, max) = (vector(&v, "final_error"), vector(&v, "max_abs_error"));
+    assert!(fin[0].abs() < 0.1 * max[0], "{v}");
+
+    for controller in [
+        "pid",
+        "computed-torque",
+        "gravity",
+        "pd-gravity",
+        "task-space",
+    ] {
+        let v = ok_json(&[
+            "simulate",
+            "--controller",
+            controller,
+            "--trajectory",
+            CIRCLE,
+            "--duration",
+            "1",
+        ]);
+        assert_eq!(v["controller"], controller);
+        assert!(path_rms(&v) > 0.0, "{v}");
+        for key in PER_JOINT {
+            assert_eq!(v[key].as_array().unwrap().len(), 3, "{controller} {key}");
+        }
+    }
+}
+
+#[test]
+fn csv_has_the_header_and_one_row_per_control_sample() {
+    for (controller, period, rows) in [
+        ("computed-torque", "0.04", 25),
+        ("computed-torque", "0.01", 100),
+        // The PID runs every 10 ms whatever the control period.
+        ("pid", "0.04", 100),
+    ] {
+        let csv = TempFile::empty("run.csv");
+        let v = ok_json(&[
+            "simulate",
+            "--controller",
+            controller,
+            "--control-period",
+            period,
+            "--duration",
+            "1",
+            "--csv",
+            csv.path(),
+        ]);
+        let text = std::fs::read_to_string(csv.path()).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "t,q1,q2,q3,q_d1,q_d2,q_d3,qd1,qd2,qd3,u1,u2,u3,V1,V2,V3,I1,I2,I3,pen_x,pen_y,pen_z"
+        );
+        let body: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        // duration / period samples (t = 0 up to the last before the end), give or take one.
+        assert!(
+            (rows..=rows + 1).contains(&body.len()),
+            "{controller} at {period}: {} rows, expected about {rows}",
+            body.len()
+        );
+        assert_eq!(v["log_rows"], body.len());
+        let dt = 1.0 / rows as f64;
+        for (i, row) in body.iter().enumerate() {
+            assert_eq!(row.len(), 22);
+            assert!(
+                (row[0] - i as f64 * dt).abs() < 1e-9,
+                "row {i}: t = {}",
+                row[0]
+            );
+        }
+        // The last row's error is the JSON's final error.
+        let last = body.last().unwrap();
+        let fin = vector(&v, "final_error");
+        for k in 0..3 {
+            assert!((last[1 + k] - last[4 + k] - fin[k]).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn vectors_may_start_with_a_minus_sign() {
+    let common = ["simulate", "--duration", "0.5", "--control-period", "0.01"];
+    let spaced = idlab(
+        &[
+            &common[..],
+            &[
+                "--target",
+                "-0.3,0.5,0",
+                "--q0",
+                "-0.1,0.2,0",
+                "--wn",
+                "5,5,5",
+            ],
+        ]
+        .concat(),
+    );
+    let equals = idlab(
+        &[
+            &common[..],
+            &["--target=-0.3,0.5,0", "--q0=-0.1,0.2,0", "--wn=5,5,5"],
+        ]
+        .concat(),
+    );
+    assert!(spaced.status.success(), "{spaced:?}");
+    assert!(equals.status.success(), "{equals:?}");
+    assert!(!spaced.stdout.is_empty());
+    assert_eq!(spaced.stdout, equals.stdout);
+    // And a circle whose centre has a negative x.
+    let v = ok_json(&[
+        "simulate",
+        "--trajectory=circle:-0.5,0.3,0.1,4",
+        "--duration",
+        "0.5",
+    ]);
+    assert!(path_rms(&v).is_finite());
+    let v = ok_json(&[
+        "simulate",
+        "--trajectory",
+        "circle:-0.5,0.3,0.1,4",
+        "--duration",
+        "0.5",
+    ]);
+    assert!(path_rms(&v).is_finite());
+}
+
+#[test]
+fn a_scenario_file_works_like_the_same_flags() {
+    let flags = [
+        "--robot",
+        "scara-horizontal",
+        "--controller",
+        "pd-gravity",
+        "--wn",
+        "4,6,8",
+        "--trajectory",
+        "circle:0.6,0.2,0.15,4",
+        "--control-period",
+        "0.01",
+        "--duration",
+        "1.5",
+        "--payload",
+        "0.05",
+        "--elbow",
+        "positive",
+        "--q0",
+        "0.2,0.3,0",
+    ];
+    let scenario = TempFile::new(
+        "lab.json",
+        r#"{
+            "description": "PD + gravity on the horizontal arm",
+            "robot": "scara-horizontal",
+            "plant": { "payload_kg": 0.05 },
+            "controller": { "kind": "pd-gravity", "wn": [4, 6, 8] },
+            "reference": { "circle": { "center": [0.6, 0.2], "radius": 0.15, "period_s": 4 } },
+            "elbow": "positive",
+            "control_period_s": 0.01,
+            "duration_s": 1.5,
+            "q0": [0.2, 0.3, 0]
+        }"#,
+    );
+    let from_flags = idlab(&[&["simulate"][..], &flags[..]].concat());
+    let from_file = idlab(&["simulate", "--scenario", scenario.path()]);
+    assert!(from_flags.status.success(), "{from_flags:?}");
+    assert!(from_file.status.success(), "{from_file:?}");
+    assert_eq!(
+        String::from_utf8(from_flags.stdout.clone()).unwrap(),
+        String::from_utf8(from_file.stdout).unwrap()
+    );
+
+    // --print-scenario writes the file the flags make; running it gives the same result.
+    let printed = idlab(&[&["simulate"][..], &flags[..], &["--print-scenario"][..]].concat());
+    assert!(printed.status.success(), "{printed:?}");
+    let again = TempFile::new("printed.json", &String::from_utf8(printed.stdout).unwrap());
+    let from_printed = idlab(&["simulate", "--scenario", again.path()]);
+    assert_eq!(from_flags.stdout, from_printed.stdout);
+
+    // Flags given with the file override its values.
+    let v = ok_json(&[
+        "simulate",
+        "--scenario",
+        scenario.path(),
+        "--duration",
+        "0.5",
+        "--controller",
+        "computed-torque",
+    ]);
+    assert_eq!(v["steps"], 500);
+    assert_eq!(v["controller"], "computed-torque");
+    assert_eq!(v["robot"], "scara-horizontal");
+    assert!(path_rms(&v).is_finite(), "the file's circle is kept: {v}");
+    let v = ok_json(&[
+        "simulate",
+        "--scenario",
+        scenario.path(),
+        "--target",
+        "0.6,0.4,0",
+    ]);
+    assert!(
+        v.get("path_rms_error_m").is_none(),
+        "the reference is replaced: {v}"
+    );
+}
+
+#[test]
+fn a_path_file_is_followed() {
+    let path = TempFile::new(
+        "path.csv",
+        "x,y,z\n# a square\n0.5,0.3,0\n0.7,0.3,0\n\n0.7,0.5,0\n0.5,0.5,0\n0.5,0.3,0\n",
+    );
+    let v = ok_json(&[
+        "simulate",
+        "--path",
+        path.path(),
+        "--speed",
+        "0.2",
+        "--duration",
+        "5",
+        "--control-period",
+        "0.01",
+        "--exact-model",
+    ]);
+    assert_eq!(v["reference"], "path");
+    assert!(path_rms(&v) < 0.02, "{v}");
+    // Without a header too.
+    let no_header = TempFile::new("path2.csv", "0.5,0.3,0\n0.7,0.3,0\n");
+    let v = ok_json(&["simulate", "--path", no_header.path(), "--duration", "1"]);
+    assert!(path_rms(&v).is_finite());
+}
+
+#[test]
+fn computed_torque_tracks_the_circle_ten_times_better_than_pid() {
+    let run = |controller: &str, plant: &[&str]| {
+        let v = ok_json(
+            &[
+                &[
+                    "simulate",
+                    "--robot",
+                    "scara-vertical",
+                    "--controller",
+                    controller,
+                    "--wn",
+                    "5,5,5",
+                    "--trajectory",
+                    CIRCLE,
+                    "--control-period",
+                    "0.01",
+                    "--duration",
+                    "8",
+                ][..],
+                plant,
+            ]
+            .concat(),
+        );
+        path_rms(&v)
+    };
+    // The plant is the controller's model (the issue's claim): ten times less path error.
+    let (pid, ct) = (
+        run("pid", &["--exact-model"]),
+        run("computed-torque", &["--exact-model"]),
+    );
+    assert!(ct * 10.0 <= pid, "computed torque {ct} m, PID {pid} m");
+    // A 0.02 kg payload (20% of the pen's mass) the model does not know: the advantage shrinks.
+    let loaded = ["--g", "9.8", "--no-friction", "--payload", "0.02"];
+    let (pid_l, ct_l) = (run("pid", &loaded), run("computed-torque", &loaded));
+    assert!(
+        pid_l / ct_l < 0.5 * pid / ct,
+        "{pid_l} / {ct_l} against {pid} / {ct}"
+    );
+    // On SimTwo's plant (g = 9.81, friction) computed torque still wins, by less: friction
+    // sets a dead band the model does not know.
+    let (pid_s, ct_s) = (run("pid", &[]), run("computed-torque", &[]));
+    assert!(ct_s * 3.0 <= pid_s, "{ct_s} against {pid_s}");
+    assert!(ct_s > ct, "friction costs computed torque accuracy");
+}
+
+#[test]
+fn a_diverging_run_prints_its_json_and_exits_1() {
+    // wn = 200 rad/s sampled every 40 ms is far past the discrete stability limit.
+    let args = ["simulate", "--wn", "200,200,200", "--duration", "2"];
+    let out = idlab(&args);
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let line = one_line(&args, &out.stderr);
+    assert_names(&line, &["diverged", "joint"]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_names(v["error"].as_str().unwrap(), &["diverged"]);
+    assert!(v["steps"].as_u64().unwrap() < 2000, "{v}");
+}
+
+#[test]
+fn pid_options_are_accepted() {
+    let v = ok_json(&[
+        "simulate",
+        "--controller",
+        "pid",
+        "--gains",
+        "simtwo",
+        "--derivative",
+        "simtwo",
+        "--duration",
+        "1",
+    ]);
+    // The scene's Kd at 10 ms chatters between the voltage limits.
+    assert!(vector(&v, "saturated_s")[0] > 0.5, "{v}");
+    let v = ok_json(&[
+        "simulate",
+        "--controller",
+        "pid",
+        "--kp",
+        "6,8,10",
+        "--ki",
+        "0.5,0.5,0",
+        "--no-friction",
+        "--duration",
+        "1",
+    ]);
+    assert_eq!(vector(&v, "saturated_s").len(), 3);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let sim = |extra: &[&str]| bad(&[&["simulate"][..], extra].concat());
+    assert_names(
+        &sim(&["--controller", "lqr"]),
+        &["--controller", "lqr", "computed-torque"],
+    );
+    assert_names(&sim(&["--robot", "puma560"]), &["--robot", "puma560"]);
+    assert_names(&sim(&["--wn", "5,5"]), &["--wn", "2 values", "expected 3"]);
+    assert_names(&sim(&["--wn", "5,-1,5"]), &["--wn", "> 0"]);
+    assert_names(&sim(&["--wn", "5,x,5"]), &["--wn", "\"x\"", "not a number"]);
+    assert_names(&sim(&["--target", "0.6,0.4"]), &["--target", "expected 3"]);
+    assert_names(&sim(&["--duration", "abc"]), &["--duration", "abc"]);
+    assert_names(&sim(&["--duration", "nan"]), &["--duration", "NaN"]);
+    assert_names(&sim(&["--duration", "-1"]), &["--duration", "-1"]);
+    assert_names(&sim(&["--duration=-1"]), &["--duration", "-1"]);
+    assert_names(
+        &sim(&["--control-period", "0"]),
+        &["--control-period", "got 0"],
+    );
+    assert_names(&sim(&["--dt", "0.1"]), &["--dt", "0.1"]);
+    assert_names(&sim(&["--q0", "1,2"]), &["--q0", "expected 3"]);
+    assert_names(&sim(&["--payload", "-0.1"]), &["--payload", "-0.1"]);
+    assert_names(
+        &sim(&["--exact-model", "--payload", "0.1"]),
+        &["--payload", "exact_model"],
+    );
+    // Unreachable references, named before the run.
+    let line = sim(&["--target", "1.2,0,0"]);
+    assert_names(&line, &["--target", "(1.2, 0, 0)", "unreachable"]);
+    let line = sim(&["--target=-0.05,0.1,0"]);
+    assert_names(&line, &["(-0.05, 0.1, 0)", "unreachable"]);
+    let line = sim(&["--trajectory", "circle:0.6,0.2,0.5,4"]);
+    assert_names(&line, &["--trajectory", "circle point", "unreachable"]);
+    assert_names(
+        &sim(&["--trajectory", "circle:0.6,0.2,-0.1,4"]),
+        &["--trajectory", "radius", "> 0"],
+    );
+    assert_names(
+        &sim(&["--trajectory", "circle:0.6,0.2,0.1,0"]),
+        &["--trajectory", "period"],
+    );
+    assert_names(
+        &sim(&["--trajectory", "circle:0.6,0.2"]),
+        &["--trajectory", "4 numbers"],
+    );
+    assert_names(
+        &sim(&["--trajectory", "square:1"]),
+        &["--trajectory", "circle:"],
+    );
+    // Two references at once.
+    assert_names(
+        &sim(&["--target", "0.6,0.4,0", "--trajectory", CIRCLE]),
+        &["--target", "--trajectory"],
+    );
+    assert_names(&sim(&["--speed", "0.2"]), &["--speed", "path"]);
+    // Path files.
+    let bad_line = TempFile::new("bad.csv", "x,y,z\n0.6,0.4,0\n\n0.7,abc,0\n");
+    assert_names(
+        &sim(&["--path", bad_line.path()]),
+        &[bad_line.path(), "line 4", "\"abc\"", "not a number"],
+    );
+    let short_line = TempFile::new("short.csv", "0.6,0.4,0\n0.7,0.3\n");
+    assert_names(&sim(&["--path", short_line.path()]), &["line 2", "x,y,z"]);
+    let far = TempFile::new("far.csv", "0.6,0.4,0\n# far\n1.5,0,0\n");
+    assert_names(
+        &sim(&["--path", far.path()]),
+        &["line 3", "(1.5, 0, 0)", "unreachable"],
+    );
+    let one = TempFile::new("one.csv", "x,y,z\n0.6,0.4,0\n");
+    assert_names(&sim(&["--path", one.path()]), &["at least 2 points"]);
+    // A segment through the unreachable core around the base.
+    let through = TempFile::new("through.csv", "0.5,0,0\n-0.5,0,0\n");
+    assert_names(
+        &sim(&["--path", through.path()]),
+        &["segment 1", "unreachable"],
+    );
+    let missing = TempFile::empty("missing.csv");
+    assert_names(
+        &sim(&["--path", missing.path()]),
+        &["--path", missing.path(), "cannot read"],
+    );
+    assert_names(
+        &sim(&["--path", bad_line.path(), "--speed", "0"]),
+        &["line 4"],
+    );
+    let good = TempFile::new("good.csv", "0.6,0.4,0\n0.7,0.3,0\n");
+    assert_names(
+        &sim(&["--path", good.path(), "--speed", "0"]),
+        &["--speed", "> 0"],
+    );
+    // Scenario files.
+    let unknown = TempFile::new(
+        "unknown.json",
+        r#"{"robot": "scara-vertical", "durationn": 3}"#,
+    );
+    assert_names(
+        &sim(&["--scenario", unknown.path()]),
+        &[unknown.path(), "unknown field", "durationn"],
+    );
+    let nested = TempFile::new(
+        "nested.json",
+        r#"{"controller": {"kind": "pid", "kp": [1, 2, 3], "gain": 1}}"#,
+    );
+    assert_names(
+        &sim(&["--scenario", nested.path()]),
+        &["unknown field", "gain"],
+    );
+    let bad_value = TempFile::new(
+        "radius.json",
+        r#"{"reference": {"circle": {"center": [0.6, 0.2], "radius": 0, "period_s": 4}}}"#,
+    );
+    assert_names(
+        &sim(&["--scenario", bad_value.path()]),
+        &[bad_value.path(), "reference.circle.radius"],
+    );
+    let not_json = TempFile::new("not.json", "robot = scara");
+    assert_names(
+        &sim(&["--scenario", not_json.path()]),
+        &[not_json.path(), "line 1"],
+    );
+    let missing = TempFile::empty("missing.json");
+    assert_names(
+        &sim(&["--scenario", missing.path()]),
+        &["--scenario", "cannot read"],
+    );
+    // An unwritable CSV fails before the run.
+    let dir = TempFile::empty("no-such-dir");
+    let csv = format!("{}/run.csv", dir.path());
+    assert_names(&sim(&["--csv", &csv]), &["--csv", "cannot create"]);
+    assert_names(&sim(&["--bogus"]), &["--bogus"]);
+    // compare.
+    assert_names(
+        &bad(&["compare", "--duration", "0"]),
+        &["--duration", "got 0"],
+    );
+    assert_names(
+        &bad(&["compare", "--robot", "puma560"]),
+        &["--robot", "puma560"],
+    );
+}
+
+/// The table rows of a markdown report: the cells of each line after the header and the
+/// separator.
+fn table(report: &str) -> Vec<Vec<String>> {
+    let mut lines = report
+        .lines()
+        .skip_while(|l| !l.starts_with("| experiment"));
+    let header = lines.next().unwrap();
+    let columns = header.matches(" | ").count() + 1;
+    assert!(lines.next().unwrap().starts_with("|---"));
+    lines
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            let cells: Vec<String> = l
+                .trim_matches('|')
+                .split(" | ")
+                .map(|c| c.trim().to_string())
+                .collect();
+            assert_eq!(cells.len(), columns, "{l}");
+            cells
+        })
+        .collect()
+}
+
+#[test]
+fn compare_prints_the_lab_report() {
+    let started = std::time::Instant::now();
+    let out = idlab(&["compare"]);
+    assert!(out.status.success(), "{out:?}");
+    assert!(out.stderr.is_empty(), "{out:?}");
+    let report = String::from_utf8(out.stdout).unwrap();
+    let rows = table(&report);
+    let experiments: [(&str, &[&str]); 6] = [
+        (
+            "set point",
+            &[
+                "PID",
+                "computed torque, wn 5",
+                "gravity only",
+                "PD + gravity, wn 5",
+            ],
+        ),
+        (
+            "circle",
+            &[
+                "PID",
+                "computed torque, wn 5",
+                "gravity only",
+                "PD + gravity, wn 5",
+            ],
+        ),
+        (
+            "circle, exact model",
+            &[
+                "PID",
+                "computed torque, wn 5",
+                "gravity only",
+                "PD + gravity, wn 5",
+            ],
+        ),
+        (
+            "circle, exact model + 0.02 kg payload",
+            &["PID", "computed torque, wn 5"],
+        ),
+        (
+            "circle, exact model, control period",
+            &[
+                "computed torque, wn 5",
+                "computed torque, wn 5",
+                "computed torque, wn 5",
+            ],
+        ),
+        (
+            "circle, exact model, wn",
+            &[
+                "computed torque, wn 2",
+                "computed torque, wn 5",
+                "computed torque, wn 10",
+            ],
+        ),
+    ];
+    let per_robot: usize = experiments.iter().map(|(_, c)| c.len()).sum();
+    assert_eq!(rows.len(), 2 * per_robot, "{report}");
+    let path_mm = |robot: &str, experiment: &str, controller: &str, period: &str| -> f64 {
+        let row = rows
+            .iter()
+            .find(|r| r[0] == experiment && r[1] == robot && r[2] == controller && r[3] == period)
+            .unwrap_or_else(|| {
+                panic!("no row {robot} {experiment} {controller} {period}:\n{report}")
+            });
+        row[7].parse().unwrap()
+    };
+    for robot in ["scara-horizontal", "scara-vertical"] {
+        for (experiment, controllers) in experiments {
+            let mine: Vec<&Vec<String>> = rows
+                .iter()
+                .filter(|r| r[1] == robot && r[0] == experiment)
+                .collect();
+            let names: Vec<&str> = mine.iter().map(|r| r[2].as_str()).collect();
+            assert_eq!(names, controllers, "{robot} {experiment}");
+            for r in mine {
+                // Errors in three units, none of them a stopped run.
+                assert_eq!(r[4].split(", ").count(), 3, "{r:?}");
+                assert!(!r[4].contains("stopped"), "{r:?}");
+                if experiment != "set point" {
+                    let mm: f64 = r[7].parse().unwrap();
+                    assert!(mm.is_finite() && mm > 0.0, "{r:?}");
+                }
+            }
+        }
+        // The control period and wn sweeps move computed torque's path error as they should.
+        let sweep = "circle, exact model, control period";
+        let ct = "computed torque, wn 5";
+        let (p1, p10, p40) = (
+            path_mm(robot, sweep, ct, "1"),
+            path_mm(robot, sweep, ct, "10"),
+            path_mm(robot, sweep, ct, "40"),
+        );
+        assert!(p1 < p10 && p10 < p40, "{robot}: {p1} {p10} {p40}");
+        let sweep = "circle, exact model, wn";
+        let (w2, w5, w10) = (
+            path_mm(robot, sweep, "computed torque, wn 2", "10"),
+            path_mm(robot, sweep, "computed torque, wn 5", "10"),
+            path_mm(robot, sweep, "computed torque, wn 10", "10"),
+        );
+        assert!(w2 > w5 && w5 > w10, "{robot}: {w2} {w5} {w10}");
+    }
+    // The headline, vertical: ten times less path error, and less so with the payload.
+    let v = "scara-vertical";
+    let pid = path_mm(v, "circle, exact model", "PID", "10");
+    let ct = path_mm(v, "circle, exact model", "computed torque, wn 5", "10");
+    assert!(ct * 10.0 <= pid, "{ct} {pid}");
+    let pid_l = path_mm(v, "circle, exact model + 0.02 kg payload", "PID", "10");
+    let ct_l = path_mm(
+        v,
+        "circle, exact model + 0.02 kg payload",
+        "computed torque, wn 5",
+        "10",
+    );
+    assert!(pid_l / ct_l < pid / ct);
+    assert_names(
+        &report,
+        &["## Findings", "scara-vertical, set point: PID stops at"],
+    );
+    assert!(
+        started.elapsed().as_secs_f64() < 60.0,
+        "compare took {:?}",
+        started.elapsed()
+    );
+
+    // One robot only, shorter runs.
+    let out = idlab(&["compare", "--robot", "scara-vertical", "--duration", "1"]);
+    assert!(out.status.success(), "{out:?}");
+    let report = String::from_utf8(out.stdout).unwrap();
+    let rows = table(&report);
+    assert_eq!(rows.len(), per_robot);
+    assert!(rows.iter().all(|r| r[1] == "scara-vertical"));
+}
