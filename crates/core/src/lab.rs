@@ -30,6 +30,8 @@ pub const VOLT_MAX: f64 = 100.0;
 pub const TORQUE_MAX: f64 = 100.0;
 /// Largest payload, kg.
 pub const PAYLOAD_MAX_KG: f64 = 5.0;
+/// Control samples the lab's log keeps (at 40 ms, over 13 minutes).
+pub const LOG_CAPACITY: usize = 20_000;
 /// SimTwo's Kp for the joint PIDs (V/rad, V/m).
 pub const PID_KP: [f64; 3] = [3.0, 4.0, 5.0];
 
@@ -204,6 +206,10 @@ impl Lab {
         let q0 = [0.0; 3];
         let pid = Controller::Pid(Pid::new(PidGains::critically_damped(&model, &PID_KP, &q0)));
         let reference = Reference::JointSetPoint(q0.to_vec());
+        let config = SessionConfig {
+            log_capacity: LOG_CAPACITY,
+            ..config
+        };
         let session = Session::new(plant, model.clone(), pid, reference, config, &q0)
             .expect("the lab's session is valid");
         let cells = Cells::default();
@@ -606,6 +612,37 @@ impl Lab {
             id_on: self.mode == Mode::InverseDynamics,
             pen_touching: self.session.pen_touching(),
         }
+    }
+
+    /// Replaces the run with a scenario's (robot orientation, plant, controller, reference,
+    /// timing, initial state); the sheet's mode follows the scenario's controller. On error the
+    /// current run stays.
+    #[cfg(feature = "serde")]
+    pub fn load_scenario(
+        &mut self,
+        scenario: &crate::scenario::Scenario,
+    ) -> Result<(), crate::scenario::ScenarioError> {
+        use crate::scenario::ControllerKind;
+        let session = scenario.build_with_log(LOG_CAPACITY)?;
+        self.orientation = scenario.robot.orientation();
+        self.plant_options = scenario.plant_options();
+        self.mode = match scenario.controller.kind {
+            ControllerKind::Pid => Mode::Pid,
+            _ => Mode::InverseDynamics,
+        };
+        self.gravity_only = scenario.controller.kind == ControllerKind::Gravity;
+        if let Some(wn) = scenario.controller.wn.as_deref().filter(|w| w.len() == 3) {
+            self.active_wn = [wn[0], wn[1], wn[2]];
+            self.cells.wn = self.active_wn;
+        }
+        if let Some(p) = session.reference().task_point(0.0) {
+            self.active_setpoint = p;
+            self.cells.setpoint = p;
+        }
+        self.pid_target = to3(&session.reference_sample().q);
+        self.sheet_ws = Workspace::new(session.model());
+        self.session = session;
+        Ok(())
     }
 
     /// The session (log, trace, state).

@@ -463,6 +463,14 @@ impl Scenario {
     /// all checked, as a session at rest at `q0`.
     pub fn build(&self) -> Result<Session, ScenarioError> {
         self.check_timing()?;
+        let samples = libm::ceil(self.duration_s / self.sample_period_s()) as usize;
+        self.build_with_log(samples + 2)
+    }
+
+    /// [`Scenario::build`] with a log of `log_capacity` control samples (a ring: the oldest
+    /// go first), for front ends that run on past `duration_s`.
+    pub fn build_with_log(&self, log_capacity: usize) -> Result<Session, ScenarioError> {
+        self.check_timing()?;
         let orientation = self.robot.orientation();
         let model = presets::scara_model(orientation);
         let n = model.dof();
@@ -471,11 +479,10 @@ impl Scenario {
         let plant = self.make_plant(orientation)?;
         let controller = self.make_controller(&model)?;
         let reference = self.make_reference(&model)?;
-        let samples = libm::ceil(self.duration_s / self.sample_period_s()) as usize;
         let config = SessionConfig {
             dt_s: self.dt_s,
             control_period_s: self.control_period_s,
-            log_capacity: samples + 2,
+            log_capacity,
             ..SessionConfig::default()
         };
         Session::new(plant, model, controller, reference, config, &self.q0)

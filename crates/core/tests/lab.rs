@@ -170,3 +170,26 @@ fn gravity_only_floats_the_arm_where_it_is() {
     let phi = lab.readouts().phi;
     assert_eq!(u, phi, "the inner loop is u = phi(q)");
 }
+
+#[test]
+fn a_scenario_replaces_the_run_and_a_bad_one_keeps_it() {
+    use idlab_core::scenario::Scenario;
+    let mut lab = Lab::new();
+    let scenario = Scenario::from_json(
+        r#"{ "robot": "scara-vertical", "controller": { "kind": "computed-torque", "wn": [6, 6, 6] },
+             "reference": { "target": [0.5, 0.5, 0] }, "exact_model": true }"#,
+    )
+    .unwrap();
+    lab.load_scenario(&scenario).unwrap();
+    assert_eq!(lab.mode(), Mode::InverseDynamics);
+    assert_eq!(lab.active(), ([6.0; 3], [0.5, 0.5, 0.0]));
+    lab.advance(10.0).unwrap();
+    let pen = lab.readouts().pen;
+    assert!(
+        (pen[0] - 0.5).abs() < 1e-3 && (pen[1] - 0.5).abs() < 1e-3,
+        "{pen:?}"
+    );
+    let unreachable = Scenario::from_json(r#"{ "reference": { "target": [2, 0, 0] } }"#).unwrap();
+    assert!(lab.load_scenario(&unreachable).is_err());
+    assert!(lab.session().t_s() > 9.9, "the old run stays");
+}
