@@ -3,9 +3,17 @@
 //! - `setup`: installs what the other tasks need (rust targets and components).
 //! - `test`: what CI runs: format, clippy, every native test, the no_std and wasm builds.
 //! - `bench`: the benchmarks, printing ns per call.
-//! - `serve`: serves the lab (coming with the web lab).
+//! - `setup-web`: installs the page's tools (wasm target, wasm-bindgen CLI, Trunk, wasm-opt,
+//!   wasm-pack, Chromium), each checked first.
+//! - `build`: the page's release `dist/` (relative paths: works from any sub-path).
+//! - `serve [--port N] [--no-build]`: builds `dist/` and serves it on 127.0.0.1.
+//! - `test-web`: the browser tests (headless Chromium, WebGL2 and WebGPU).
+//! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
+//!   `artifacts/`, with the time to the first frame.
 
 use std::process::{Command, ExitCode};
+
+mod web;
 
 /// Rust targets the tests build for: the page's and a bare-metal one that proves `no_std`.
 const TARGETS: [&str; 2] = ["wasm32-unknown-unknown", "thumbv7em-none-eabihf"];
@@ -17,16 +25,19 @@ fn main() -> ExitCode {
         "setup" => setup(),
         "test" => setup().and_then(|()| test()),
         "bench" => bench(&args[1..]),
-        "serve" => {
-            eprintln!("xtask: the page and `cargo xtask serve` come with the web lab (issue 4); nothing to serve yet");
-            Err(())
-        }
+        "setup-web" => web::setup_web(true),
+        "build" => web::build(),
+        "serve" => web::serve(&args[1..]),
+        "test-web" => web::web_tests(),
+        "screenshot" => web::screenshot(&args[1..]),
         "help" | "--help" | "-h" => {
-            println!("usage: cargo xtask <setup|test|bench|serve>");
+            println!(
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot>"
+            );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, test, bench or serve");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve or screenshot");
             Err(())
         }
     };

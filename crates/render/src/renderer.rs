@@ -1,0 +1,573 @@
+//! The GPU side: pipelines, buffers, and drawing a [`Frame`] into a texture view.
+
+use std::ops::Range;
+
+use nalgebra::{Matrix4, Vector3};
+
+use crate::camera::Viewport;
+use crate::frame::{srgb_to_linear, Body, Frame, Rgba, Shape, TracePoint};
+use crate::mesh;
+
+/// Depth buffer format (WebGPU and WebGL2 both render to it, multisampled too).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+/// Multisampling of the scene (the count WebGPU guarantees for colour formats).
+pub const SAMPLE_COUNT: u32 = 4;
+/// Thickness of the drawing surface laid on the table top, m.
+pub const SURFACE_THICKNESS_M: f32 = 0.001;
+/// Height of trace dots above the drawing surface's top, m (clear of depth fighting).
+pub const TRACE_LIFT_M: f32 = 0.001;
+/// Smallest on-screen radius of a trace dot, px (a zoomed-out trace stays visible).
+pub const MIN_DOT_RADIUS_PX: f32 = 0.75;
+/// Ambient share of the lighting.
+pub const AMBIENT: f32 = 0.35;
+
+const GLOBALS_BYTES: u64 = 2 * 64 + 3 * 16;
+const SOLID_FLOATS: usize = 24;
+const TRACE_FLOATS: usize = 5;
+const INITIAL_SOLIDS: u64 = 32;
+const INITIAL_TRACE: u64 = 4096;
+
+/// Draws [`Frame`]s. Knows nothing of the DOM: give it a device, a queue and the target's
+/// format, tell it the target size with [`Renderer::resize`], and hand it a view to draw into.
+#[derive(Debug)]
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    solid_pipeline: wgpu::RenderPipeline,
+    trace_pipeline: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    mesh_vertices: wgpu::Buffer,
+    mesh_indices: wgpu::Buffer,
+    cube: Range<u32>,
+    cylinder: Range<u32>,
+    quad: wgpu::Buffer,
+    quad_indices: wgpu::Buffer,
+    solids: wgpu::Buffer,
+    solids_capacity: u64,
+    trace: wgpu::Buffer,
+    trace_capacity: u64,
+    trace_uploaded: usize,
+    trace_generation: u64,
+    targets: Option<Targets>,
+    viewport: Viewport,
+    scratch: Vec<f32>,
+    bytes: Vec<u8>,
+}
+
+#[derive(Debug)]
+struct Targets {
+    msaa: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+fn to_bytes(floats: &[f32], out: &mut Vec<u8>) {
+    out.clear();
+    out.extend(floats.iter().flat_map(|f| f.to_le_bytes()));
+}
+
+fn u16_bytes(v: &[u16]) -> Vec<u8> {
+    let mut out: Vec<u8> = v.iter().flat_map(|i| i.to_le_bytes()).collect();
+    // Buffer writes must be a multiple of 4 bytes.
+    out.resize(out.len().next_multiple_of(4), 0);
+    out
+}
+
+fn linear(c: Rgba) -> Rgba {
+    [
+        srgb_to_linear(c[0]),
+        srgb_to_linear(c[1]),
+        srgb_to_linear(c[2]),
+        c[3],
+    ]
+}
+
+impl Renderer {
+    /// Builds the pipelines for targets of `format` (multisampled [`SAMPLE_COUNT`] times).
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+    ) -> Renderer {
+        Renderer::with_sample_count(device, queue, format, SAMPLE_COUNT)
+    }
+
+    /// As [`Renderer::new`] with a chosen multisample count (1 or 4).
+    pub fn with_sample_count(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Renderer {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("idlab scene"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("scene.wgsl").into()),
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("idlab globals"),
+            size: GLOBALS_BYTES,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("idlab globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(GLOBALS_BYTES),
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("idlab globals"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("idlab scene"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+
+        let solid_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attributes = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x4, 7 => Float32x4
+        ];
+        let trace_corner = wgpu::vertex_attr_array![0 => Float32x2];
+        let trace_instance = wgpu::vertex_attr_array![1 => Float32x2, 2 => Float32x3];
+        let depth = |write: bool| wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        };
+        let targets = [Some(wgpu::ColorTargetState {
+            format,
+            blend: Some(wgpu::BlendState::REPLACE),
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let multisample = wgpu::MultisampleState {
+            count: sample_count,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        };
+        let pipeline = |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], cull| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: cull,
+                    ..Default::default()
+                },
+                depth_stencil: Some(depth(true)),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let solid_pipeline = pipeline(
+            "idlab solids",
+            "vs_solid",
+            "fs_solid",
+            &[
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: 24,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &solid_attributes,
+                }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: (SOLID_FLOATS * 4) as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &instance_attributes,
+                }),
+            ],
+            Some(wgpu::Face::Back),
+        );
+        let trace_pipeline = pipeline(
+            "idlab trace",
+            "vs_trace",
+            "fs_trace",
+            &[
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: 8,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &trace_corner,
+                }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: (TRACE_FLOATS * 4) as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &trace_instance,
+                }),
+            ],
+            None,
+        );
+
+        let cube = mesh::cube();
+        let cylinder = mesh::cylinder();
+        let mut vertices = cube.vertices.clone();
+        vertices.extend_from_slice(&cylinder.vertices);
+        // WebGL2 has neither base vertex nor base instance: the cylinder's indices are offset
+        // here, and its instances get their own buffer slice at draw time.
+        let base = cube.vertex_count() as u16;
+        let mut indices = cube.indices.clone();
+        indices.extend(cylinder.indices.iter().map(|i| i + base));
+        let cube_range = 0..cube.indices.len() as u32;
+        let cylinder_range = cube_range.end..indices.len() as u32;
+        let mut bytes = Vec::new();
+        to_bytes(&vertices, &mut bytes);
+        let mesh_vertices = Self::buffer_with(
+            device,
+            queue,
+            "idlab meshes",
+            wgpu::BufferUsages::VERTEX,
+            &bytes,
+        );
+        let mesh_indices = Self::buffer_with(
+            device,
+            queue,
+            "idlab mesh indices",
+            wgpu::BufferUsages::INDEX,
+            &u16_bytes(&indices),
+        );
+        to_bytes(&[-1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0, 1.0], &mut bytes);
+        let quad = Self::buffer_with(
+            device,
+            queue,
+            "idlab dot",
+            wgpu::BufferUsages::VERTEX,
+            &bytes,
+        );
+        let quad_indices = Self::buffer_with(
+            device,
+            queue,
+            "idlab dot indices",
+            wgpu::BufferUsages::INDEX,
+            &u16_bytes(&[0, 1, 2, 0, 2, 3]),
+        );
+        let solids = Self::vertex_buffer(
+            device,
+            "idlab solids",
+            INITIAL_SOLIDS * (SOLID_FLOATS as u64) * 4,
+        );
+        let trace = Self::vertex_buffer(
+            device,
+            "idlab trace",
+            INITIAL_TRACE * (TRACE_FLOATS as u64) * 4,
+        );
+
+        Renderer {
+            device: device.clone(),
+            queue: queue.clone(),
+            format,
+            sample_count,
+            solid_pipeline,
+            trace_pipeline,
+            globals,
+            bind_group,
+            mesh_vertices,
+            mesh_indices,
+            cube: cube_range,
+            cylinder: cylinder_range,
+            quad,
+            quad_indices,
+            solids,
+            solids_capacity: INITIAL_SOLIDS,
+            trace,
+            trace_capacity: INITIAL_TRACE,
+            trace_uploaded: 0,
+            trace_generation: u64::MAX,
+            targets: None,
+            viewport: Viewport {
+                width: 0,
+                height: 0,
+            },
+            scratch: Vec::new(),
+            bytes,
+        }
+    }
+
+    fn buffer_with(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        label: &str,
+        usage: wgpu::BufferUsages,
+        bytes: &[u8],
+    ) -> wgpu::Buffer {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes.len() as u64,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&buffer, 0, bytes);
+        buffer
+    }
+
+    fn vertex_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// The target format the pipelines were built for.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// The size last given to [`Renderer::resize`].
+    pub fn viewport(&self) -> Viewport {
+        self.viewport
+    }
+
+    /// (Re)allocates the depth and multisample targets for a `width` x `height` px target.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let viewport = Viewport { width, height };
+        if viewport == self.viewport && self.targets.is_some() {
+            return;
+        }
+        self.viewport = viewport;
+        if width == 0 || height == 0 {
+            self.targets = None;
+            return;
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format| {
+            self.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: self.sample_count,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let msaa = (self.sample_count > 1).then(|| texture("idlab msaa", self.format));
+        let depth = texture("idlab depth", DEPTH_FORMAT);
+        self.targets = Some(Targets { msaa, depth });
+    }
+
+    /// Draws `frame` into `view` (a texture of the renderer's format and size).
+    pub fn render(&mut self, view: &wgpu::TextureView, frame: &Frame<'_>) {
+        if self.targets.is_none() {
+            return;
+        }
+        let world_from_lab = frame.world_from_lab();
+        let surface = world_from_lab * frame.table.surface_pose();
+
+        // Globals.
+        let view_proj = frame.camera.view_projection(self.viewport);
+        let light = Vector3::new(0.35f32, -0.55, 0.76).normalize();
+        self.scratch.clear();
+        self.scratch.extend_from_slice(view_proj.as_slice());
+        self.scratch.extend_from_slice(surface.as_slice());
+        self.scratch
+            .extend_from_slice(&[light.x, light.y, light.z, 0.0]);
+        let encode = if self.format.is_srgb() { 0.0 } else { 1.0 };
+        self.scratch.extend_from_slice(&[
+            0.5 * frame.trace_dot_m,
+            AMBIENT,
+            encode,
+            0.5 * SURFACE_THICKNESS_M + TRACE_LIFT_M,
+        ]);
+        let focal = frame.camera.projection(self.viewport.aspect())[(1, 1)];
+        self.scratch.extend_from_slice(&[
+            self.viewport.height as f32,
+            focal,
+            MIN_DOT_RADIUS_PX,
+            0.0,
+        ]);
+        to_bytes(&self.scratch, &mut self.bytes);
+        self.queue.write_buffer(&self.globals, 0, &self.bytes);
+
+        // Solids: cubes first, then cylinders.
+        self.scratch.clear();
+        let table = &frame.table;
+        let table_body = Body::cuboid(table.size, table.pose, table.color);
+        let surface_body = Body::cuboid(
+            [table.size[0], table.size[1], SURFACE_THICKNESS_M],
+            table.surface_pose(),
+            table.surface_color,
+        );
+        let mut cubes = 0u32;
+        for b in [&table_body, &surface_body]
+            .into_iter()
+            .chain(frame.bodies.iter().filter(|b| b.shape == Shape::Box))
+        {
+            push_solid(&mut self.scratch, &world_from_lab, b);
+            cubes += 1;
+        }
+        let mut cylinders = 0u32;
+        for b in frame.bodies.iter().filter(|b| b.shape == Shape::Cylinder) {
+            push_solid(&mut self.scratch, &world_from_lab, b);
+            cylinders += 1;
+        }
+        let count = u64::from(cubes + cylinders);
+        if count > self.solids_capacity {
+            self.solids_capacity = count.next_power_of_two();
+            self.solids = Self::vertex_buffer(
+                &self.device,
+                "idlab solids",
+                self.solids_capacity * (SOLID_FLOATS as u64) * 4,
+            );
+        }
+        to_bytes(&self.scratch, &mut self.bytes);
+        self.queue.write_buffer(&self.solids, 0, &self.bytes);
+
+        self.upload_trace(frame.trace, frame.trace_generation);
+
+        // The clear colour bypasses the shader's encoding: linear for sRGB targets, as given
+        // (sRGB values) otherwise.
+        let bg = if self.format.is_srgb() {
+            linear(frame.background)
+        } else {
+            frame.background
+        };
+        let clear = wgpu::Color {
+            r: f64::from(bg[0]),
+            g: f64::from(bg[1]),
+            b: f64::from(bg[2]),
+            a: f64::from(bg[3]),
+        };
+        let Some(targets) = &self.targets else {
+            return;
+        };
+        let (attachment, resolve) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(view)),
+            None => (view, None),
+        };
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("idlab frame"),
+            });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("idlab scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: attachment,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: if resolve.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_pipeline(&self.solid_pipeline);
+            pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+            pass.set_vertex_buffer(1, self.solids.slice(..));
+            pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint16);
+            pass.draw_indexed(self.cube.clone(), 0, 0..cubes);
+            if cylinders > 0 {
+                let offset = u64::from(cubes) * (SOLID_FLOATS as u64) * 4;
+                pass.set_vertex_buffer(1, self.solids.slice(offset..));
+                pass.draw_indexed(self.cylinder.clone(), 0, 0..cylinders);
+            }
+            if self.trace_uploaded > 0 {
+                pass.set_pipeline(&self.trace_pipeline);
+                pass.set_vertex_buffer(0, self.quad.slice(..));
+                pass.set_vertex_buffer(1, self.trace.slice(..));
+                pass.set_index_buffer(self.quad_indices.slice(..), wgpu::IndexFormat::Uint16);
+                pass.draw_indexed(0..6, 0, 0..self.trace_uploaded as u32);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+    }
+
+    /// Uploads only the trace points added since the last frame; everything after a clear.
+    fn upload_trace(&mut self, trace: &[TracePoint], generation: u64) {
+        let rewrite = generation != self.trace_generation || trace.len() < self.trace_uploaded;
+        let grow = trace.len() as u64 > self.trace_capacity;
+        if grow {
+            self.trace_capacity = (trace.len() as u64).next_power_of_two();
+            self.trace = Self::vertex_buffer(
+                &self.device,
+                "idlab trace",
+                self.trace_capacity * (TRACE_FLOATS as u64) * 4,
+            );
+        }
+        let from = if rewrite || grow {
+            0
+        } else {
+            self.trace_uploaded
+        };
+        self.trace_generation = generation;
+        if from == trace.len() {
+            self.trace_uploaded = trace.len();
+            return;
+        }
+        self.scratch.clear();
+        for p in &trace[from..] {
+            self.scratch.extend_from_slice(&[
+                p.x,
+                p.y,
+                srgb_to_linear(p.rgb[0]),
+                srgb_to_linear(p.rgb[1]),
+                srgb_to_linear(p.rgb[2]),
+            ]);
+        }
+        to_bytes(&self.scratch, &mut self.bytes);
+        // Writes must be multiples of 4 bytes at 4-byte offsets: each point is 20 bytes.
+        self.queue
+            .write_buffer(&self.trace, (from * TRACE_FLOATS * 4) as u64, &self.bytes);
+        self.trace_uploaded = trace.len();
+    }
+}
+
+fn push_solid(out: &mut Vec<f32>, world_from_lab: &Matrix4<f32>, b: &Body) {
+    let m = world_from_lab * b.pose;
+    out.extend_from_slice(m.as_slice());
+    out.extend_from_slice(&[b.size[0], b.size[1], b.size[2], 0.0]);
+    out.extend_from_slice(&linear(b.color));
+}

@@ -1,0 +1,226 @@
+//! The SCARA as the renderer sees it: link boxes, joint housings and the pen, placed by the
+//! core's forward kinematics. Plain math, compiled and tested natively too.
+
+use idlab_core::ik::{Elbow, Scara};
+use idlab_core::{forward_kinematics, Robot, Workspace};
+use idlab_render::{Body, Camera, Frame, Rgba, Table, TracePoint};
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+/// Height of the table's top face in frame 0, m: the pen (a 0.05 m box centred on frame 3)
+/// touches it at SimTwo's pen-down q3 = 0.075 m.
+pub const TABLE_TOP_Z_M: f64 = -0.1;
+/// Link boxes (SimTwo's scene): 0.6 x 0.04 x 0.04 m and 0.4 x 0.04 x 0.04 m.
+pub const LINK_SECTION_M: f64 = 0.04;
+/// The pen as the controller models it, m.
+pub const PEN_SIZE_M: [f64; 3] = [0.02, 0.02, 0.05];
+/// The pen's default colour, SimTwo's R, G, B = 128, 0, 0.
+pub const PEN_COLOR: Rgba = [128.0 / 255.0, 0.0, 0.0, 1.0];
+/// Link 1's colour.
+pub const LINK1_COLOR: Rgba = [0.95, 0.55, 0.10, 1.0];
+/// Link 2's colour.
+pub const LINK2_COLOR: Rgba = [0.15, 0.45, 0.90, 1.0];
+/// Joint housings and the pen carriage.
+pub const HOUSING_COLOR: Rgba = [0.30, 0.31, 0.34, 1.0];
+/// Behind the scene.
+pub const BACKGROUND: Rgba = [0.11, 0.12, 0.14, 1.0];
+
+/// The sheet's default set point X, Y, Z, m (SimTwo cells (12..14, 9)).
+pub const SET_POINT_M: [f64; 3] = [0.6, 0.4, 0.0];
+
+/// Joint values that put the pen at `p` (m, frame 0) with the lab script's elbow (q2 <= 0), or
+/// None if the robot is not a SCARA or `p` is out of reach.
+pub fn pose_at(robot: &Robot, p: [f64; 3]) -> Option<[f64; 3]> {
+    Scara::from_robot(robot)?
+        .inverse(p[0], p[1], p[2], Elbow::Negative)
+        .ok()
+}
+
+/// Diameter of a trace dot, m: a fine pen line (SimTwo's 2-3 px dots on its 256 px canvas
+/// are about 12 mm).
+pub const TRACE_DOT_M: f32 = 0.004;
+
+/// Index of link 1 in [`Scene::bodies`] (links first, so picking maps to links directly).
+pub const LINK1: usize = 0;
+/// Index of link 2 in [`Scene::bodies`].
+pub const LINK2: usize = 1;
+/// Index of the pen in [`Scene::bodies`].
+pub const PEN: usize = 2;
+
+/// A rigid pose from a rotation and an origin (f64, frame 0) to the renderer's f32.
+fn pose(rot: &Matrix3<f64>, origin: &Vector3<f64>) -> Matrix4<f32> {
+    let mut m = Matrix4::identity();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&rot.cast::<f32>());
+    m.fixed_view_mut::<3, 1>(0, 3)
+        .copy_from(&origin.cast::<f32>());
+    m
+}
+
+/// The robot, its kinematics workspace and the bodies drawn for it.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    robot: Robot,
+    ws: Workspace,
+    /// Links, pen, housings, in the order of the index constants above.
+    pub bodies: Vec<Body>,
+    /// The pen trace (grows while the pen touches the table).
+    pub trace: Vec<TracePoint>,
+    /// Bumped when the trace is cleared.
+    pub trace_generation: u64,
+    /// The view.
+    pub camera: Camera,
+    /// SimTwo's RotUp, rad.
+    pub rot_up_rad: f32,
+    /// Pen colour (also the trace's).
+    pub pen_color: Rgba,
+    /// Diameter of one trace dot, m.
+    pub trace_dot_m: f32,
+}
+
+impl Scene {
+    /// A scene for a three-joint SCARA (RRP) `robot` at joint values `q`.
+    pub fn new(robot: Robot, q: &[f64]) -> Scene {
+        let ws = Workspace::new(&robot);
+        let mut scene = Scene {
+            robot,
+            ws,
+            bodies: Vec::with_capacity(8),
+            trace: Vec::new(),
+            trace_generation: 0,
+            camera: Camera::home(0.0),
+            rot_up_rad: 0.0,
+            pen_color: PEN_COLOR,
+            trace_dot_m: TRACE_DOT_M,
+        };
+        scene.set_pose(q);
+        scene
+    }
+
+    /// The kinematics workspace of the last [`Scene::set_pose`].
+    pub fn workspace(&self) -> &Workspace {
+        &self.ws
+    }
+
+    /// Places every body for joint values `q` (forward kinematics, then boxes between frame
+    /// origins: link i spans frame i-1's origin to frame i's).
+    pub fn set_pose(&mut self, q: &[f64]) {
+        forward_kinematics(&self.robot, &mut self.ws, q);
+        let (rot, pos) = (&self.ws.rot, &self.ws.pos);
+        let links = self.robot.links();
+        let s = LINK_SECTION_M as f32;
+        let link_body = |i: usize, color| {
+            let mid = (pos[i - 1] + pos[i]) * 0.5;
+            Body::cuboid([links[i - 1].a as f32, s, s], pose(&rot[i], &mid), color)
+        };
+        self.bodies.clear();
+        self.bodies.push(link_body(1, LINK1_COLOR));
+        self.bodies.push(link_body(2, LINK2_COLOR));
+        let pen = PEN_SIZE_M.map(|v| v as f32);
+        self.bodies
+            .push(Body::cuboid(pen, pose(&rot[3], &pos[3]), self.pen_color));
+        // Housings, axes along frame 0's z (the SCARA's joint axes are all vertical).
+        let up = Matrix3::identity();
+        // The base column from the table top to just above link 1.
+        let base_top = 0.04;
+        let base_len = base_top - TABLE_TOP_Z_M;
+        let base_centre = Vector3::new(0.0, 0.0, base_top - 0.5 * base_len);
+        self.bodies.push(Body::cylinder(
+            0.09,
+            base_len as f32,
+            pose(&up, &base_centre),
+            HOUSING_COLOR,
+        ));
+        self.bodies.push(Body::cylinder(
+            0.07,
+            0.07,
+            pose(&up, &pos[1]),
+            HOUSING_COLOR,
+        ));
+        // The pen carriage at the end of link 2 (the prismatic joint's guide), above the pen
+        // so that the pen shows below it even when up.
+        let carriage = pos[2] + Vector3::new(0.0, 0.0, 0.015);
+        self.bodies.push(Body::cuboid(
+            [0.05, 0.05, 0.05],
+            pose(&up, &carriage),
+            HOUSING_COLOR,
+        ));
+    }
+
+    /// The frame to render now.
+    pub fn frame(&self) -> Frame<'_> {
+        Frame {
+            table: Table::lab(TABLE_TOP_Z_M as f32),
+            bodies: &self.bodies,
+            rot_up_rad: self.rot_up_rad,
+            trace: &self.trace,
+            trace_generation: self.trace_generation,
+            trace_dot_m: self.trace_dot_m,
+            camera: self.camera,
+            background: BACKGROUND,
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use idlab_core::{presets, Orientation};
+    use idlab_render::{pose_origin, Viewport};
+    use nalgebra::Point3;
+
+    #[test]
+    fn links_span_the_frame_origins_and_the_pen_sits_at_frame_3() {
+        let q = [0.5, -0.3, 0.02];
+        let scene = Scene::new(presets::scara(Orientation::Horizontal), &q);
+        let ws = scene.workspace();
+        let tip_of = |b: &Body, sign: f32| {
+            pose_origin(&b.pose)
+                + b.pose.fixed_view::<3, 1>(0, 0).into_owned() * (sign * 0.5 * b.size[0])
+        };
+        let p = |i: usize| Point3::from(ws.pos[i].cast::<f32>());
+        let l1 = &scene.bodies[LINK1];
+        let l2 = &scene.bodies[LINK2];
+        assert!((tip_of(l1, -1.0) - p(0)).norm() < 1e-6);
+        assert!((tip_of(l1, 1.0) - p(1)).norm() < 1e-6);
+        assert!((tip_of(l2, -1.0) - p(1)).norm() < 1e-6);
+        assert!((tip_of(l2, 1.0) - p(2)).norm() < 1e-6);
+        assert!((pose_origin(&scene.bodies[PEN].pose) - p(3)).norm() < 1e-6);
+        assert_eq!(l1.size, [0.6, 0.04, 0.04]);
+        assert_eq!(l2.size, [0.4, 0.04, 0.04]);
+    }
+
+    #[test]
+    fn pose_at_puts_the_pen_over_the_set_point() {
+        let robot = presets::scara(Orientation::Horizontal);
+        let q = pose_at(&robot, SET_POINT_M).expect("the default set point is reachable");
+        let scene = Scene::new(robot, &q);
+        let pen = pose_origin(&scene.bodies[PEN].pose);
+        let want = Point3::from(SET_POINT_M.map(|v| v as f32));
+        assert!((pen - want).norm() < 1e-5, "{pen}");
+    }
+
+    #[test]
+    fn the_pen_touches_the_table_at_pen_down() {
+        let scene = Scene::new(presets::scara(Orientation::Horizontal), &[0.0, 0.0, 0.075]);
+        let pen = &scene.bodies[PEN];
+        let bottom = pose_origin(&pen.pose).z - 0.5 * pen.size[2];
+        assert!((f64::from(bottom) - TABLE_TOP_Z_M).abs() < 1e-6);
+    }
+
+    #[test]
+    fn each_link_is_picked_at_its_projected_centre() {
+        let scene = Scene::new(presets::scara(Orientation::Horizontal), &[0.9, -0.4, 0.0]);
+        let frame = scene.frame();
+        let viewport = Viewport {
+            width: 640,
+            height: 480,
+        };
+        for i in [LINK1, LINK2] {
+            let centre = pose_origin(&scene.bodies[i].pose);
+            let pixel = frame
+                .project(&centre, viewport)
+                .expect("in front of the camera");
+            assert_eq!(frame.pick(pixel, viewport).map(|p| p.body), Some(i));
+        }
+    }
+}
