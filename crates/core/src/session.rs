@@ -328,6 +328,7 @@ pub struct Session {
     pen_down: bool,
     trace: VecDeque<TracePoint>,
     trace_added: u64,
+    trace_clears: u64,
     log: Log,
     error: Option<SessionError>,
 }
@@ -395,6 +396,7 @@ impl Session {
             pen_down: false,
             trace: VecDeque::new(),
             trace_added: 0,
+            trace_clears: 0,
             log,
             error: None,
         };
@@ -799,6 +801,7 @@ impl Session {
     /// Empties the pen trace.
     pub fn clear_trace(&mut self) {
         self.trace.clear();
+        self.trace_clears += 1;
         self.pen_down = false;
     }
 
@@ -880,6 +883,10 @@ impl Session {
     /// Trace points recorded since the start (dropped ones included), for incremental readers.
     pub fn trace_added(&self) -> u64 {
         self.trace_added
+    }
+    /// How many times the trace was cleared, for incremental readers.
+    pub fn trace_clears(&self) -> u64 {
+        self.trace_clears
     }
     /// The external force, if any.
     pub fn force(&self) -> Option<PointForce> {

@@ -1,5 +1,7 @@
-//! Camera input on the canvas: drag to orbit, right- or shift-drag to pan, wheel or pinch to
-//! zoom, double-click to reset. Listeners are owned by [`Listeners`] and removed when it drops.
+//! Input on the canvas: drag a link to push it through a spring (SimTwo's body drag), drag
+//! elsewhere or Ctrl-drag to orbit, right- or shift-drag to pan, wheel or pinch to zoom,
+//! double-click to reset the view. Listeners are owned by [`Listeners`] and removed when it
+//! drops.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -61,6 +63,8 @@ struct Gesture {
     pointers: Vec<(i32, f64, f64)>,
     /// The drag pans instead of orbiting.
     pan: bool,
+    /// The drag holds a link (the host applies the spring).
+    holding: bool,
 }
 
 impl Gesture {
@@ -84,6 +88,14 @@ pub trait CameraHost {
     fn viewport(&self) -> Viewport;
     /// The orientation angle, for the reset view.
     fn rot_up_rad(&self) -> f32;
+    /// Grabs the body under `pixel` (physical px); false if there is none to hold.
+    fn grab(&mut self, _pixel: [f32; 2]) -> bool {
+        false
+    }
+    /// Moves the held body's spring end under `pixel`.
+    fn drag_to(&mut self, _pixel: [f32; 2]) {}
+    /// Lets the held body go.
+    fn release(&mut self) {}
 }
 
 /// Wires orbit, pan, zoom and reset on `canvas` to the host's camera.
@@ -99,6 +111,7 @@ pub fn camera_controls<H: CameraHost + 'static>(
     {
         let gesture = gesture.clone();
         let canvas = canvas.clone();
+        let host = host.clone();
         listeners.add(target, "pointerdown", move |e| {
             let Some(e) = e.dyn_ref::<PointerEvent>() else {
                 return;
@@ -106,12 +119,17 @@ pub fn camera_controls<H: CameraHost + 'static>(
             let _ = canvas.set_pointer_capture(e.pointer_id());
             let mut g = gesture.borrow_mut();
             g.pointers.retain(|p| p.0 != e.pointer_id());
-            g.pointers.push((
-                e.pointer_id(),
-                f64::from(e.offset_x()),
-                f64::from(e.offset_y()),
-            ));
+            let (x, y) = (f64::from(e.offset_x()), f64::from(e.offset_y()));
+            g.pointers.push((e.pointer_id(), x, y));
             g.pan = e.button() == 2 || e.shift_key();
+            // A plain one-pointer drag on a link pushes it; Ctrl-drag always orbits.
+            g.holding = false;
+            if g.pointers.len() == 1 && e.button() == 0 && !e.shift_key() && !e.ctrl_key() {
+                if let Some(host) = host.upgrade() {
+                    let k = dpr();
+                    g.holding = host.borrow_mut().grab([(x * k) as f32, (y * k) as f32]);
+                }
+            }
             e.prevent_default();
         });
     }
@@ -134,6 +152,10 @@ pub fn camera_controls<H: CameraHost + 'static>(
             let mut h = host.borrow_mut();
             let viewport = h.viewport();
             let k = dpr();
+            if g.holding {
+                h.drag_to([(x * k) as f32, (y * k) as f32]);
+                return;
+            }
             match (before, g.centre_and_spread()) {
                 // Two fingers: pinch zooms, the midpoint pans.
                 (Some((cx0, cy0, s0)), Some((cx1, cy1, s1))) => {
@@ -150,14 +172,19 @@ pub fn camera_controls<H: CameraHost + 'static>(
     }
     for event in ["pointerup", "pointercancel"] {
         let gesture = gesture.clone();
+        let host = host.clone();
         listeners.add(target, event, move |e| {
             let Some(e) = e.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            gesture
-                .borrow_mut()
-                .pointers
-                .retain(|p| p.0 != e.pointer_id());
+            let mut g = gesture.borrow_mut();
+            g.pointers.retain(|p| p.0 != e.pointer_id());
+            if g.holding {
+                g.holding = false;
+                if let Some(host) = host.upgrade() {
+                    host.borrow_mut().release();
+                }
+            }
         });
     }
     {
