@@ -32,6 +32,14 @@ impl Orientation {
     }
 }
 
+/// Travel of the SCARA's pen axis, m: the pen (0.05 m long, centred on frame 3) meets the
+/// table top 0.1 m below frame 0 at q3 = 0.075 (the sheet's Down), and the table stops it
+/// 5 mm further; upwards the carriage allows 0.05 m.
+pub const PEN_TRAVEL: Limits = Limits {
+    min: -0.05,
+    max: 0.08,
+};
+
 /// Link lengths of the lab's SCARA, m.
 pub const SCARA_L1: f64 = 0.6;
 /// Second link length, m.
@@ -75,14 +83,17 @@ pub fn scara_with_gravity(orientation: Orientation, g: f64) -> Robot {
             Vector3::new(-SCARA_L2 / 2.0, 0.0, 0.0),
             [SCARA_L2, 0.04, 0.04]
         ),
-        link(
-            JointKind::Prismatic,
-            0.0,
-            0.0,
-            0.1,
-            Vector3::zeros(),
-            [0.02, 0.02, 0.05]
-        ),
+        Link {
+            limits: Some(PEN_TRAVEL),
+            ..link(
+                JointKind::Prismatic,
+                0.0,
+                0.0,
+                0.1,
+                Vector3::zeros(),
+                [0.02, 0.02, 0.05],
+            )
+        },
     ];
     let name = match orientation {
         Orientation::Horizontal => "scara-horizontal",

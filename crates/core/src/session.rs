@@ -565,6 +565,7 @@ impl Session {
                 * (self.k_a[0][k] + 2.0 * self.k_a[1][k] + 2.0 * self.k_a[2][k] + self.k_a[3][k]);
         }
         self.settle_stuck_joints();
+        self.stop_at_limits();
         for k in 0..n {
             let out = self.drive(k, self.qd[k], dt);
             if out.saturated {
@@ -650,6 +651,22 @@ impl Session {
             if bound > 0.0 && self.impulse[k].abs() < bound * (1.0 - FRICTION_TOLERANCE) {
                 self.qd[k] = 0.0;
                 self.q[k] = self.start_q[k] + 0.5 * dt * self.start_v[k];
+            }
+        }
+    }
+
+    /// Joint limits are hard, inelastic stops (the table under the pen, for one): a joint past
+    /// a limit is put back on it and loses the speed that pushed it there.
+    fn stop_at_limits(&mut self) {
+        for (k, link) in self.plant.links().iter().enumerate() {
+            if let Some(lim) = link.limits {
+                if self.q[k] > lim.max {
+                    self.q[k] = lim.max;
+                    self.qd[k] = self.qd[k].min(0.0);
+                } else if self.q[k] < lim.min {
+                    self.q[k] = lim.min;
+                    self.qd[k] = self.qd[k].max(0.0);
+                }
             }
         }
     }
@@ -883,6 +900,10 @@ impl Session {
     /// Trace points recorded since the start (dropped ones included), for incremental readers.
     pub fn trace_added(&self) -> u64 {
         self.trace_added
+    }
+    /// The pen's colour for new trace points.
+    pub fn pen_color(&self) -> [u8; 3] {
+        self.pen_color
     }
     /// How many times the trace was cleared, for incremental readers.
     pub fn trace_clears(&self) -> u64 {

@@ -20,7 +20,7 @@ fn inverse_then_forward_returns_the_point_for_both_elbows() {
         // Points inside the annulus 0.2 m < r < 1.0 m.
         let r = rng.uniform(0.2 + 1e-6, 1.0 - 1e-6);
         let a = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
-        let (x, y, z) = (r * a.cos(), r * a.sin(), rng.uniform(-0.1, 0.0));
+        let (x, y, z) = (r * a.cos(), r * a.sin(), rng.uniform(-0.075, 0.0));
         for elbow in [Elbow::Positive, Elbow::Negative] {
             let q = scara.inverse(x, y, z, elbow).unwrap();
             match elbow {
@@ -44,7 +44,7 @@ fn forward_then_inverse_returns_the_joints() {
         let q = [
             rng.uniform(-3.1, 3.1),
             rng.uniform(0.05, 3.1),
-            rng.uniform(0.0, 0.1),
+            rng.uniform(0.0, 0.075),
         ];
         let p = scara.forward(q);
         let back = scara.inverse(p[0], p[1], p[2], Elbow::Positive).unwrap();

@@ -97,12 +97,14 @@ fn dk_and_ik_fill_their_outputs() {
     // DK also drives the joints there by PID.
     lab.advance(6.0).unwrap();
     let q = lab.readouts().q;
-    // The pen axis sags under its own weight by m3 g / (Kp K) = 0.98 N / (5 V/m * 4.67 N/V).
-    let sag = 0.1 * 9.81 / (5.0 * 0.56 / 0.12);
+    // DK's q3 = 0.12 m is below the table top: the table stops the pen at the end of its
+    // travel, pressed down by the PID.
+    let stop = idlab_core::presets::PEN_TRAVEL.max;
     assert!(
-        (q[0] - 50.0).abs() < 1.0 && (q[1] + 20.0).abs() < 1.0 && (q[2] - 0.12 - sag).abs() < 3e-3,
+        (q[0] - 50.0).abs() < 1.0 && (q[1] + 20.0).abs() < 1.0 && (q[2] - stop).abs() < 1e-9,
         "{q:?}"
     );
+    assert!(lab.readouts().pen_touching);
     lab.press("ik-go").unwrap();
     let ik = lab.ik().unwrap();
     let x = 0.6 * ik[0].cos() + 0.4 * (ik[0] + ik[1]).cos();

@@ -709,3 +709,26 @@ fn the_log_has_the_documented_columns() {
         "t,q1,q2,q3,q_d1,q_d2,q_d3,qd1,qd2,qd3,u1,u2,u3,V1,V2,V3,I1,I2,I3,pen_x,pen_y,pen_z"
     );
 }
+
+#[test]
+fn the_table_stops_the_pen_at_the_end_of_its_travel() {
+    // Horizontal, a large payload pressing the pen down: without the stop it would sink.
+    let h = Orientation::Horizontal;
+    let model = presets::scara_model(h);
+    let options = PlantOptions {
+        payload_kg: 1.0,
+        ..PlantOptions::default()
+    };
+    let plant = presets::scara_plant(h, options).unwrap();
+    let reference = Reference::joint_set_point(&model, &[0.3, -0.5, 0.075]).unwrap();
+    let mut s = session(plant, model, ct(WN), reference, 0.01);
+    let mut deepest: f64 = 0.0;
+    for _ in 0..3000 {
+        s.step().unwrap();
+        deepest = deepest.max(s.q()[2]);
+    }
+    let stop = presets::PEN_TRAVEL.max;
+    assert_eq!(deepest, stop, "the pen reached {deepest} m");
+    assert_eq!(s.q()[2], stop);
+    assert!(s.qd()[2] <= 0.0, "no speed into the table");
+}

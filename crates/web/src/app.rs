@@ -28,6 +28,8 @@ const CHART_INTERVAL_MS: f64 = 100.0;
 
 /// Id of the 3D view's canvas.
 pub const CANVAS_ID: &str = "view";
+/// Id of the button that puts the camera back to its home view.
+pub const VIEW_RESET_ID: &str = "view-reset";
 /// Id of the element that shows the backend in use.
 pub const BACKEND_ID: &str = "backend";
 
@@ -174,6 +176,13 @@ impl State {
     /// appends new trace points (rewriting the trace when it was cleared or trimmed).
     fn sync_scene(&mut self, page: &PageState) {
         let session = page.lab.session();
+        let rgb = session.pen_color();
+        self.scene.pen_color = [
+            f32::from(rgb[0]) / 255.0,
+            f32::from(rgb[1]) / 255.0,
+            f32::from(rgb[2]) / 255.0,
+            1.0,
+        ];
         self.scene.set_pose(session.q());
         self.scene.rot_up_rad = match page.lab.orientation() {
             Orientation::Horizontal => 0.0,
@@ -317,8 +326,22 @@ impl Lab {
             s.raf = Some(tick);
         }
         let listeners = {
-            let canvas = state.borrow().canvas.clone();
-            input::camera_controls(&canvas, Rc::downgrade(&state))
+            let (canvas, document) = {
+                let s = state.borrow();
+                (s.canvas.clone(), s.document.clone())
+            };
+            let mut listeners = input::camera_controls(&canvas, Rc::downgrade(&state));
+            if let Some(button) = document.get_element_by_id(VIEW_RESET_ID) {
+                let weak = Rc::downgrade(&state);
+                listeners.add(button.as_ref(), "click", move |_| {
+                    if let Some(state) = weak.upgrade() {
+                        let mut s = state.borrow_mut();
+                        let rot_up = s.scene.rot_up_rad;
+                        s.scene.camera.reset(rot_up);
+                    }
+                });
+            }
+            listeners
         };
         Ok(Lab {
             state,
