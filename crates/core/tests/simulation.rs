@@ -732,3 +732,43 @@ fn the_table_stops_the_pen_at_the_end_of_its_travel() {
     assert_eq!(s.q()[2], stop);
     assert!(s.qd()[2] <= 0.0, "no speed into the table");
 }
+
+#[test]
+fn simtwos_derivative_quirk_is_a_tenfold_kd() {
+    // Dividing by the 1 ms physics step at a 10 ms PID period: the same run as ten times Kd.
+    use idlab_core::control::Derivative;
+    let v = Orientation::Vertical;
+    let model = presets::scara_model(v);
+    let run = |kd: [f64; 3], derivative: Derivative| {
+        let gains = PidGains {
+            kp: vec![3.0, 4.0, 5.0],
+            ki: vec![0.0; 3],
+            kd: kd.to_vec(),
+        };
+        let mut pid = Pid::new(gains);
+        pid.derivative = derivative;
+        let plant = presets::scara_plant(v, PlantOptions::default()).unwrap();
+        let mut s = session(
+            plant,
+            model.clone(),
+            Controller::Pid(pid),
+            set_point(&model),
+            0.04,
+        );
+        s.run_for(2.0).unwrap();
+        s.q().to_vec()
+    };
+    let quirk = run([0.02, 0.01, 0.005], Derivative::Simtwo);
+    let tenfold = run([0.2, 0.1, 0.05], Derivative::Textbook);
+    let nominal = run([0.02, 0.01, 0.005], Derivative::Textbook);
+    for k in 0..3 {
+        assert!(
+            (quirk[k] - tenfold[k]).abs() < 1e-9,
+            "{quirk:?} vs {tenfold:?}"
+        );
+    }
+    assert!(
+        (quirk[0] - nominal[0]).abs() > 1e-6,
+        "the quirk must change the run"
+    );
+}
