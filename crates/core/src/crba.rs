@@ -60,14 +60,17 @@ pub(crate) fn motion_axis(
 /// Needs [`crate::forward_kinematics`]. Lands in `ws.d`.
 pub fn crba(robot: &Robot, ws: &mut Workspace) {
     let links = robot.links();
+    for (j, link) in links.iter().enumerate() {
+        let (w, v) = motion_axis(link.joint, ws, j);
+        ws.axis_w[j] = w;
+        ws.axis_v[j] = v;
+    }
     let mut composite = Composite::EMPTY;
     for j in (0..links.len()).rev() {
         composite.add(links[j].mass, ws.com[j], &ws.inertia_world[j]);
-        let (wj, vj) = motion_axis(links[j].joint, ws, j);
-        let (angular, linear) = composite.momentum(&wj, &vj);
+        let (angular, linear) = composite.momentum(&ws.axis_w[j], &ws.axis_v[j]);
         for i in 0..=j {
-            let (wi, vi) = motion_axis(links[i].joint, ws, i);
-            let v = wi.dot(&angular) + vi.dot(&linear);
+            let v = ws.axis_w[i].dot(&angular) + ws.axis_v[i].dot(&linear);
             ws.d[(i, j)] = v;
             ws.d[(j, i)] = v;
         }
