@@ -2,69 +2,11 @@
 //! with exit status 2.
 #![allow(clippy::unwrap_used)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
+
+use common::*;
 
 use serde_json::Value;
-
-fn idlab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_idlab"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-/// Runs a command that must succeed and returns its one JSON object.
-fn ok_json(args: &[&str]) -> Value {
-    let out = idlab(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{args:?} failed: {stderr}");
-    assert!(stderr.is_empty(), "{args:?} wrote to stderr: {stderr}");
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(
-        stdout.trim_end().lines().count(),
-        1,
-        "one JSON object on one line: {stdout}"
-    );
-    let v: Value = serde_json::from_str(&stdout).unwrap();
-    assert!(v.is_object(), "{v}");
-    v
-}
-
-/// Runs a command that must fail with status 2 and returns its single stderr line.
-fn bad(args: &[&str]) -> String {
-    let out = idlab(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {out:?}");
-    assert!(
-        out.stdout.is_empty(),
-        "{args:?}: nothing on stdout: {out:?}"
-    );
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert!(stderr.ends_with('\n'), "{stderr:?}");
-    let body = stderr.strip_suffix('\n').unwrap();
-    assert!(
-        !body.contains('\n'),
-        "{args:?}: exactly one line on stderr, got {stderr:?}"
-    );
-    assert!(!body.trim().is_empty(), "{args:?}: empty stderr line");
-    body.to_string()
-}
-
-fn assert_names(line: &str, words: &[&str]) {
-    for w in words {
-        assert!(line.contains(w), "{line:?} does not name {w:?}");
-    }
-}
-
-fn vector(v: &Value, key: &str) -> Vec<f64> {
-    v[key]
-        .as_array()
-        .unwrap_or_else(|| panic!("{key} is not an array: {v}"))
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
 
 /// A matrix as an array of `n` rows of `n` numbers.
 fn matrix(v: &Value, key: &str, n: usize) -> Vec<Vec<f64>> {
@@ -105,35 +47,6 @@ fn csv(x: &[f64]) -> String {
         .map(|v| v.to_string())
         .collect::<Vec<_>>()
         .join(",")
-}
-
-/// A file in the temp directory with a name no other test (or run) uses; removed on drop.
-struct TempFile(PathBuf);
-
-impl TempFile {
-    fn new(tag: &str, contents: &str) -> TempFile {
-        static COUNTER: AtomicUsize = AtomicUsize::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap()
-            .subsec_nanos();
-        let path = std::env::temp_dir().join(format!(
-            "idlab-cli-test-{}-{n}-{nanos}-{tag}.json",
-            std::process::id()
-        ));
-        std::fs::write(&path, contents).unwrap();
-        TempFile(path)
-    }
-    fn path(&self) -> &str {
-        self.0.to_str().unwrap()
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
 }
 
 const PRESETS: [(&str, usize); 4] = [
