@@ -146,6 +146,18 @@ impl ScriptApi {
         self.state.borrow_mut().reset();
     }
 
+    /// Main-thread milliseconds per animation frame so far (stepping, sheet, charts and
+    /// drawing), averaged over every frame drawn.
+    #[wasm_bindgen(js_name = frameMs)]
+    pub fn frame_ms(&self) -> f64 {
+        let s = self.state.borrow();
+        if s.frames > 0 {
+            s.frame_ms / s.frames as f64
+        } else {
+            0.0
+        }
+    }
+
     /// Physics steps per second of real time measured in this browser so far.
     #[wasm_bindgen(js_name = stepsPerSecond)]
     pub fn steps_per_second(&self) -> f64 {
