@@ -1,8 +1,11 @@
 //! `cargo xtask`: idlab's one task runner.
 //!
 //! - `setup`: installs what the other tasks need (rust targets and components).
-//! - `test`: what CI runs: format, clippy, every native test, the no_std and wasm builds.
-//! - `bench`: the benchmarks, printing ns per call.
+//! - `test`: what CI runs: format, clippy (native and wasm32), every native test, the no_std
+//!   and wasm builds, the browser tests, the release `dist/` and screenshots of it served.
+//! - `bench [--native|--page] [--no-build] [filter]`: the core's benchmarks (ns per call,
+//!   session steps per second), then the page's budgets (wasm size, first frame, frame time,
+//!   steps per second in the browser).
 //! - `setup-web`: installs the page's tools (wasm target, wasm-bindgen CLI, Trunk, wasm-opt,
 //!   wasm-pack, Chromium), each checked first.
 //! - `build`: the page's release `dist/` (relative paths: works from any sub-path).
@@ -12,6 +15,7 @@
 //!   `artifacts/`, with the time to the first frame.
 
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
 mod web;
 
@@ -32,7 +36,7 @@ fn main() -> ExitCode {
         "screenshot" => web::screenshot(&args[1..]),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot>"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]"
             );
             Ok(())
         }
@@ -92,55 +96,143 @@ fn setup() -> Result<(), ()> {
     Ok(())
 }
 
-/// Everything CI checks, in order of cost.
+/// Runs one stage of [`test`], printing how long it took.
+fn stage(
+    times: &mut Vec<(&'static str, f64)>,
+    name: &'static str,
+    f: impl FnOnce() -> Result<(), ()>,
+) -> Result<(), ()> {
+    eprintln!("xtask: == {name}");
+    let started = Instant::now();
+    let result = f();
+    let s = started.elapsed().as_secs_f64();
+    eprintln!(
+        "xtask: == {name}: {} in {s:.0} s",
+        if result.is_ok() { "ok" } else { "FAILED" }
+    );
+    times.push((name, s));
+    result
+}
+
+/// Everything CI checks, cheapest first; installs the page's tools (and Chromium) first.
 fn test() -> Result<(), ()> {
-    run("cargo", &["fmt", "--all", "--check"])?;
-    run(
-        "cargo",
-        &[
-            "clippy",
-            "--workspace",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ],
-    )?;
-    run("cargo", &["test", "--workspace"])?;
+    let started = Instant::now();
+    let mut times = Vec::new();
+    let result = test_stages(&mut times);
+    eprintln!("xtask: stage times:");
+    for (name, s) in &times {
+        eprintln!("xtask:   {s:>6.0} s  {name}");
+    }
+    eprintln!("xtask:   {:>6.0} s  total", started.elapsed().as_secs_f64());
+    match result {
+        Ok(()) => eprintln!("xtask: all checks passed"),
+        Err(()) => eprintln!("xtask: checks FAILED"),
+    }
+    result
+}
+
+fn test_stages(t: &mut Vec<(&'static str, f64)>) -> Result<(), ()> {
+    stage(t, "format", || run("cargo", &["fmt", "--all", "--check"]))?;
+    stage(t, "setup-web (tools, Chromium)", || web::setup_web(true))?;
+    stage(t, "clippy (native)", || {
+        run(
+            "cargo",
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        )
+    })?;
+    stage(t, "clippy (wasm32, idlab-web)", || {
+        run(
+            "cargo",
+            &[
+                "clippy",
+                "-p",
+                "idlab-web",
+                "--target",
+                "wasm32-unknown-unknown",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        )
+    })?;
+    stage(t, "native tests", || run("cargo", &["test", "--workspace"]))?;
     // The proof that the core is no_std: a target that has no std at all.
-    run(
-        "cargo",
-        &[
-            "build",
-            "-p",
-            "idlab-core",
-            "--no-default-features",
-            "--features",
-            "serde",
-            "--target",
-            "thumbv7em-none-eabihf",
-        ],
-    )?;
-    run(
-        "cargo",
-        &[
-            "build",
-            "-p",
-            "idlab-core",
-            "--target",
-            "wasm32-unknown-unknown",
-        ],
-    )?;
-    eprintln!("xtask: all checks passed");
+    stage(t, "no_std build (thumbv7em)", || {
+        run(
+            "cargo",
+            &[
+                "build",
+                "-p",
+                "idlab-core",
+                "--no-default-features",
+                "--features",
+                "serde",
+                "--target",
+                "thumbv7em-none-eabihf",
+            ],
+        )
+    })?;
+    stage(t, "core build (wasm32)", || {
+        run(
+            "cargo",
+            &[
+                "build",
+                "-p",
+                "idlab-core",
+                "--target",
+                "wasm32-unknown-unknown",
+            ],
+        )
+    })?;
+    stage(t, "browser tests", web::web_tests)?;
+    stage(t, "release dist/", web::build)?;
+    // The served dist/ must reach its first frame on both backends, without the error banner;
+    // the pictures stay in artifacts/ (CI uploads them).
+    for backend in ["webgl2", "webgpu"] {
+        let name = if backend == "webgl2" {
+            "screenshot (WebGL2)"
+        } else {
+            "screenshot (WebGPU)"
+        };
+        stage(t, name, || {
+            web::shoot(backend, &web::screenshot_path(backend)).map(|_| ())
+        })?;
+    }
     Ok(())
 }
 
-/// The benchmarks, printing ns per call (`cargo xtask bench [filter]`).
+/// `cargo xtask bench [--native|--page] [--no-build] [filter]`: the core's benchmarks (ns
+/// per call; a filter keeps the rows whose name contains it, and skips the page), then the
+/// page's budgets from a release `dist/` in headless Chromium.
 fn bench(extra: &[String]) -> Result<(), ()> {
-    let mut args = vec!["bench", "-p", "idlab-core", "--bench", "dynamics"];
-    if !extra.is_empty() {
-        args.push("--");
-        args.extend(extra.iter().map(String::as_str));
+    let (mut native, mut page, mut build_first) = (true, true, true);
+    let mut filter = Vec::new();
+    for a in extra {
+        match a.as_str() {
+            "--native" => page = false,
+            "--page" => native = false,
+            "--no-build" => build_first = false,
+            other => filter.push(other),
+        }
     }
-    run("cargo", &args)
+    if native {
+        let mut args = vec!["bench", "-p", "idlab-core", "--bench", "dynamics"];
+        if !filter.is_empty() {
+            args.push("--");
+            args.extend(filter.iter().copied());
+        }
+        run("cargo", &args)?;
+    }
+    if page && filter.is_empty() {
+        web::bench_page(build_first)?;
+    }
+    Ok(())
 }

@@ -132,6 +132,12 @@ fn ensure_binaryen() -> Result<(), ()> {
     if have.contains(&format!("version {major}")) {
         return Ok(());
     }
+    if output("npm", &["--version"]).is_none() {
+        eprintln!(
+            "xtask: npm not found (wasm-opt comes from npm's binaryen); installing Debian's npm"
+        );
+        apt_install(&["npm"], false)?;
+    }
     let dir = root().join(BINARYEN_DIR);
     if std::fs::create_dir_all(&dir).is_err() {
         eprintln!("xtask: cannot create {}", dir.display());
@@ -158,11 +164,9 @@ fn is_root() -> bool {
     output("id", &["-u"]).is_some_and(|u| u.trim() == "0")
 }
 
-/// Debian's chromium and chromium-driver, when /usr/bin/chromium is missing.
-pub fn ensure_chromium() -> Result<(), ()> {
-    if Path::new(CHROMIUM).exists() && Path::new(CHROMEDRIVER).exists() {
-        return Ok(());
-    }
+/// `apt-get update` then `apt-get install -y packages` (through sudo unless root), with the
+/// packages' recommendations or without.
+fn apt_install(packages: &[&str], recommends: bool) -> Result<(), ()> {
     let apt = |args: &[&str]| {
         if is_root() {
             run("apt-get", args)
@@ -173,7 +177,21 @@ pub fn ensure_chromium() -> Result<(), ()> {
         }
     };
     apt(&["update"])?;
-    apt(&["install", "-y", "chromium", "chromium-driver"])
+    let mut args = vec!["install", "-y"];
+    if !recommends {
+        args.push("--no-install-recommends");
+    }
+    args.extend_from_slice(packages);
+    apt(&args)
+}
+
+/// Debian's chromium and chromium-driver, when /usr/bin/chromium is missing.
+pub fn ensure_chromium() -> Result<(), ()> {
+    if Path::new(CHROMIUM).exists() && Path::new(CHROMEDRIVER).exists() {
+        return Ok(());
+    }
+    // With recommendations: fonts-liberation for the page's text in screenshots.
+    apt_install(&["chromium", "chromium-driver"], true)
 }
 
 /// Everything the page's build needs (wasm target, wasm-bindgen CLI at the locked version,
@@ -218,11 +236,12 @@ pub fn build() -> Result<(), ()> {
     Ok(())
 }
 
-/// Prints each .wasm in `dir` with its raw and gzipped (level 9) size.
-fn report_sizes(dir: &Path) {
+/// Each .wasm in `dir` with its raw and gzipped (level 9) size in bytes.
+pub fn wasm_sizes(dir: &Path) -> Vec<(PathBuf, u64, Option<u64>)> {
     let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
+        return Vec::new();
     };
+    let mut out = Vec::new();
     for entry in entries.flatten() {
         let path = entry.path();
         if path.extension().is_some_and(|e| e == "wasm") {
@@ -232,16 +251,24 @@ fn report_sizes(dir: &Path) {
                 &["-c", &format!("gzip -9 -c '{}' | wc -c", path.display())],
             )
             .and_then(|s| s.trim().parse::<u64>().ok());
-            let mb = |b: u64| b as f64 / 1_000_000.0;
-            match gz {
-                Some(gz) => eprintln!(
-                    "xtask: {}: {:.2} MB raw, {:.2} MB gzipped",
-                    path.display(),
-                    mb(raw),
-                    mb(gz)
-                ),
-                None => eprintln!("xtask: {}: {:.2} MB raw", path.display(), mb(raw)),
-            }
+            out.push((path, raw, gz));
+        }
+    }
+    out
+}
+
+/// Prints each .wasm in `dir` with its raw and gzipped (level 9) size.
+fn report_sizes(dir: &Path) {
+    let mb = |b: u64| b as f64 / 1_000_000.0;
+    for (path, raw, gz) in wasm_sizes(dir) {
+        match gz {
+            Some(gz) => eprintln!(
+                "xtask: {}: {:.2} MB raw, {:.2} MB gzipped",
+                path.display(),
+                mb(raw),
+                mb(gz)
+            ),
+            None => eprintln!("xtask: {}: {:.2} MB raw", path.display(), mb(raw)),
         }
     }
 }
@@ -495,6 +522,25 @@ fn base64_decode(text: &str) -> Option<Vec<u8>> {
     Some(out)
 }
 
+/// `text` as a JSON string literal (quotes included).
+fn json_quote(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 2);
+    out.push('"');
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if u32::from(c) < 0x20 => out.push_str(&format!("\\u{:04x}", u32::from(c))),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
 fn free_port() -> Option<u16> {
     TcpListener::bind(("127.0.0.1", 0))
         .ok()?
@@ -503,10 +549,202 @@ fn free_port() -> Option<u16> {
         .map(|a| a.port())
 }
 
-/// `cargo xtask screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]`: serves
-/// `dist/` on a free local port, opens it in headless Chromium through chromedriver, waits for
-/// the first rendered frame (or the error banner), prints the time to it, and saves a PNG
-/// (default `artifacts/page-<backend>.png`).
+/// How long the page may take to its first frame (or its error banner).
+const FIRST_FRAME_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// How the served page started.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PageStart {
+    /// It drew its first frame: the backend it shows and `<body data-first-frame-ms>`.
+    Ready {
+        /// "WebGPU" or "WebGL2", from `<body data-backend>`.
+        backend: String,
+        /// ms from navigation start to the first rendered frame.
+        first_frame_ms: f64,
+    },
+    /// It shows its error banner, with this text.
+    Error(String),
+}
+
+/// A headless Chromium driven through Debian's chromedriver (WebDriver over HTTP), with
+/// `dist/` served on a free local port and a fresh profile. Dropping it ends the session,
+/// stops chromedriver and removes the profile.
+pub struct Browser {
+    driver: std::process::Child,
+    driver_port: u16,
+    site_port: u16,
+    session: String,
+    profile: PathBuf,
+}
+
+impl Browser {
+    /// Serves `dist/` (which must have been built), starts chromedriver and a session.
+    pub fn start() -> Result<Browser, ()> {
+        ensure_chromium()?;
+        let dist = root().join(DIST);
+        if !dist.join("index.html").exists() {
+            eprintln!(
+                "xtask: {} has no index.html; run `cargo xtask build`",
+                dist.display()
+            );
+            return Err(());
+        }
+        let Ok(listener) = TcpListener::bind(("127.0.0.1", 0)) else {
+            eprintln!("xtask: cannot listen on 127.0.0.1");
+            return Err(());
+        };
+        let Ok(site_port) = listener.local_addr().map(|a| a.port()) else {
+            return Err(());
+        };
+        std::thread::spawn(move || serve_dir(listener, dist));
+        let Some(driver_port) = free_port() else {
+            eprintln!("xtask: no free port for chromedriver");
+            return Err(());
+        };
+        let driver = Command::new(CHROMEDRIVER)
+            .arg(format!("--port={driver_port}"))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .map_err(|e| eprintln!("xtask: cannot start {CHROMEDRIVER}: {e}"))?;
+        static SESSIONS: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+        let n = SESSIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let profile =
+            std::env::temp_dir().join(format!("idlab-chromium-{}-{n}", std::process::id()));
+        let mut browser = Browser {
+            driver,
+            driver_port,
+            site_port,
+            session: String::new(),
+            profile,
+        };
+        let mut flags: Vec<String> = CHROMIUM_ARGS.iter().map(|a| json_quote(a)).collect();
+        flags.push(json_quote(&format!(
+            "--user-data-dir={}",
+            browser.profile.display()
+        )));
+        let caps = format!(
+            "{{\"capabilities\":{{\"alwaysMatch\":{{\"browserName\":\"chrome\",\"timeouts\":{{\"script\":120000}},\"goog:chromeOptions\":{{\"binary\":{},\"args\":[{}]}}}}}}}}",
+            json_quote(CHROMIUM),
+            flags.join(",")
+        );
+        // chromedriver takes a moment to listen.
+        for _ in 0..100 {
+            if let Ok(body) = http(driver_port, "POST", "/session", &caps) {
+                match json_string(&body, "sessionId") {
+                    Some(id) => {
+                        browser.session = id;
+                        return Ok(browser);
+                    }
+                    None => {
+                        eprintln!("xtask: chromedriver gave no session: {body}");
+                        return Err(());
+                    }
+                }
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        eprintln!("xtask: chromedriver did not answer on port {driver_port}");
+        Err(())
+    }
+
+    /// One WebDriver command of this session (`suffix` after `/session/{id}`).
+    fn command(&self, method: &str, suffix: &str, body: &str) -> Result<String, ()> {
+        let path = format!("/session/{}{suffix}", self.session);
+        http(self.driver_port, method, &path, body)
+            .map_err(|e| eprintln!("xtask: webdriver {method} {suffix}: {e}"))
+    }
+
+    /// Navigates to the served page with `query` (e.g. `?backend=webgl2`).
+    pub fn open(&self, query: &str) -> Result<(), ()> {
+        let url = format!("http://127.0.0.1:{}/{query}", self.site_port);
+        let body = format!("{{\"url\":{}}}", json_quote(&url));
+        self.command("POST", "/url", &body).map(|_| ())
+    }
+
+    /// The string a script returns; Err (with the browser's message) if it throws or returns
+    /// something else.
+    fn value(body: &str) -> Result<String, ()> {
+        if let Some(v) = json_string(body, "value") {
+            return Ok(v);
+        }
+        match json_string(body, "message") {
+            Some(m) => eprintln!("xtask: script failed: {m}"),
+            None => eprintln!("xtask: script returned no string: {body}"),
+        }
+        Err(())
+    }
+
+    /// Runs `script` (a function body) in the page; it must return a string.
+    pub fn run(&self, script: &str) -> Result<String, ()> {
+        let body = format!("{{\"script\":{},\"args\":[]}}", json_quote(script));
+        Self::value(&self.command("POST", "/execute/sync", &body)?)
+    }
+
+    /// Runs `script` in the page; it finishes by calling its last argument with a string.
+    pub fn run_async(&self, script: &str) -> Result<String, ()> {
+        let body = format!("{{\"script\":{},\"args\":[]}}", json_quote(script));
+        Self::value(&self.command("POST", "/execute/async", &body)?)
+    }
+
+    /// Waits until the page has drawn its first frame or shows its error banner; Err after
+    /// [`FIRST_FRAME_TIMEOUT`] without either.
+    pub fn wait_for_start(&self) -> Result<PageStart, ()> {
+        let probe = "const b = document.body; const e = document.getElementById('error-banner'); \
+            if (e && !e.hidden) return 'error|' + e.textContent; \
+            if (b && b.dataset.firstFrameMs) return 'ready|' + b.dataset.backend + '|' + b.dataset.firstFrameMs; \
+            return 'wait';";
+        let started = std::time::Instant::now();
+        loop {
+            let state = self.run(probe)?;
+            if let Some(rest) = state.strip_prefix("ready|") {
+                let (backend, ms) = rest.split_once('|').unwrap_or((rest, ""));
+                return Ok(PageStart::Ready {
+                    backend: backend.to_string(),
+                    first_frame_ms: ms.parse().unwrap_or(f64::NAN),
+                });
+            }
+            if let Some(msg) = state.strip_prefix("error|") {
+                return Ok(PageStart::Error(msg.to_string()));
+            }
+            if started.elapsed() > FIRST_FRAME_TIMEOUT {
+                eprintln!(
+                    "xtask: the page drew no frame within {} s",
+                    FIRST_FRAME_TIMEOUT.as_secs()
+                );
+                return Err(());
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    }
+
+    /// Saves a PNG of the window to `out`; returns its size in bytes.
+    pub fn screenshot(&self, out: &Path) -> Result<usize, ()> {
+        let body = self.command("GET", "/screenshot", "")?;
+        let png = json_string(&body, "value")
+            .and_then(|b| base64_decode(&b))
+            .ok_or_else(|| eprintln!("xtask: no image in the screenshot answer"))?;
+        if let Some(dir) = out.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        std::fs::write(out, &png).map_err(|e| eprintln!("xtask: write {}: {e}", out.display()))?;
+        Ok(png.len())
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        if !self.session.is_empty() {
+            let _ = self.command("DELETE", "", "");
+        }
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+        let _ = std::fs::remove_dir_all(&self.profile);
+    }
+}
+
+/// `cargo xtask screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]`: builds
+/// `dist/`, then [`shoot`]s it.
 pub fn screenshot(args: &[String]) -> Result<(), ()> {
     let mut backend = String::from("webgl2");
     let mut out = None;
@@ -529,123 +767,256 @@ pub fn screenshot(args: &[String]) -> Result<(), ()> {
             }
         }
     }
-    let out = out.unwrap_or_else(|| root().join("artifacts").join(format!("page-{backend}.png")));
-    ensure_chromium()?;
+    let out = out.unwrap_or_else(|| screenshot_path(&backend));
     if build_first {
         build()?;
     }
-    let dist = root().join(DIST);
-    let Ok(listener) = TcpListener::bind(("127.0.0.1", 0)) else {
-        eprintln!("xtask: cannot listen on 127.0.0.1");
-        return Err(());
-    };
-    let Ok(site_port) = listener.local_addr().map(|a| a.port()) else {
-        return Err(());
-    };
-    std::thread::spawn(move || serve_dir(listener, dist));
-    let Some(driver_port) = free_port() else {
-        eprintln!("xtask: no free port for chromedriver");
-        return Err(());
-    };
-    let mut driver = match Command::new(CHROMEDRIVER)
-        .arg(format!("--port={driver_port}"))
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-    {
-        Ok(d) => d,
-        Err(e) => {
-            eprintln!("xtask: cannot start {CHROMEDRIVER}: {e}");
+    shoot(&backend, &out).map(|_| ())
+}
+
+/// Where the screenshot of `backend` goes by default: `artifacts/page-<backend>.png`.
+pub fn screenshot_path(backend: &str) -> PathBuf {
+    root().join("artifacts").join(format!("page-{backend}.png"))
+}
+
+/// Opens the served `dist/` on `backend` (`webgl2` or `webgpu`) in headless Chromium, waits
+/// for the first rendered frame, prints the time to it and saves a PNG to `out`. Fails if the
+/// page shows its error banner (the PNG, showing it, is still written), draws no frame within
+/// a minute, or starts on another backend than asked. Returns the ms to the first frame.
+pub fn shoot(backend: &str, out: &Path) -> Result<f64, ()> {
+    let browser = Browser::start()?;
+    browser.open(&format!("?backend={backend}"))?;
+    let start = browser.wait_for_start()?;
+    // A few more frames so that the canvas has been presented.
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let bytes = browser.screenshot(out)?;
+    eprintln!("xtask: wrote {} ({bytes} bytes)", out.display());
+    match start {
+        PageStart::Ready {
+            backend: shown,
+            first_frame_ms,
+        } => {
+            eprintln!(
+                "xtask: first frame on {shown} after {first_frame_ms} ms from navigation start"
+            );
+            if !shown.eq_ignore_ascii_case(backend) {
+                eprintln!("xtask: screenshot: asked for {backend}, the page runs {shown}");
+                return Err(());
+            }
+            Ok(first_frame_ms)
+        }
+        PageStart::Error(msg) => {
+            eprintln!("xtask: screenshot: the page shows its error banner: {msg}");
+            Err(())
+        }
+    }
+}
+
+/// One backend's page budgets, measured in headless Chromium.
+#[derive(Debug, Default, Clone)]
+pub struct PageBudgets {
+    /// ms from navigation start to the first rendered frame (fresh profile, cold cache).
+    pub first_frame_ms: f64,
+    /// Mean interval between the page's animation frames, ms.
+    pub frame_interval_ms: f64,
+    /// Main-thread ms of the page's animation-frame callback (step, sheet, charts, draw):
+    /// mean, 95th percentile and max over the measured frames.
+    pub frame_ms: [f64; 3],
+    /// Frames measured.
+    pub frames: usize,
+    /// `idlab.stepsPerSecond()` after `idlab.step(20)`.
+    pub steps_per_second: f64,
+    /// Simulated seconds per real second during `idlab.step(20)`.
+    pub step_speed: f64,
+}
+
+/// Frames the frame-time measurement waits for.
+const MEASURED_FRAMES: usize = 120;
+
+/// Measures the page on `backend`: first frame, the page's own animation-frame callback
+/// (timed by wrapping `window.requestAnimationFrame`, which the page calls every frame) over
+/// [`MEASURED_FRAMES`] frames, then `idlab.step(20)` and `idlab.stepsPerSecond()`.
+pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
+    let browser = Browser::start()?;
+    browser.open(&format!("?backend={backend}"))?;
+    let first_frame_ms = match browser.wait_for_start()? {
+        PageStart::Ready {
+            backend: shown,
+            first_frame_ms,
+        } => {
+            if !shown.eq_ignore_ascii_case(backend) {
+                eprintln!("xtask: bench: asked for {backend}, the page runs {shown}");
+                return Err(());
+            }
+            first_frame_ms
+        }
+        PageStart::Error(msg) => {
+            eprintln!("xtask: bench: the page shows its error banner: {msg}");
             return Err(());
         }
     };
-    let result = drive(driver_port, site_port, &backend, &out);
-    let _ = driver.kill();
-    let _ = driver.wait();
-    result
+    let frames_script = format!(
+        r#"const done = arguments[arguments.length - 1];
+const n = {MEASURED_FRAMES};
+const original = window.requestAnimationFrame;
+const busy = [], gaps = [];
+let last = null;
+window.requestAnimationFrame = function (cb) {{
+  return original.call(window, function (ts) {{
+    const t0 = performance.now();
+    try {{ cb(ts); }} finally {{
+      if (busy.length < n) {{
+        busy.push(performance.now() - t0);
+        if (last !== null) gaps.push(ts - last);
+        last = ts;
+      }}
+    }}
+  }});
+}};
+const started = performance.now();
+(function poll() {{
+  if (busy.length >= n || performance.now() - started > 20000) {{
+    window.requestAnimationFrame = original;
+    if (busy.length === 0) {{ done('none'); return; }}
+    const mean = a => a.reduce((s, x) => s + x, 0) / Math.max(a.length, 1);
+    const sorted = busy.slice().sort((a, b) => a - b);
+    const p95 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.95))];
+    done([busy.length, mean(gaps), mean(busy), p95, sorted[sorted.length - 1]].join('|'));
+  }} else setTimeout(poll, 50);
+}})();"#
+    );
+    let frames = browser.run_async(&frames_script)?;
+    if frames == "none" {
+        eprintln!("xtask: bench: the page requested no animation frame in 20 s");
+        return Err(());
+    }
+    let f: Vec<f64> = frames.split('|').filter_map(|x| x.parse().ok()).collect();
+    if f.len() != 5 {
+        eprintln!("xtask: bench: unexpected frame measurement `{frames}`");
+        return Err(());
+    }
+    let steps = browser.run(
+        "const t0 = performance.now(); idlab.step(20); const ms = performance.now() - t0; \
+         return [idlab.stepsPerSecond(), 20000 / ms].join('|');",
+    )?;
+    let s: Vec<f64> = steps.split('|').filter_map(|x| x.parse().ok()).collect();
+    if s.len() != 2 {
+        eprintln!("xtask: bench: unexpected step measurement `{steps}`");
+        return Err(());
+    }
+    Ok(PageBudgets {
+        first_frame_ms,
+        frame_interval_ms: f[1],
+        frame_ms: [f[2], f[3], f[4]],
+        frames: f[0] as usize,
+        steps_per_second: s[0],
+        step_speed: s[1],
+    })
 }
 
-fn drive(driver_port: u16, site_port: u16, backend: &str, out: &Path) -> Result<(), ()> {
-    let fail = |what: &str| {
-        eprintln!("xtask: screenshot: {what}");
-    };
-    let profile = std::env::temp_dir().join(format!("idlab-chromium-{}", std::process::id()));
-    let mut flags: Vec<String> = CHROMIUM_ARGS.iter().map(|a| format!("\"{a}\"")).collect();
-    flags.push(format!("\"--user-data-dir={}\"", profile.display()));
-    let caps = format!(
-        "{{\"capabilities\":{{\"alwaysMatch\":{{\"browserName\":\"chrome\",\"goog:chromeOptions\":{{\"binary\":\"{CHROMIUM}\",\"args\":[{}]}}}}}}}}",
-        flags.join(",")
-    );
-    // chromedriver takes a moment to listen.
-    let mut session = None;
-    for _ in 0..50 {
-        if let Ok(body) = http(driver_port, "POST", "/session", &caps) {
-            session = json_string(&body, "sessionId");
-            if session.is_none() {
-                fail(&format!("no session: {body}"));
-                return Err(());
-            }
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(100));
+/// `cargo xtask bench --page [--no-build]`: builds `dist/`, measures it on WebGL2 and WebGPU
+/// and prints the page's budgets as a table.
+pub fn bench_page(build_first: bool) -> Result<(), ()> {
+    if build_first {
+        build()?;
     }
-    let Some(id) = session else {
-        fail("chromedriver did not answer");
+    let sizes = wasm_sizes(&root().join(DIST));
+    let Some(&(_, raw, gz)) = sizes.first() else {
+        eprintln!("xtask: bench: no .wasm in dist/; run `cargo xtask build`");
         return Err(());
     };
-    let url = format!("http://127.0.0.1:{site_port}/?backend={backend}");
-    let result = (|| {
-        let started = std::time::Instant::now();
-        http(
-            driver_port,
-            "POST",
-            &format!("/session/{id}/url"),
-            &format!("{{\"url\":\"{url}\"}}"),
-        )
-        .map_err(|e| fail(&format!("navigate: {e}")))?;
-        let probe = r#"{"script":"const b=document.body; const e=document.getElementById('error-banner'); if (e && !e.hidden) return 'error|' + e.textContent; if (b.dataset.firstFrameMs) return 'ready|' + b.dataset.backend + '|' + b.dataset.firstFrameMs; return 'wait';","args":[]}"#;
-        loop {
-            let body = http(
-                driver_port,
-                "POST",
-                &format!("/session/{id}/execute/sync"),
-                probe,
+    let backends = ["webgl2", "webgpu"];
+    let mut measured = Vec::new();
+    for b in backends {
+        eprintln!("xtask: bench: measuring the page on {b}");
+        measured.push(measure_page(b)?);
+    }
+    let mb = |b: u64| format!("{:.2} MB", b as f64 / 1_000_000.0);
+    let mut rows: Vec<(String, String, String, String)> = vec![
+        (
+            "release .wasm, raw".into(),
+            mb(raw),
+            "(the same file)".into(),
+            String::new(),
+        ),
+        (
+            "release .wasm, gzip -9".into(),
+            gz.map_or_else(|| "?".into(), mb),
+            "(the same file)".into(),
+            "< 1.5 MB".into(),
+        ),
+    ];
+    let per = |f: &dyn Fn(&PageBudgets) -> String| -> (String, String) {
+        (f(&measured[0]), f(&measured[1]))
+    };
+    let mut row = |name: &str, f: &dyn Fn(&PageBudgets) -> String, aim: &str| {
+        let (a, b) = per(f);
+        rows.push((name.to_string(), a, b, aim.to_string()));
+    };
+    row(
+        "navigation to first frame",
+        &|m| format!("{:.0} ms", m.first_frame_ms),
+        "",
+    );
+    row(
+        "frame interval (mean)",
+        &|m| {
+            format!(
+                "{:.1} ms = {:.0} fps",
+                m.frame_interval_ms,
+                1000.0 / m.frame_interval_ms
             )
-            .map_err(|e| fail(&format!("probe: {e}")))?;
-            let state = json_string(&body, "value").unwrap_or_default();
-            if let Some(rest) = state.strip_prefix("ready|") {
-                let (name, ms) = rest.split_once('|').unwrap_or((rest, "?"));
-                eprintln!("xtask: first frame on {name} after {ms} ms from navigation start");
-                break;
-            }
-            if let Some(msg) = state.strip_prefix("error|") {
-                fail(&format!("the page shows an error: {msg}"));
-                // Still take the picture: it shows the banner.
-                break;
-            }
-            if started.elapsed() > std::time::Duration::from_secs(60) {
-                fail("no frame within 60 s");
-                return Err(());
-            }
-            std::thread::sleep(std::time::Duration::from_millis(100));
-        }
-        // A few more frames so that the canvas has been presented.
-        std::thread::sleep(std::time::Duration::from_millis(300));
-        let body = http(driver_port, "GET", &format!("/session/{id}/screenshot"), "")
-            .map_err(|e| fail(&format!("screenshot: {e}")))?;
-        let png = json_string(&body, "value")
-            .and_then(|b| base64_decode(&b))
-            .ok_or_else(|| fail("no image in the screenshot answer"))?;
-        if let Some(dir) = out.parent() {
-            let _ = std::fs::create_dir_all(dir);
-        }
-        std::fs::write(out, &png).map_err(|e| fail(&format!("write {}: {e}", out.display())))?;
-        eprintln!("xtask: wrote {} ({} bytes)", out.display(), png.len());
-        Ok(())
-    })();
-    let _ = http(driver_port, "DELETE", &format!("/session/{id}"), "");
-    let _ = std::fs::remove_dir_all(&profile);
-    result
+        },
+        "16.7 ms = 60 fps",
+    );
+    row("frames measured", &|m| m.frames.to_string(), "");
+    row(
+        "main-thread ms/frame mean",
+        &|m| format!("{:.2} ms", m.frame_ms[0]),
+        "< 16.7 ms",
+    );
+    row(
+        "main-thread ms/frame p95, max",
+        &|m| format!("{:.1}, {:.1} ms", m.frame_ms[1], m.frame_ms[2]),
+        "",
+    );
+    row(
+        "sim steps/s (stepsPerSecond)",
+        &|m| format!("{:.0}", m.steps_per_second),
+        "1000 = 1x, 10000 = 10x",
+    );
+    row(
+        "idlab.step(20) speed",
+        &|m| format!("{:.1}x real time", m.step_speed),
+        "",
+    );
+    let widths = [30, 22, 22, 18];
+    let line = |c: [&str; 4]| {
+        println!(
+            "{:<w0$} {:>w1$} {:>w2$}   {:<w3$}",
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            w0 = widths[0],
+            w1 = widths[1],
+            w2 = widths[2],
+            w3 = widths[3]
+        );
+    };
+    println!();
+    println!("page budgets (headless Chromium, SwiftShader; {MEASURED_FRAMES} frames at the lab's start, running at 1x)");
+    line(["budget", "WebGL2", "WebGPU", "aim"]);
+    line([
+        "-".repeat(30).as_str(),
+        &"-".repeat(22),
+        &"-".repeat(22),
+        &"-".repeat(18),
+    ]);
+    for (name, a, b, aim) in &rows {
+        line([name, a, b, aim]);
+    }
+    Ok(())
 }
 
 #[cfg(test)]
