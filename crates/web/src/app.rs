@@ -349,6 +349,18 @@ impl Lab {
         })
     }
 
+    /// Where the centre of scene body `body` appears on the canvas, in CSS px, as last drawn
+    /// (for tests that point at a link).
+    #[cfg(test)]
+    pub(crate) fn body_pixel_css(&self, body: usize) -> Option<[f32; 2]> {
+        let s = self.state.borrow();
+        let frame = s.scene.frame();
+        let centre = idlab_render::pose_origin(&frame.bodies.get(body)?.pose);
+        let px = frame.project(&centre, s.renderer.viewport())?;
+        let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio()) as f32;
+        Some([px[0] / dpr, px[1] / dpr])
+    }
+
     /// The API drawing the view.
     pub fn backend(&self) -> Backend {
         self.state.borrow().gpu.backend

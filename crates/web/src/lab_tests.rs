@@ -244,3 +244,85 @@ fn the_script_api_steps_reads_and_exports() {
         .unwrap_or_default();
     assert!(message.contains("wn-2"), "{message}");
 }
+
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        web_sys::window()
+            .expect("a window")
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+            .expect("setTimeout");
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
+fn pointer(kind: &str, canvas: &web_sys::HtmlCanvasElement, x: f32, y: f32) {
+    let rect = canvas.get_bounding_client_rect();
+    let init = web_sys::PointerEventInit::new();
+    init.set_pointer_id(7);
+    init.set_button(0);
+    init.set_bubbles(true);
+    init.set_client_x((rect.left() + f64::from(x)).round() as i32);
+    init.set_client_y((rect.top() + f64::from(y)).round() as i32);
+    let event = web_sys::PointerEvent::new_with_event_init_dict(kind, &init).expect("an event");
+    canvas.dispatch_event(&event).expect("dispatched");
+}
+
+/// Guide step 4 with the mouse: while only gravity is compensated, dragging link 2 on the
+/// canvas pulls it through the spring, and it stays where it is let go.
+#[wasm_bindgen_test]
+async fn dragging_a_link_pushes_it_and_releasing_lets_it_stay() {
+    let m = mounted();
+    let canvas: web_sys::HtmlCanvasElement = document()
+        .get_element_by_id(crate::app::CANVAS_ID)
+        .expect("the view's canvas")
+        .dyn_into()
+        .expect("a canvas");
+    canvas
+        .style()
+        .set_property("width", "640px")
+        .expect("style");
+    canvas
+        .style()
+        .set_property("height", "480px")
+        .expect("style");
+    canvas
+        .style()
+        .set_property("display", "block")
+        .expect("style");
+    toggle("gravity-only", true);
+    click("id-toggle");
+    let lab = crate::app::Lab::start(
+        canvas.clone(),
+        crate::gpu::Want::WebGl2,
+        m.page.clone(),
+        document(),
+    )
+    .await
+    .expect("the view starts on WebGL2");
+    // Let a few frames draw (the clock is paused: the arm stays put).
+    sleep_ms(300).await;
+    let at = lab
+        .body_pixel_css(crate::scene::LINK2)
+        .expect("link 2 is on screen");
+    let q_before = m.page.borrow().lab.session().q().to_vec();
+    pointer("pointerdown", &canvas, at[0], at[1]);
+    pointer("pointermove", &canvas, at[0] + 60.0, at[1] - 40.0);
+    assert!(
+        m.page.borrow().lab.session().force().is_some(),
+        "the drag holds link 2"
+    );
+    run(&m, 1.0);
+    let moved = m.page.borrow().lab.session().q().to_vec();
+    // Without the drag nothing moves (no gravity on the horizontal arm, friction holds it).
+    let shift = (moved[0] - q_before[0]).abs() + (moved[1] - q_before[1]).abs();
+    assert!(shift > 0.02, "the drag moved the arm by {shift} rad");
+    pointer("pointerup", &canvas, at[0] + 60.0, at[1] - 40.0);
+    assert!(m.page.borrow().lab.session().force().is_none(), "released");
+    run(&m, 1.0);
+    let settled = m.page.borrow().lab.session().q().to_vec();
+    run(&m, 1.0);
+    let after = m.page.borrow().lab.session().q().to_vec();
+    let drift = (after[0] - settled[0]).abs() + (after[1] - settled[1]).abs();
+    assert!(drift < 1e-3, "it drifted {drift} rad after release");
+    drop(lab);
+}
