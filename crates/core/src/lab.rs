@@ -581,12 +581,7 @@ impl Lab {
                     aq[k] = -w * w * q[k] - 2.0 * w * qd[k] + r[k];
                 }
                 let mut u = [0.0; 3];
-                for k in 0..3 {
-                    u[k] = ws.cqd[k] + ws.b[(k, k)] * qd[k] + phi[k];
-                    for j in 0..3 {
-                        u[k] += ws.m[(k, j)] * aq[j];
-                    }
-                }
+                crate::control::inner_loop_torque(ws, &qd, &aq, &mut u);
                 if self.gravity_only {
                     u = phi;
                 }

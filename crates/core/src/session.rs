@@ -236,7 +236,8 @@ impl Log {
         }
     }
 
-    fn push(&mut self) -> &mut [f64] {
+    /// Claims the next row (the oldest one once full) and returns its slot.
+    fn push_index(&mut self) -> usize {
         let slot = if self.len < self.capacity {
             let slot = (self.start + self.len) % self.capacity;
             self.len += 1;
@@ -250,7 +251,11 @@ impl Log {
         if self.data.len() < end {
             self.data.resize(end, 0.0);
         }
-        &mut self.data[slot * self.width..end]
+        slot
+    }
+
+    fn row_mut(&mut self, slot: usize) -> &mut [f64] {
+        &mut self.data[slot * self.width..(slot + 1) * self.width]
     }
 
     /// The log as CSV text (header and one line per row).
@@ -464,24 +469,23 @@ impl Session {
     fn log_sample(&mut self) {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
-        // u, V, I as the new command makes them at this instant.
-        for k in 0..n {
-            self.motor[k] = self.drive(k, self.qd[k], dt);
-        }
         forward_kinematics(&self.plant, &mut self.plant_ws, &self.q);
         let pen = self.plant_ws.tool_position();
-        let (t, motor) = (self.t_s, &self.motor);
-        let (q, qd, q_d) = (&self.q, &self.qd, &self.sample.q);
-        let row = self.log.push();
-        row[0] = t;
+        let row_index = self.log.push_index();
         for k in 0..n {
-            row[1 + k] = q[k];
-            row[1 + n + k] = q_d[k];
-            row[1 + 2 * n + k] = qd[k];
-            row[1 + 3 * n + k] = motor[k].torque;
-            row[1 + 4 * n + k] = motor[k].voltage;
-            row[1 + 5 * n + k] = motor[k].current;
+            // u, V, I as the new command makes them at this instant (a look ahead: the motor's
+            // current, and so its slew, moves only in the physics step).
+            let motor = self.drive(k, self.qd[k], dt);
+            let row = self.log.row_mut(row_index);
+            row[1 + k] = self.q[k];
+            row[1 + n + k] = self.sample.q[k];
+            row[1 + 2 * n + k] = self.qd[k];
+            row[1 + 3 * n + k] = motor.torque;
+            row[1 + 4 * n + k] = motor.voltage;
+            row[1 + 5 * n + k] = motor.current;
         }
+        let row = self.log.row_mut(row_index);
+        row[0] = self.t_s;
         row[1 + 6 * n..].copy_from_slice(pen.as_slice());
     }
 

@@ -63,7 +63,13 @@ pub(crate) fn inner_loop(
     u: &mut [f64],
 ) {
     crate::dynamics(model, ws, q, qd);
-    let n = model.dof();
+    inner_loop_torque(ws, qd, aq, u);
+}
+
+/// The inner loop's u = M aq + C qd + B qd + phi from the matrices already in `ws`
+/// ([`crate::dynamics`] at the same state).
+pub(crate) fn inner_loop_torque(ws: &Workspace, qd: &[f64], aq: &[f64], u: &mut [f64]) {
+    let n = ws.dof();
     for k in 0..n {
         let mut s = ws.cqd[k] + ws.b[(k, k)] * qd[k] + ws.phi[k];
         for j in 0..n {

@@ -11,6 +11,7 @@ mod task_space;
 use alloc::vec;
 use alloc::vec::Vec;
 
+pub(crate) use computed_torque::inner_loop_torque;
 pub use computed_torque::ComputedTorque;
 pub use gravity::GravityCompensation;
 pub use manual::Manual;
