@@ -1,0 +1,149 @@
+//! `cargo xtask test`: everything CI checks, stage by stage, with each stage's time.
+
+use std::time::Instant;
+
+use crate::run;
+use crate::{browser_tests, page, screenshot, tools};
+
+/// One stage of `cargo xtask test`: its name and what it runs.
+type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
+
+/// A stage that runs `cargo args`.
+fn cargo(args: &'static [&'static str]) -> Box<dyn Fn() -> Result<(), ()>> {
+    Box::new(move || run("cargo", args))
+}
+
+/// The served dist/ must reach its first frame on `backend`, without the error banner; the
+/// picture stays in artifacts/ (CI uploads it).
+fn shoot(backend: &'static str) -> Box<dyn Fn() -> Result<(), ()>> {
+    Box::new(move || screenshot::shoot(backend, &screenshot::screenshot_path(backend)).map(|_| ()))
+}
+
+/// The stages of `cargo xtask test`, in order: cheapest first, after the page's tools (and
+/// Chromium) are installed.
+fn stages() -> Vec<Stage> {
+    vec![
+        ("format", cargo(&["fmt", "--all", "--check"])),
+        (
+            "setup-web (tools, Chromium)",
+            Box::new(|| tools::setup_web(true)),
+        ),
+        (
+            "clippy (native)",
+            cargo(&[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]),
+        ),
+        (
+            "clippy (wasm32, idlab-web)",
+            cargo(&[
+                "clippy",
+                "-p",
+                "idlab-web",
+                "--target",
+                "wasm32-unknown-unknown",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]),
+        ),
+        ("native tests", cargo(&["test", "--workspace"])),
+        // The proof that the core is no_std: a target that has no std at all.
+        (
+            "no_std build (thumbv7em)",
+            cargo(&[
+                "build",
+                "-p",
+                "idlab-core",
+                "--no-default-features",
+                "--features",
+                "serde",
+                "--target",
+                "thumbv7em-none-eabihf",
+            ]),
+        ),
+        (
+            "core build (wasm32)",
+            cargo(&[
+                "build",
+                "-p",
+                "idlab-core",
+                "--target",
+                "wasm32-unknown-unknown",
+            ]),
+        ),
+        ("browser tests", Box::new(browser_tests::web_tests)),
+        ("release dist/", Box::new(page::build)),
+        ("screenshot (WebGL2)", shoot("webgl2")),
+        ("screenshot (WebGPU)", shoot("webgpu")),
+    ]
+}
+
+/// Runs one stage of [`test`], printing how long it took.
+fn stage(
+    times: &mut Vec<(&'static str, f64)>,
+    name: &'static str,
+    f: impl FnOnce() -> Result<(), ()>,
+) -> Result<(), ()> {
+    eprintln!("xtask: == {name}");
+    let started = Instant::now();
+    let result = f();
+    let s = started.elapsed().as_secs_f64();
+    eprintln!(
+        "xtask: == {name}: {} in {s:.0} s",
+        if result.is_ok() { "ok" } else { "FAILED" }
+    );
+    times.push((name, s));
+    result
+}
+
+/// Everything CI checks, cheapest first; installs the page's tools (and Chromium) first.
+pub fn test() -> Result<(), ()> {
+    let started = Instant::now();
+    let mut times = Vec::new();
+    let result = stages()
+        .into_iter()
+        .try_for_each(|(name, f)| stage(&mut times, name, f));
+    eprintln!("xtask: stage times:");
+    for (name, s) in &times {
+        eprintln!("xtask:   {s:>6.0} s  {name}");
+    }
+    eprintln!("xtask:   {:>6.0} s  total", started.elapsed().as_secs_f64());
+    match result {
+        Ok(()) => eprintln!("xtask: all checks passed"),
+        Err(()) => eprintln!("xtask: checks FAILED"),
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stages_run_in_their_order() {
+        let names: Vec<&str> = stages().iter().map(|(name, _)| *name).collect();
+        assert_eq!(
+            names,
+            [
+                "format",
+                "setup-web (tools, Chromium)",
+                "clippy (native)",
+                "clippy (wasm32, idlab-web)",
+                "native tests",
+                "no_std build (thumbv7em)",
+                "core build (wasm32)",
+                "browser tests",
+                "release dist/",
+                "screenshot (WebGL2)",
+                "screenshot (WebGPU)",
+            ]
+        );
+    }
+}

@@ -1,0 +1,183 @@
+//! `cargo xtask build`: the page's release `dist/` and the size of its wasm.
+
+use std::io::{self, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use flate2::{write::GzEncoder, Compression};
+
+use crate::root;
+use crate::tools::{path_with_binaryen, setup_web};
+
+/// The release build's output, under the workspace root.
+const DIST: &str = "dist";
+
+/// The release `dist/` directory.
+pub fn dist() -> PathBuf {
+    root().join(DIST)
+}
+
+/// The release `dist/`, if it has been built (it has an index.html); says how to build it
+/// otherwise.
+pub fn built_dist() -> Result<PathBuf, ()> {
+    let dist = dist();
+    if dist.join("index.html").exists() {
+        Ok(dist)
+    } else {
+        eprintln!(
+            "xtask: {} has no index.html; run `cargo xtask build`",
+            dist.display()
+        );
+        Err(())
+    }
+}
+
+/// `cargo xtask build`: a release `dist/` whose paths are relative (`--public-url ./`), so it
+/// works from any sub-path (GitHub Pages) and requests nothing from other hosts.
+pub fn build() -> Result<(), ()> {
+    setup_web(false)?;
+    eprintln!("xtask: $ trunk build --release --public-url ./");
+    let status = Command::new("trunk")
+        .args(["build", "--release", "--public-url", "./"])
+        .current_dir(root())
+        .env("PATH", path_with_binaryen())
+        .status();
+    match status {
+        Ok(s) if s.success() => {}
+        other => {
+            eprintln!("xtask: trunk build failed ({other:?})");
+            return Err(());
+        }
+    }
+    report_sizes(&dist());
+    Ok(())
+}
+
+/// Counts the bytes written through it.
+struct Counter(u64);
+
+impl Write for Counter {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0 += buf.len() as u64;
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The size in bytes of `data` gzipped at level 9 (as `gzip -9`; deflate implementations
+/// differ by a few bytes in a thousand).
+pub fn gzip_len(mut data: impl Read) -> io::Result<u64> {
+    let mut gz = GzEncoder::new(Counter(0), Compression::best());
+    io::copy(&mut data, &mut gz)?;
+    Ok(gz.finish()?.0)
+}
+
+/// Each .wasm in `dir` with its raw and gzipped (level 9) size in bytes.
+pub fn wasm_sizes(dir: &Path) -> Vec<(PathBuf, u64, Option<u64>)> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.extension().is_some_and(|e| e == "wasm") {
+            let raw = entry.metadata().map(|m| m.len()).unwrap_or(0);
+            let gz = std::fs::File::open(&path).and_then(gzip_len).ok();
+            out.push((path, raw, gz));
+        }
+    }
+    out
+}
+
+/// One line of [`report_sizes`].
+fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
+    let mb = |b: u64| b as f64 / 1_000_000.0;
+    match gz {
+        Some(gz) => format!(
+            "xtask: {}: {:.2} MB raw, {:.2} MB gzipped",
+            path.display(),
+            mb(raw),
+            mb(gz)
+        ),
+        None => format!("xtask: {}: {:.2} MB raw", path.display(), mb(raw)),
+    }
+}
+
+/// Prints each .wasm in `dir` with its raw and gzipped (level 9) size.
+fn report_sizes(dir: &Path) {
+    for (path, raw, gz) in wasm_sizes(dir) {
+        eprintln!("{}", size_line(&path, raw, gz));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use flate2::read::GzDecoder;
+
+    /// A pseudo-random (incompressible) byte string.
+    fn noise(n: usize) -> Vec<u8> {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x as u8
+            })
+            .collect()
+    }
+
+    #[test]
+    fn gzip_len_is_the_length_of_a_gzip_stream_that_decodes_back() {
+        let data = [b"idlab ".repeat(10_000), noise(10_000)].concat();
+        let len = gzip_len(&data[..]).expect("gzip in memory");
+        let mut gz = GzEncoder::new(Vec::new(), Compression::best());
+        gz.write_all(&data).expect("gzip in memory");
+        let stream = gz.finish().expect("gzip in memory");
+        assert_eq!(len, stream.len() as u64);
+        let mut back = Vec::new();
+        GzDecoder::new(&stream[..])
+            .read_to_end(&mut back)
+            .expect("gunzip");
+        assert_eq!(back, data);
+        // The repeated text shrinks to almost nothing, the noise not at all.
+        assert!(len > 10_000 && len < 10_500, "{len}");
+    }
+
+    #[test]
+    fn an_empty_input_is_a_gzip_header_and_trailer() {
+        // 10 bytes of header, 2 of an empty deflate block, 8 of CRC and length.
+        assert_eq!(gzip_len(io::empty()).expect("gzip in memory"), 20);
+    }
+
+    #[test]
+    fn wasm_sizes_lists_only_the_wasm_files() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-sizes-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        std::fs::write(dir.join("app_bg.wasm"), noise(4000)).expect("write");
+        std::fs::write(dir.join("index.html"), "<!doctype html>").expect("write");
+        let sizes = wasm_sizes(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(sizes.len(), 1);
+        let (path, raw, gz) = &sizes[0];
+        assert!(path.ends_with("app_bg.wasm"));
+        assert_eq!(*raw, 4000);
+        let gz = gz.expect("gzipped size");
+        assert!(gz > 4000 && gz < 4100, "noise does not compress: {gz}");
+    }
+
+    #[test]
+    fn size_lines_read_in_megabytes() {
+        assert_eq!(
+            size_line(Path::new("dist/a_bg.wasm"), 2_345_678, Some(834_567)),
+            "xtask: dist/a_bg.wasm: 2.35 MB raw, 0.83 MB gzipped"
+        );
+        assert_eq!(
+            size_line(Path::new("dist/a_bg.wasm"), 1_000_000, None),
+            "xtask: dist/a_bg.wasm: 1.00 MB raw"
+        );
+    }
+}

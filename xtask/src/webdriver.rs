@@ -1,0 +1,204 @@
+//! A WebDriver client for headless Chromium: Debian's chromedriver on a free local port,
+//! spoken to over ureq (plain HTTP to 127.0.0.1) with serde_json bodies, and the served
+//! `dist/` on another port.
+
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+use serde_json::{json, Value};
+
+use crate::page::built_dist;
+use crate::serve::serve_dir;
+use crate::tools::{ensure_chromium, CHROMEDRIVER};
+
+mod wire;
+use wire::{agent, capabilities, http, screenshot_png, script_body, script_value, session_id};
+
+/// How long the page may take to its first frame (or its error banner).
+const FIRST_FRAME_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// How the served page started.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PageStart {
+    /// It drew its first frame: the backend it shows and `<body data-first-frame-ms>`.
+    Ready {
+        /// "WebGPU" or "WebGL2", from `<body data-backend>`.
+        backend: String,
+        /// ms from navigation start to the first rendered frame.
+        first_frame_ms: f64,
+    },
+    /// It shows its error banner, with this text.
+    Error(String),
+}
+
+fn free_port() -> Option<u16> {
+    TcpListener::bind(("127.0.0.1", 0))
+        .ok()?
+        .local_addr()
+        .ok()
+        .map(|a| a.port())
+}
+
+/// A headless Chromium driven through Debian's chromedriver (WebDriver over HTTP), with
+/// `dist/` served on a free local port and a fresh profile. Dropping it ends the session,
+/// stops chromedriver and removes the profile.
+pub struct Browser {
+    driver: Child,
+    agent: ureq::Agent,
+    driver_port: u16,
+    site_port: u16,
+    session: String,
+    profile: PathBuf,
+}
+
+impl Browser {
+    /// Serves `dist/` (which must have been built), starts chromedriver and a session.
+    pub fn start() -> Result<Browser, ()> {
+        ensure_chromium()?;
+        let dist = built_dist()?;
+        let Ok(listener) = TcpListener::bind(("127.0.0.1", 0)) else {
+            eprintln!("xtask: cannot listen on 127.0.0.1");
+            return Err(());
+        };
+        let Ok(site_port) = listener.local_addr().map(|a| a.port()) else {
+            return Err(());
+        };
+        std::thread::spawn(move || serve_dir(listener, dist));
+        let Some(driver_port) = free_port() else {
+            eprintln!("xtask: no free port for chromedriver");
+            return Err(());
+        };
+        let driver = Command::new(CHROMEDRIVER)
+            .arg(format!("--port={driver_port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .map_err(|e| eprintln!("xtask: cannot start {CHROMEDRIVER}: {e}"))?;
+        static SESSIONS: AtomicU32 = AtomicU32::new(0);
+        let n = SESSIONS.fetch_add(1, Ordering::Relaxed);
+        let profile =
+            std::env::temp_dir().join(format!("idlab-chromium-{}-{n}", std::process::id()));
+        let mut browser = Browser {
+            driver,
+            agent: agent(),
+            driver_port,
+            site_port,
+            session: String::new(),
+            profile,
+        };
+        let caps = capabilities(&browser.profile);
+        let url = format!("http://127.0.0.1:{driver_port}/session");
+        // chromedriver takes a moment to listen.
+        for _ in 0..100 {
+            if let Ok(body) = http(&browser.agent, "POST", &url, &caps) {
+                let reply: Value = serde_json::from_str(&body).unwrap_or(Value::Null);
+                match session_id(&reply) {
+                    Some(id) => {
+                        browser.session = id.to_string();
+                        return Ok(browser);
+                    }
+                    None => {
+                        eprintln!("xtask: chromedriver gave no session: {body}");
+                        return Err(());
+                    }
+                }
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        eprintln!("xtask: chromedriver did not answer on port {driver_port}");
+        Err(())
+    }
+
+    /// One WebDriver command of this session (`suffix` after `/session/{id}`); its reply.
+    fn command(&self, method: &str, suffix: &str, body: &Value) -> Result<Value, ()> {
+        let url = format!(
+            "http://127.0.0.1:{}/session/{}{suffix}",
+            self.driver_port, self.session
+        );
+        let text = http(&self.agent, method, &url, body)
+            .map_err(|e| eprintln!("xtask: webdriver {method} {suffix}: {e}"))?;
+        serde_json::from_str(&text)
+            .map_err(|e| eprintln!("xtask: webdriver {method} {suffix}: {e}: {text}"))
+    }
+
+    /// Navigates to the served page with `query` (e.g. `?backend=webgl2`).
+    pub fn open(&self, query: &str) -> Result<(), ()> {
+        let url = format!("http://127.0.0.1:{}/{query}", self.site_port);
+        self.command("POST", "/url", &json!({ "url": url }))
+            .map(|_| ())
+    }
+
+    fn script(&self, suffix: &str, script: &str) -> Result<String, ()> {
+        let reply = self.command("POST", suffix, &script_body(script))?;
+        script_value(&reply)
+            .map(str::to_string)
+            .map_err(|msg| eprintln!("xtask: {msg}"))
+    }
+
+    /// Runs `script` (a function body) in the page; it must return a string.
+    pub fn run(&self, script: &str) -> Result<String, ()> {
+        self.script("/execute/sync", script)
+    }
+
+    /// Runs `script` in the page; it finishes by calling its last argument with a string.
+    pub fn run_async(&self, script: &str) -> Result<String, ()> {
+        self.script("/execute/async", script)
+    }
+
+    /// Waits until the page has drawn its first frame or shows its error banner; Err after
+    /// [`FIRST_FRAME_TIMEOUT`] without either.
+    pub fn wait_for_start(&self) -> Result<PageStart, ()> {
+        let probe = "const b = document.body; const e = document.getElementById('error-banner'); \
+            if (e && !e.hidden) return 'error|' + e.textContent; \
+            if (b && b.dataset.firstFrameMs) return 'ready|' + b.dataset.backend + '|' + b.dataset.firstFrameMs; \
+            return 'wait';";
+        let started = Instant::now();
+        loop {
+            let state = self.run(probe)?;
+            if let Some(rest) = state.strip_prefix("ready|") {
+                let (backend, ms) = rest.split_once('|').unwrap_or((rest, ""));
+                return Ok(PageStart::Ready {
+                    backend: backend.to_string(),
+                    first_frame_ms: ms.parse().unwrap_or(f64::NAN),
+                });
+            }
+            if let Some(msg) = state.strip_prefix("error|") {
+                return Ok(PageStart::Error(msg.to_string()));
+            }
+            if started.elapsed() > FIRST_FRAME_TIMEOUT {
+                eprintln!(
+                    "xtask: the page drew no frame within {} s",
+                    FIRST_FRAME_TIMEOUT.as_secs()
+                );
+                return Err(());
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Saves a PNG of the window to `out`; returns its size in bytes.
+    pub fn screenshot(&self, out: &Path) -> Result<usize, ()> {
+        let reply = self.command("GET", "/screenshot", &Value::Null)?;
+        let png = screenshot_png(&reply)
+            .ok_or_else(|| eprintln!("xtask: no image in the screenshot answer"))?;
+        if let Some(dir) = out.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        std::fs::write(out, &png).map_err(|e| eprintln!("xtask: write {}: {e}", out.display()))?;
+        Ok(png.len())
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        if !self.session.is_empty() {
+            let _ = self.command("DELETE", "", &Value::Null);
+        }
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+        let _ = std::fs::remove_dir_all(&self.profile);
+    }
+}
