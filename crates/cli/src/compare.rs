@@ -5,12 +5,12 @@ use std::fmt::Write;
 
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use idlab_core::metrics::{metrics, Metrics};
-use idlab_core::presets::{self, PlantOptions};
-use idlab_core::reference::ReferenceSample;
-use idlab_core::scenario::{
+use idlab_core::lab::scenario::{
     CircleSpec, ControllerKind, ControllerSpec, ReferenceSpec, RobotPreset, Scenario,
 };
+use idlab_core::presets::{self, PlantOptions};
+use idlab_core::reference::ReferenceSample;
+use idlab_core::sim::metrics::{metrics, Metrics};
 use idlab_core::{forward_kinematics, gravity_torque, JointKind, Robot, Workspace};
 
 use crate::{InputError, Report};

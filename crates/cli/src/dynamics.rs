@@ -1,7 +1,7 @@
 //! `idlab dynamics`: every matrix of the equations of motion at one state.
 
 use clap::Args;
-use idlab_core::{dynamics, rnea, Workspace};
+use idlab_core::{all_terms, rnea, Workspace};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -58,7 +58,7 @@ pub fn run(a: &DynamicsArgs) -> Result<String, InputError> {
         .map(|s| args::vector("--qdd", s, n))
         .transpose()?;
     let mut ws = Workspace::new(&robot);
-    dynamics(&robot, &mut ws, &q, &qd);
+    all_terms(&robot, &mut ws, &q, &qd);
     let tau = qdd.as_ref().map(|qdd| {
         // rnea gives D qdd + C qd + phi; add the motor terms J qdd + B qd.
         rnea(&robot, &mut ws, &qd, qdd);

@@ -4,13 +4,13 @@ use std::io::Write;
 
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use idlab_core::ik::{Elbow, Scara};
-use idlab_core::metrics::metrics;
-use idlab_core::presets;
-use idlab_core::scenario::{
+use idlab_core::lab::scenario::{
     CircleSpec, ControllerKind, GainSet, PathSpec, ReferenceSpec, RobotPreset, Scenario,
     ScenarioError,
 };
+use idlab_core::presets;
+use idlab_core::scara_ik::{Elbow, Scara};
+use idlab_core::sim::metrics::metrics;
 use serde::Serialize;
 
 use crate::{args, InputError, Report};
@@ -366,7 +366,7 @@ fn scenario(a: &SimulateArgs) -> Result<(Scenario, Provenance), InputError> {
         (Some(file), speed) => {
             let (points, lines) = path_file(file)?;
             check_path_points(&s, file, &points, &lines)?;
-            let speed = speed.unwrap_or(idlab_core::scenario::DEFAULT_PATH_SPEED);
+            let speed = speed.unwrap_or(idlab_core::lab::scenario::DEFAULT_PATH_SPEED);
             s.reference = ReferenceSpec::Path(PathSpec { points, speed });
             p.note("reference", "--path", file);
             if let Some(v) = a.speed {

@@ -8,7 +8,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use idlab_core::{
-    christoffel, coriolis_matrix, crba, dynamics, forward_dynamics, forward_kinematics,
+    all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
     gravity_torque, inertia_sum, jacobians, presets, rnea, Orientation, Robot, Workspace,
 };
 
@@ -99,8 +99,8 @@ fn bench_robot(robot: &Robot, filter: Option<&str>) {
             }),
         ),
         (
-            "all sheet matrices (dynamics)",
-            Box::new(|ws| dynamics(robot, ws, black_box(&q), black_box(&qd))),
+            "all sheet matrices (all_terms)",
+            Box::new(|ws| all_terms(robot, ws, black_box(&q), black_box(&qd))),
         ),
     ];
     for (name, mut f) in rows {
@@ -119,9 +119,9 @@ fn bench_simulation(filter: Option<&str>) {
     use idlab_core::control::{
         ComputedTorque, Controller, GravityCompensation, PdGravity, Pid, PidGains, TaskSpace,
     };
-    use idlab_core::ik::Elbow;
     use idlab_core::presets::PlantOptions;
     use idlab_core::reference::{Reference, TaskPath};
+    use idlab_core::scara_ik::Elbow;
     use idlab_core::{Session, SessionConfig};
 
     let v = Orientation::Vertical;

@@ -1,8 +1,8 @@
 //! Runs 20,000 physics steps of the SCARA under computed torque (for profilers).
 use idlab_core::control::{ComputedTorque, Controller};
-use idlab_core::ik::Elbow;
 use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::{Reference, TaskPath};
+use idlab_core::scara_ik::Elbow;
 use idlab_core::{Orientation, Session, SessionConfig};
 
 fn main() {

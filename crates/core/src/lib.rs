@@ -1,95 +1,56 @@
 //! # idlab-core
 //!
-//! The dynamics and control core of idlab, the inverse dynamics lab.
+//! The dynamics and control core of idlab, the inverse dynamics lab: the SCARA lab that a
+//! university robotics course ran in the SimTwo simulator (the *seed report*, whose equation
+//! numbers the doc comments cite), rebuilt on a general dynamics core for serial arms in
+//! standard Denavit-Hartenberg form (Spong's convention, the seed's Table 1).
 //!
-//! A [`Robot`] is an immutable, validated serial chain in standard Denavit-Hartenberg form
-//! (Spong's convention, the seed report's Table 1). A [`Workspace`] is allocated once from it;
-//! every algorithm writes its result there, so the per-step routines never touch the heap.
+//! The crate is in layers; each folder uses only the ones above it in this table (`cargo xtask
+//! layers` checks it):
 //!
-//! | quantity | routine | lands in |
-//! |---|---|---|
-//! | link and centre-of-mass frames | [`forward_kinematics`] | `ws.frames`, `ws.com` |
-//! | centre-of-mass Jacobians (eq. 12-13), tool Jacobian | [`jacobians`] | `ws.jv`, `ws.jw`, `ws.jacobian` |
-//! | D(q) by the textbook sum (eq. 14) | [`inertia_sum`] | `ws.d` |
-//! | D(q) by the composite rigid body algorithm | [`crba`] | `ws.d` |
-//! | Christoffel symbols (eq. 20), C(q, qd) (eq. 22) | [`christoffel`], [`coriolis_matrix`] | `ws.christoffel`, `ws.c` |
-//! | phi(q) (eq. 18) | [`gravity_torque`] | `ws.phi` |
-//! | recursive Newton-Euler | [`rnea`] | `ws.tau` |
-//! | M = D + J, B (eq. 23-24) | [`motor_terms`] | `ws.m`, `ws.b` |
-//! | forward dynamics | [`forward_dynamics`] | `ws.qdd` |
-//! | kinetic and potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
+//! | layer | what it holds |
+//! |---|---|
+//! | [`model`] | the validated, immutable [`Robot`], the [`Workspace`] every algorithm writes into, robot files, presets |
+//! | [`algorithm`] | pure dynamics, one per file: kinematics, Jacobians, CRBA, Christoffel/C, phi, RNEA, forward dynamics, energies, SCARA IK |
+//! | [`reference`] | what the robot should do: joint and task set points, quintic moves, circles and polylines |
+//! | [`control`] | controllers: joint PID, computed torque, gravity compensation, PD + gravity, task space, manual |
+//! | [`sim`] | time: the [`Session`] that steps a plant under a controller, with motors, friction, pen, log, metrics |
+//! | [`lab`] | the SimTwo sheet over a session (cells, buttons, readouts) and scenario files |
+//!
+//! A [`Workspace`] is allocated once from its robot; the per-step routines never touch the heap.
 //!
 //! ```
-//! use idlab_core::{presets, Orientation, Workspace, dynamics};
+//! use idlab_core::{all_terms, presets, Orientation, Workspace};
 //! let robot = presets::scara(Orientation::Vertical);
 //! let mut ws = Workspace::new(&robot);
-//! dynamics(&robot, &mut ws, &[0.3, -0.7, 0.05], &[1.0, -2.0, 0.3]);
+//! all_terms(&robot, &mut ws, &[0.3, -0.7, 0.05], &[1.0, -2.0, 0.3]);
 //! assert!(ws.m[(0, 0)] > ws.m[(1, 1)]);
 //! ```
 #![no_std]
-#![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
 extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
-mod actuator;
-mod christoffel;
-mod crba;
-mod energy;
-mod error;
-mod forward;
-mod gravity;
-mod inertia_sum;
-mod jacobian;
-mod kinematics;
 mod math;
-mod motor;
-mod rnea;
-mod robot;
-mod workspace;
 
+pub mod algorithm;
 pub mod control;
-pub mod ik;
-#[cfg(feature = "serde")]
-pub mod json;
 pub mod lab;
-pub mod metrics;
-pub mod presets;
+pub mod model;
 pub mod reference;
+pub mod sim;
+
+pub use algorithm::{
+    all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_dynamics_undamped,
+    forward_kinematics, gravity_torque, inertia_sum, jacobians, kinetic_energy,
+    motor_inverse_dynamics, motor_terms, potential_energy, rnea, scara_ik, tool_acceleration,
+    DynamicsError, IkError,
+};
 #[cfg(feature = "serde")]
-pub mod scenario;
-pub mod session;
-
-pub use actuator::{torque_drive, voltage_drive, MotorOutput};
-pub use christoffel::{christoffel, coriolis_matrix};
-pub use crba::crba;
-pub use energy::{kinetic_energy, potential_energy};
-pub use error::{DynamicsError, IkError, ModelError, ReferenceError};
-pub use forward::{forward_dynamics, rigid_forward_dynamics};
-pub use gravity::gravity_torque;
-pub use inertia_sum::inertia_sum;
-pub use jacobian::jacobians;
-pub use kinematics::forward_kinematics;
-pub use motor::motor_terms;
-pub use presets::Orientation;
-pub use rnea::rnea;
-pub use robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
-pub use session::{Session, SessionConfig, SessionError};
-pub use workspace::Workspace;
-
-/// Every matrix the sheet shows, at one state: kinematics, Jacobians, D (CRBA), C (Christoffel
-/// symbols), phi, M = D + J and B, and C qd.
-///
-/// Results land in `ws.d`, `ws.c`, `ws.phi`, `ws.m`, `ws.b` and `ws.cqd`.
-pub fn dynamics(robot: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64]) {
-    forward_kinematics(robot, ws, q);
-    jacobians(robot, ws);
-    crba(robot, ws);
-    christoffel(robot, ws);
-    coriolis_matrix(ws, qd);
-    gravity_torque(robot, ws);
-    motor_terms(robot, ws);
-    let qd = nalgebra::DVectorView::from_slice(qd, robot.dof());
-    ws.c.mul_to(&qd, &mut ws.cqd);
-}
+pub use model::json;
+pub use model::{
+    box_inertia, presets, JointKind, Limits, Link, ModelError, Motor, Orientation, Robot, Workspace,
+};
+pub use reference::ReferenceError;
+pub use sim::{torque_drive, voltage_drive, MotorOutput, Session, SessionConfig, SessionError};

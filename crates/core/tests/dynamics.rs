@@ -6,7 +6,7 @@ mod common;
 
 use common::{max_diff, robots, Rng};
 use idlab_core::{
-    christoffel, coriolis_matrix, crba, dynamics, forward_dynamics, forward_kinematics,
+    all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
     gravity_torque, inertia_sum, jacobians, kinetic_energy, motor_terms, potential_energy, presets,
     rnea, Orientation, Robot, Workspace,
 };
@@ -74,7 +74,7 @@ fn scara_matches_seed_closed_forms() {
         for _ in 0..200 {
             let q = rng.vec(3, -3.2, 3.2);
             let qd = rng.vec(3, -3.0, 3.0);
-            dynamics(&robot, &mut ws, &q, &qd);
+            all_terms(&robot, &mut ws, &q, &qd);
             let (c1, s2, c2) = (q[0].cos(), q[1].sin(), q[1].cos());
             let c12 = (q[0] + q[1]).cos();
             let d11 = m1 * lc1 * lc1
@@ -210,7 +210,7 @@ fn rnea_equals_m_qdd_plus_c_qd_plus_phi() {
         let mut ws = Workspace::new(&robot);
         for _ in 0..STATES {
             let (q, qd, qdd) = random_state(&mut rng, n);
-            dynamics(&robot, &mut ws, &q, &qd);
+            all_terms(&robot, &mut ws, &q, &qd);
             let want = &ws.d * DVector::from_column_slice(&qdd) + &ws.cqd + &ws.phi;
             let got = tau(&robot, &mut ws, &q, &qd, &qdd);
             assert_close(
@@ -303,7 +303,7 @@ fn mdot_minus_two_c_is_skew_symmetric() {
         for _ in 0..STATES {
             let (q, qd, _) = random_state(&mut rng, n);
             let md = mdot(&robot, &mut ws, &q, &qd);
-            dynamics(&robot, &mut ws, &q, &qd);
+            all_terms(&robot, &mut ws, &q, &qd);
             let c = ws.c.clone();
             let c_ct = &c + c.transpose();
             assert_close(
@@ -376,7 +376,7 @@ fn kinetic_energy_is_half_qd_m_qd() {
         let mut ws = Workspace::new(&robot);
         for _ in 0..STATES {
             let (q, qd, _) = random_state(&mut rng, n);
-            dynamics(&robot, &mut ws, &q, &qd);
+            all_terms(&robot, &mut ws, &q, &qd);
             let v = DVector::from_column_slice(&qd);
             let want = 0.5 * v.dot(&(&ws.m * &v));
             let got = kinetic_energy(&robot, &ws, &qd);

@@ -5,7 +5,7 @@
 mod common;
 
 use common::Rng;
-use idlab_core::ik::{Elbow, Scara};
+use idlab_core::scara_ik::{Elbow, Scara};
 use idlab_core::{forward_kinematics, presets, IkError, Orientation, Workspace};
 
 const ROUND_TRIP_TOL_M: f64 = 1e-12;

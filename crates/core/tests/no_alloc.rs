@@ -6,7 +6,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use idlab_core::{
-    christoffel, coriolis_matrix, crba, dynamics, forward_dynamics, forward_kinematics,
+    all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
     gravity_torque, inertia_sum, jacobians, kinetic_energy, motor_terms, potential_energy, presets,
     rnea, Orientation, Workspace,
 };
@@ -73,7 +73,7 @@ fn algorithms_do_not_allocate() {
             rnea(&robot, &mut ws, &qd, &qdd);
             sink += kinetic_energy(&robot, &ws, &qd) + potential_energy(&robot, &ws);
             forward_dynamics(&robot, &mut ws, qk, &qd, &u).unwrap();
-            dynamics(&robot, &mut ws, qk, &qd);
+            all_terms(&robot, &mut ws, qk, &qd);
             sink += ws.qdd[0] + ws.cqd[0];
         }
         let after = allocations();
@@ -94,9 +94,9 @@ fn simulation_steps_do_not_allocate() {
         CommandKind, ComputedTorque, Controller, GravityCompensation, Manual, PdGravity, Pid,
         PidGains, TaskSpace,
     };
-    use idlab_core::ik::Elbow;
     use idlab_core::presets::PlantOptions;
     use idlab_core::reference::{Reference, TaskPath};
+    use idlab_core::scara_ik::Elbow;
     use idlab_core::{Session, SessionConfig};
 
     let v = Orientation::Vertical;

@@ -6,11 +6,11 @@
 use idlab_core::control::{
     CommandKind, ComputedTorque, Controller, GravityCompensation, Manual, Pid, PidGains, TaskSpace,
 };
-use idlab_core::ik::{Elbow, Scara};
-use idlab_core::metrics::metrics;
 use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::{Reference, TaskPath};
-use idlab_core::session::{ForceKind, LogColumn, PointForce};
+use idlab_core::scara_ik::{Elbow, Scara};
+use idlab_core::sim::metrics::metrics;
+use idlab_core::sim::{ForceKind, LogColumn, PointForce};
 use idlab_core::{
     forward_kinematics, gravity_torque, kinetic_energy, potential_energy, Orientation, Robot,
     Session, SessionConfig, SessionError, Workspace,
@@ -245,7 +245,7 @@ fn friction_leaves_computed_torque_inside_its_dead_band_and_a_larger_wn_shrinks_
         let q = s.q().to_vec();
         let mut ws_m = Workspace::new(&model);
         let mut ws_p = Workspace::new(&plant);
-        idlab_core::dynamics(&model, &mut ws_m, &q, &[0.0; 3]);
+        idlab_core::all_terms(&model, &mut ws_m, &q, &[0.0; 3]);
         forward_kinematics(&plant, &mut ws_p, &q);
         gravity_torque(&plant, &mut ws_p);
         for k in 0..3 {
@@ -272,7 +272,7 @@ fn friction_leaves_computed_torque_inside_its_dead_band_and_a_larger_wn_shrinks_
     // The size is about Fc / (M_kk wn^2): joint 2's band at wn = 5 is about 2.6 degrees.
     let model = presets::scara_model(v);
     let mut ws = Workspace::new(&model);
-    idlab_core::dynamics(&model, &mut ws, &START, &[0.0; 3]);
+    idlab_core::all_terms(&model, &mut ws, &START, &[0.0; 3]);
     assert!(small[1].abs() < 1.5 * 0.03 / (0.0267 * WN * WN));
 }
 

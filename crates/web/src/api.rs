@@ -12,7 +12,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use idlab_core::scenario::Scenario;
+use idlab_core::lab::scenario::Scenario;
 use wasm_bindgen::prelude::*;
 
 use crate::state::PageState;
@@ -88,7 +88,10 @@ impl ScriptApi {
     /// Types `text` into the cell `id` (as the page does); throws with the reason if refused.
     #[wasm_bindgen(js_name = setCell)]
     pub fn set_cell(&self, id: &str, text: &str) -> Result<(), JsError> {
-        let result = self.state.borrow_mut().lab.set_cell(id, text);
+        let cell: idlab_core::lab::Cell = id
+            .parse()
+            .map_err(|e| JsError::new(&format!("setCell: {e}")))?;
+        let result = self.state.borrow_mut().lab.set_cell(cell, text);
         if let Some(document) = web_sys::window().and_then(|w| w.document()) {
             if let Some(input) = document
                 .get_element_by_id(id)
@@ -109,7 +112,12 @@ impl ScriptApi {
     pub fn press(&self, id: &str) -> Result<(), JsError> {
         let mut s = self.state.borrow_mut();
         s.shown_t_s = -1.0;
-        s.lab.press(id).map_err(|e| JsError::new(&e.to_string()))
+        let button: idlab_core::lab::Button = id
+            .parse()
+            .map_err(|e| JsError::new(&format!("press: {e}")))?;
+        s.lab
+            .press(button)
+            .map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// Pauses (false) or runs (true) the clock.

@@ -5,7 +5,7 @@
 use std::cell::RefCell;
 use std::rc::{Rc, Weak};
 
-use idlab_core::session::{ForceKind, PointForce};
+use idlab_core::sim::{ForceKind, PointForce};
 use idlab_core::Orientation;
 use idlab_render::{wgpu, Camera, Renderer, TracePoint, Viewport};
 use nalgebra::{Point3, Vector3};
@@ -191,7 +191,7 @@ impl State {
         let trace = session.trace();
         let added = session.trace_added();
         let new = ((added - self.trace_synced) as usize).min(trace.len());
-        let to_point = |p: &idlab_core::session::TracePoint| TracePoint {
+        let to_point = |p: &idlab_core::sim::TracePoint| TracePoint {
             x: p.x_m as f32,
             y: p.y_m as f32,
             rgb: p.color.map(|c| f32::from(c) / 255.0),

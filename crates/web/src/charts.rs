@@ -1,7 +1,7 @@
 //! Live time charts of the log, one sample per control period: q and q_d, error, u, voltage
 //! and current per joint; freeze, clear, and export as CSV (the log) or PNG (the charts).
 
-use idlab_core::session::{Log, LogColumn};
+use idlab_core::sim::{Log, LogColumn};
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, Document, HtmlCanvasElement};
 

@@ -1,7 +1,7 @@
 //! The SCARA as the renderer sees it: link boxes, joint housings and the pen, placed by the
 //! core's forward kinematics. Plain math, compiled and tested natively too.
 
-use idlab_core::ik::{Elbow, Scara};
+use idlab_core::scara_ik::{Elbow, Scara};
 use idlab_core::{forward_kinematics, Robot, Workspace};
 use idlab_render::{Body, Camera, Frame, Rgba, Table, TracePoint};
 use nalgebra::{Matrix3, Matrix4, Vector3};

@@ -8,58 +8,12 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use idlab_core::lab::Readouts;
+use idlab_core::lab::{Button, Cell, Readouts, Switch};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{Document, Element, Event, EventTarget, HtmlInputElement};
 
 use crate::state::PageState;
-
-/// Cells whose text goes to `Lab::set_cell` on change.
-pub const CELLS: [&str; 22] = [
-    "setpoint-x",
-    "setpoint-y",
-    "setpoint-z",
-    "wn-1",
-    "wn-2",
-    "wn-3",
-    "dk-q1",
-    "dk-q2",
-    "dk-q3",
-    "ik-x",
-    "ik-y",
-    "ik-z",
-    "volt-1",
-    "volt-2",
-    "volt-3",
-    "torque-1",
-    "torque-2",
-    "torque-3",
-    "pen-up-value",
-    "pen-down-value",
-    "payload",
-    "control-period",
-];
-
-/// Buttons that go to `Lab::press`.
-pub const BUTTONS: [&str; 16] = [
-    "id-toggle",
-    "change-ref",
-    "zero",
-    "pen-up",
-    "pen-down",
-    "dk-go",
-    "ik-go",
-    "volt-set-1",
-    "volt-set-2",
-    "volt-set-3",
-    "volt-stop",
-    "torque-set-1",
-    "torque-set-2",
-    "torque-set-3",
-    "torque-stop",
-    "trace-clear",
-];
 
 /// Class of a refused cell.
 pub const BAD: &str = "bad";
@@ -288,21 +242,22 @@ fn parse_color(hex: &str) -> Option<[u8; 3]> {
 /// Binds every widget of the sheet to `state`.
 pub fn bind(document: &Document, state: &Rc<RefCell<PageState>>) -> Result<Sheet, String> {
     let mut listeners = Vec::new();
-    for id in CELLS {
+    for cell_id in Cell::ALL {
+        let id = cell_id.id();
         let cell = input(document, id)?;
         let (st, doc, el) = (state.clone(), document.clone(), cell.clone());
         listen(&mut listeners, &cell, "change", move |_| {
-            let result = st.borrow_mut().lab.set_cell(id, &el.value());
+            let result = st.borrow_mut().lab.set_cell(cell_id, &el.value());
             mark(&doc, id, result.as_ref().err().map(|e| e.message.as_str()));
         })?;
     }
-    for id in BUTTONS {
-        let button = element(document, id)?;
+    for pressed in Button::ALL {
+        let button = element(document, pressed.id())?;
         let (st, doc) = (state.clone(), document.clone());
         listen(&mut listeners, &button, "click", move |_| {
             let mut s = st.borrow_mut();
-            let result = s.lab.press(id);
-            if id == "ik-go" {
+            let result = s.lab.press(pressed);
+            if pressed == Button::IkGo {
                 set_text(
                     &doc,
                     "ik-msg",
@@ -318,16 +273,16 @@ pub fn bind(document: &Document, state: &Rc<RefCell<PageState>>) -> Result<Sheet
             refresh(&doc, &mut s);
         })?;
     }
-    for id in ["vertical", "gravity-only", "friction"] {
-        let check = input(document, id)?;
+    for switch in Switch::ALL {
+        let check = input(document, switch.id())?;
         let (st, el, doc) = (state.clone(), check.clone(), document.clone());
         listen(&mut listeners, &check, "change", move |_| {
             let on = el.checked();
             let mut s = st.borrow_mut();
-            match id {
-                "vertical" => s.lab.set_vertical(on),
-                "gravity-only" => s.lab.set_gravity_only(on),
-                _ => s.lab.set_friction(on),
+            if let Err(e) = s.lab.set_switch(switch, on) {
+                // The switch stays as the lab has it; the reason shows beside it.
+                el.set_checked(s.lab.switch(switch));
+                mark(&doc, switch.id(), Some(&e.to_string()));
             }
             s.shown_t_s = -1.0;
             refresh(&doc, &mut s);

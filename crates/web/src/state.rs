@@ -149,10 +149,10 @@ mod tests {
         assert_eq!(s.lab.session().t_s(), 0.0);
         s.running = true;
         // An unstable gain at the 40 ms period.
-        s.lab.set_vertical(true);
-        s.lab.set_cell("wn-1", "40").unwrap();
-        s.lab.set_cell("wn-2", "40").unwrap();
-        s.lab.press("id-toggle").unwrap();
+        s.lab.set_vertical(true).unwrap();
+        s.lab.set_cell("wn-1".parse().unwrap(), "40").unwrap();
+        s.lab.set_cell("wn-2".parse().unwrap(), "40").unwrap();
+        s.lab.press("id-toggle".parse().unwrap()).unwrap();
         s.advance(5.0, clock);
         assert!(
             s.stopped.as_deref().unwrap_or("").contains("diverged"),

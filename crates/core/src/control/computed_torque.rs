@@ -4,8 +4,8 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use super::{Command, CommandKind, ControlInput};
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// Outer loop aq = qdd_d + K0 (q_d - q) + K1 (qd_d - qd), K0 = diag(wn^2), K1 = diag(2 wn)
 /// (eq. 26, 28), written as aq = -K0 q - K1 qd + r with r = qdd_d + K0 q_d + K1 qd_d (eq. 27);
@@ -42,14 +42,38 @@ impl ComputedTorque {
         out: &mut Command,
     ) {
         let reference = input.reference;
-        for k in 0..model.dof() {
-            let (k0, k1) = (self.wn[k] * self.wn[k], 2.0 * self.wn[k]);
-            self.r[k] = reference.qdd[k] + k0 * reference.q[k] + k1 * reference.qd[k];
-            self.aq[k] = -k0 * input.q[k] - k1 * input.qd[k] + self.r[k];
-        }
+        outer_loop(
+            &self.wn,
+            [&reference.q, &reference.qd, &reference.qdd],
+            input.q,
+            input.qd,
+            &mut self.r,
+            &mut self.aq,
+        );
         inner_loop(model, ws, input.q, input.qd, &self.aq, &mut self.u);
         out.kind = CommandKind::Torque;
         out.values.copy_from_slice(&self.u);
+    }
+}
+
+/// The outer loop (eq. 26-28): r = qdd_d + K0 q_d + K1 qd_d and aq = -K0 q - K1 qd + r with
+/// K0 = diag(wn^2), K1 = diag(2 wn), for the reference `[q_d, qd_d, qdd_d]` and the measured
+/// `q`, `qd`. Lands in `r` and `aq`.
+///
+/// # Panics
+/// If a slice is shorter than `wn`.
+pub fn outer_loop(
+    wn: &[f64],
+    [q_d, qd_d, qdd_d]: [&[f64]; 3],
+    q: &[f64],
+    qd: &[f64],
+    r: &mut [f64],
+    aq: &mut [f64],
+) {
+    for k in 0..wn.len() {
+        let (k0, k1) = (wn[k] * wn[k], 2.0 * wn[k]);
+        r[k] = qdd_d[k] + k0 * q_d[k] + k1 * qd_d[k];
+        aq[k] = -k0 * q[k] - k1 * qd[k] + r[k];
     }
 }
 
@@ -62,13 +86,13 @@ pub(crate) fn inner_loop(
     aq: &[f64],
     u: &mut [f64],
 ) {
-    crate::dynamics(model, ws, q, qd);
+    crate::algorithm::all_terms(model, ws, q, qd);
     inner_loop_torque(ws, qd, aq, u);
 }
 
 /// The inner loop's u = M aq + C qd + B qd + phi from the matrices already in `ws`
-/// ([`crate::dynamics`] at the same state).
-pub(crate) fn inner_loop_torque(ws: &Workspace, qd: &[f64], aq: &[f64], u: &mut [f64]) {
+/// ([`crate::algorithm::all_terms`] at the same state).
+pub fn inner_loop_torque(ws: &Workspace, qd: &[f64], aq: &[f64], u: &mut [f64]) {
     let n = ws.dof();
     for k in 0..n {
         let mut s = ws.cqd[k] + ws.b[(k, k)] * qd[k] + ws.phi[k];

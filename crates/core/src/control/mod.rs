@@ -2,7 +2,7 @@
 //! writes a held command (zero-order hold until its next sample).
 
 mod computed_torque;
-mod gravity;
+mod gravity_compensation;
 mod manual;
 mod pd_gravity;
 mod pid;
@@ -11,17 +11,17 @@ mod task_space;
 use alloc::vec;
 use alloc::vec::Vec;
 
-pub(crate) use computed_torque::inner_loop_torque;
 pub use computed_torque::ComputedTorque;
-pub use gravity::GravityCompensation;
+pub use computed_torque::{inner_loop_torque, outer_loop};
+pub use gravity_compensation::GravityCompensation;
 pub use manual::Manual;
 pub use pd_gravity::PdGravity;
-pub use pid::{Derivative, Pid, PidGains};
+pub use pid::{Derivative, Pid, PidGains, SIMTWO_KD, SIMTWO_KP};
 pub use task_space::TaskSpace;
 
+use crate::model::Robot;
+use crate::model::Workspace;
 use crate::reference::ReferenceSample;
-use crate::robot::Robot;
-use crate::workspace::Workspace;
 
 /// What a command's values mean.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

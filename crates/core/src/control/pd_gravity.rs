@@ -3,8 +3,8 @@
 use alloc::vec::Vec;
 
 use super::{Command, CommandKind, ControlInput};
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// PD on the joint error (torque units: N m/rad, N m s/rad) plus the model's B qd and phi(q).
 ///
@@ -25,9 +25,9 @@ impl PdGravity {
     /// critical damping: Kp = M_kk(q0) wn^2, Kd = 2 M_kk(q0) wn.
     pub fn from_wn(model: &Robot, wn: &[f64], q0: &[f64]) -> PdGravity {
         let mut ws = Workspace::new(model);
-        crate::forward_kinematics(model, &mut ws, q0);
-        crate::crba(model, &mut ws);
-        crate::motor_terms(model, &mut ws);
+        crate::algorithm::forward_kinematics(model, &mut ws, q0);
+        crate::algorithm::crba(model, &mut ws);
+        crate::algorithm::motor_terms(model, &mut ws);
         let m: Vec<f64> = (0..model.dof()).map(|k| ws.m[(k, k)]).collect();
         PdGravity {
             kp: m.iter().zip(wn).map(|(m, w)| m * w * w).collect(),
@@ -42,7 +42,7 @@ impl PdGravity {
         input: &ControlInput,
         out: &mut Command,
     ) {
-        crate::dynamics(model, ws, input.q, input.qd);
+        crate::algorithm::all_terms(model, ws, input.q, input.qd);
         out.kind = CommandKind::Torque;
         let r = input.reference;
         for k in 0..model.dof() {

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 
 use super::{Command, CommandKind, ControlInput};
 use crate::math::sqrt;
-use crate::robot::Robot;
+use crate::model::Robot;
 
 /// How the derivative term is formed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -56,9 +56,9 @@ impl PidGains {
     /// B = r^2 (Bm + Kb Km / R)) critically damped: Kd = max(0, (2 sqrt(J K Kp) - B) / K).
     pub fn critically_damped(model: &Robot, kp: &[f64], q0: &[f64]) -> PidGains {
         let mut ws = crate::Workspace::new(model);
-        crate::forward_kinematics(model, &mut ws, q0);
-        crate::crba(model, &mut ws);
-        crate::motor_terms(model, &mut ws);
+        crate::algorithm::forward_kinematics(model, &mut ws, q0);
+        crate::algorithm::crba(model, &mut ws);
+        crate::algorithm::motor_terms(model, &mut ws);
         let kd = model
             .links()
             .iter()

@@ -6,8 +6,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::computed_torque::inner_loop;
 use super::{Command, CommandKind, ControlInput};
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// Largest damping of the pseudo-inverse J^+ = J^T (J J^T + lambda^2 I)^-1, m.
 pub const DLS_DAMPING_MAX_M: f64 = 0.05;
@@ -52,11 +52,9 @@ impl TaskSpace {
         out: &mut Command,
     ) {
         let n = model.dof();
-        crate::forward_kinematics(model, ws, input.q);
-        // Jdot qd: the tool's acceleration at qdd = 0 without gravity.
-        crate::rnea::rnea_with_gravity(model, ws, input.qd, &self.zeros, Vector3::zeros());
-        let jdot_qd = ws.acc[n];
-        crate::jacobians(model, ws);
+        crate::algorithm::forward_kinematics(model, ws, input.q);
+        let jdot_qd = crate::algorithm::tool_acceleration(model, ws, input.qd, &self.zeros);
+        crate::algorithm::jacobians(model, ws);
         let x = ws.tool_position();
         let column =
             |k: usize| -> Vector3<f64> { ws.jacobian.fixed_view::<3, 1>(0, k).into_owned() };

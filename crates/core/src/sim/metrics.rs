@@ -3,10 +3,10 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::kinematics::forward_kinematics;
+use crate::algorithm::forward_kinematics;
 use crate::math::sqrt;
-use crate::session::{LogColumn, Session};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::sim::{LogColumn, Session};
 
 /// Smallest settling band, rad or m.
 pub const SETTLING_FLOOR: f64 = 1e-4;

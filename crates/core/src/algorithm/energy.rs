@@ -2,13 +2,13 @@
 
 use nalgebra::Vector3;
 
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// K = 1/2 sum_i (m_i |v_ci|^2 + w_i . R_i I_i R_i^T w_i) + 1/2 sum_k r_k^2 Jm_k qd_k^2, with the
 /// link velocities propagated from the base (not through D, so that it can check D).
 ///
-/// Needs [`crate::forward_kinematics`] at q.
+/// Needs [`crate::algorithm::forward_kinematics`] at q.
 pub fn kinetic_energy(robot: &Robot, ws: &Workspace, qd: &[f64]) -> f64 {
     let mut w = Vector3::zeros();
     let mut v = Vector3::zeros(); // velocity of the current frame origin
@@ -34,7 +34,7 @@ pub fn kinetic_energy(robot: &Robot, ws: &Workspace, qd: &[f64]) -> f64 {
 
 /// P = -sum_i m_i g . o_ci (eq. 18), zero at the frame-0 origin.
 ///
-/// Needs [`crate::forward_kinematics`] at q.
+/// Needs [`crate::algorithm::forward_kinematics`] at q.
 pub fn potential_energy(robot: &Robot, ws: &Workspace) -> f64 {
     let g = robot.gravity();
     robot

@@ -2,8 +2,8 @@
 
 use nalgebra::{DVectorView, Matrix3, Vector3};
 
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// Every c_ijk = 1/2 (dd_kj/dq_i + dd_ki/dq_j - dd_ij/dq_k) (eq. 20), from the exact partial
 /// derivatives of D(q).
@@ -11,7 +11,7 @@ use crate::workspace::Workspace;
 /// dD/dq_k differentiates the textbook sum (eq. 14) with the Jacobian derivatives of a serial
 /// chain: for link i and columns a, k <= i, dJv_a/dq_k = Jw_k x Jv_a when k <= a and Jw_a x Jv_k
 /// when k > a; dJw_a/dq_k = Jw_k x Jw_a when k < a, else 0; d(R I R^T)/dq_k = [Jw_k]x RIR^T -
-/// RIR^T [Jw_k]x. Needs [`crate::forward_kinematics`] and [`crate::jacobians`]. Lands in
+/// RIR^T [Jw_k]x. Needs [`crate::algorithm::forward_kinematics`] and [`crate::algorithm::jacobians`]. Lands in
 /// `ws.dd` and `ws.christoffel`.
 pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
     let n = robot.dof();

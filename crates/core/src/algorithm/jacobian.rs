@@ -3,14 +3,14 @@
 
 use nalgebra::Vector3;
 
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// Jacobian columns of link i's centre of mass (and of the tool point).
 ///
 /// Column j (j <= i) of Jv_ci is z_{j-1} x (o_ci - o_{j-1}) for a revolute joint and z_{j-1}
 /// for a prismatic one; column j of Jw_ci is z_{j-1} or 0. Columns j > i are zero. The tool
-/// Jacobian uses the last frame's origin o_n. Needs [`crate::forward_kinematics`] first. Lands in
+/// Jacobian uses the last frame's origin o_n. Needs [`crate::algorithm::forward_kinematics`] first. Lands in
 /// `ws.jv`, `ws.jw` and `ws.jacobian`.
 pub fn jacobians(robot: &Robot, ws: &mut Workspace) {
     let n = robot.dof();

@@ -6,8 +6,8 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::ModelError;
-use crate::robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+use crate::model::ModelError;
+use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

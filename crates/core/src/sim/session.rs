@@ -15,14 +15,14 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, Vector3};
 
-use crate::actuator::{torque_drive, voltage_drive, MotorOutput};
+use crate::algorithm::forward_kinematics;
+use crate::algorithm::DynamicsError;
+use crate::algorithm::{solve_after_kinematics, solve_last_mass_matrix, MotorDamping};
 use crate::control::{Command, CommandKind, ControlInput, Controller};
-use crate::error::DynamicsError;
-use crate::forward::{solve_after_kinematics, solve_last_mass_matrix};
-use crate::kinematics::forward_kinematics;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 use crate::reference::{Reference, ReferenceSample};
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::sim::{torque_drive, voltage_drive, MotorOutput};
 
 /// Timing and bounds of a session.
 #[derive(Debug, Clone, PartialEq)]
@@ -527,7 +527,7 @@ impl Session {
             &mut self.plant_ws,
             &self.stage_v,
             &self.tau,
-            false,
+            MotorDamping::Excluded,
         )?;
         self.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
         self.k_v[stage].copy_from_slice(&self.stage_v);

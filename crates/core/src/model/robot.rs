@@ -5,8 +5,8 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use crate::error::ModelError;
 use crate::math::sin_cos;
+use crate::model::ModelError;
 
 /// How a joint moves: its variable adds to the DH `theta` (revolute) or `d` (prismatic).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

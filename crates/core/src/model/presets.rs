@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
 
 /// Gravity in the lab script's model, m/s^2 (the SimTwo engine itself uses 9.81).
 pub const G_SCRIPT: f64 = 9.8;
@@ -32,9 +32,25 @@ impl Orientation {
     }
 }
 
-/// Travel of the SCARA's pen axis, m: the pen (0.05 m long, centred on frame 3) meets the
-/// table top 0.1 m below frame 0 at q3 = 0.075 (the sheet's Down), and the table stops it
-/// 5 mm further; upwards the carriage allows 0.05 m.
+/// The pen's length, m: a 0.02 x 0.02 x 0.05 m box centred on frame 3.
+///
+/// The *pen point* that DK, IK, set points, the log and the trace speak of is frame 3's origin,
+/// the pen's centre (the seed's DK, eq. 33). The pen touches the table with its lower end,
+/// `PEN_LENGTH_M / 2` below that point; since the pen stays perpendicular to the table, the
+/// trace's (x, y) is exactly where it touches.
+pub const PEN_LENGTH_M: f64 = 0.05;
+/// Height of the table's top face in frame 0, m.
+pub const TABLE_TOP_Z_M: f64 = -0.1;
+/// The sheet's Up value of the pen joint, m.
+pub const PEN_UP_M: f64 = 0.0;
+/// The sheet's Down value of the pen joint, m: the pen's lower end on the table top,
+/// `-TABLE_TOP_Z_M - PEN_LENGTH_M / 2`.
+pub const PEN_DOWN_M: f64 = 0.075;
+/// The sheet's default set point X, Y, Z of the pen point, m (SimTwo's cells (12..14, 9)).
+pub const LAB_SET_POINT: [f64; 3] = [0.6, 0.4, 0.0];
+
+/// Travel of the SCARA's pen axis, m: the pen meets the table top at q3 = [`PEN_DOWN_M`], and
+/// the table stops it 5 mm further; upwards the carriage allows 0.05 m.
 pub const PEN_TRAVEL: Limits = Limits {
     min: -0.05,
     max: 0.08,

@@ -2,8 +2,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// Composite rigid body of links j..n, about the origin of frame 0.
 #[derive(Clone, Copy)]
@@ -57,7 +57,7 @@ pub(crate) fn motion_axis(
 /// D(q) by the composite rigid body algorithm: D_ij = S_i^T I^c_j S_j for i <= j, where I^c_j is
 /// the spatial inertia of links j..n and S the joint motion axes, all in frame 0.
 ///
-/// Needs [`crate::forward_kinematics`]. Lands in `ws.d`.
+/// Needs [`crate::algorithm::forward_kinematics`]. Lands in `ws.d`.
 pub fn crba(robot: &Robot, ws: &mut Workspace) {
     let links = robot.links();
     for (j, link) in links.iter().enumerate() {

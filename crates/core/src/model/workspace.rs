@@ -4,7 +4,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, Vector3, U6};
 
-use crate::robot::Robot;
+use crate::model::Robot;
 
 /// Everything the algorithms compute, sized once from a [`Robot`].
 ///
@@ -104,13 +104,13 @@ impl Workspace {
         self.n
     }
 
-    /// Christoffel symbol c_ijk (0-based indices), after [`crate::christoffel`].
+    /// Christoffel symbol c_ijk (0-based indices), after [`crate::algorithm::christoffel`].
     pub fn christoffel_symbol(&self, i: usize, j: usize, k: usize) -> f64 {
         self.christoffel[(i * self.n + j) * self.n + k]
     }
 
     /// Position of the last frame's origin (the tool point) in frame 0, after
-    /// [`crate::forward_kinematics`].
+    /// [`crate::algorithm::forward_kinematics`].
     pub fn tool_position(&self) -> Vector3<f64> {
         self.pos[self.n]
     }

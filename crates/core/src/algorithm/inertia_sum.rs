@@ -1,11 +1,11 @@
 //! The inertia matrix by the textbook sum over links (seed eq. 14-15; Spong eq. 6.54).
 
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// D(q) = sum_i m_i Jv_ci^T Jv_ci + Jw_ci^T R_i I_i R_i^T Jw_ci.
 ///
-/// Needs [`crate::forward_kinematics`] and [`crate::jacobians`]. Lands in `ws.d`.
+/// Needs [`crate::algorithm::forward_kinematics`] and [`crate::algorithm::jacobians`]. Lands in `ws.d`.
 pub fn inertia_sum(robot: &Robot, ws: &mut Workspace) {
     let n = robot.dof();
     ws.d.fill(0.0);

@@ -8,11 +8,14 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::ReferenceError;
-use crate::ik::{Elbow, Scara};
+use crate::algorithm::scara_ik::{Elbow, Scara};
 use crate::math::{sin_cos, sqrt};
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
+
+mod error;
+
+pub use error::ReferenceError;
 
 /// The desired motion at one instant.
 #[derive(Debug, Clone, PartialEq)]
@@ -455,11 +458,9 @@ fn task_motion(path: &TaskPath, t: f64) -> Motion {
 /// X = FK(q), Xd = J qd, Xdd = J qdd + Jdot qd for a joint-space reference.
 fn joint_to_task(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
     let n = model.dof();
-    crate::forward_kinematics(model, ws, &out.q);
-    crate::rnea::rnea_with_gravity(model, ws, &out.qd, &out.qdd, Vector3::zeros());
-    // The tool's acceleration with the reference's qdd is exactly J qdd + Jdot qd.
-    let acc = ws.acc[n];
-    crate::jacobians(model, ws);
+    crate::algorithm::forward_kinematics(model, ws, &out.q);
+    let acc = crate::algorithm::tool_acceleration(model, ws, &out.qd, &out.qdd);
+    crate::algorithm::jacobians(model, ws);
     let x = ws.tool_position();
     for a in 0..3 {
         out.x[a] = x[a];
@@ -470,17 +471,15 @@ fn joint_to_task(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
 
 /// qd = J^-1 Xd and qdd = J^-1 (Xdd - Jdot qd) at q for a 3-joint task reference.
 fn task_to_joint_rates(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
-    let n = model.dof();
-    crate::forward_kinematics(model, ws, &out.q);
-    crate::jacobians(model, ws);
+    crate::algorithm::forward_kinematics(model, ws, &out.q);
+    crate::algorithm::jacobians(model, ws);
     let j: Matrix3<f64> = ws.jacobian.fixed_view::<3, 3>(0, 0).into_owned();
     // At a singular pose the rates are left at zero (the reference path avoids them).
     let inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
     let qd = inv * Vector3::from(out.xd);
     out.qd.copy_from_slice(qd.as_slice());
     out.qdd.fill(0.0);
-    crate::rnea::rnea_with_gravity(model, ws, &out.qd, &out.qdd, Vector3::zeros());
-    let jdot_qd = ws.acc[n];
+    let jdot_qd = crate::algorithm::tool_acceleration(model, ws, &out.qd, &out.qdd);
     let qdd = inv * (Vector3::from(out.xdd) - jdot_qd);
     out.qdd.copy_from_slice(qdd.as_slice());
 }

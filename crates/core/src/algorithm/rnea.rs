@@ -2,8 +2,8 @@
 
 use nalgebra::Vector3;
 
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// tau = D(q) qdd + C(q, qd) qd + phi(q): the rigid-body joint forces that give `qdd` at (q, qd).
 ///
@@ -12,7 +12,7 @@ use crate::workspace::Workspace;
 /// Backward pass from the tip: force f_i = f_{i+1} + m_i a_ci and moment about o_{i-1}
 /// n_i = n_{i+1} + (o_i - o_{i-1}) x f_{i+1} + (o_ci - o_{i-1}) x m_i a_ci + I w' + w x I w;
 /// tau_i = z_{i-1} . n_i (revolute) or z_{i-1} . f_i (prismatic). Motor terms (J, B) are not
-/// included. Needs [`crate::forward_kinematics`] at q. Lands in `ws.tau`.
+/// included. Needs [`crate::algorithm::forward_kinematics`] at q. Lands in `ws.tau`.
 ///
 /// # Panics
 /// If `qd` or `qdd` has the wrong length.

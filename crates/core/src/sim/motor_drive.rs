@@ -1,6 +1,6 @@
 //! The electrical motor model of the plant, one physics step at a time (SimTwo's, inductance 0).
 
-use crate::robot::Motor;
+use crate::model::Motor;
 
 /// What the motor does during one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

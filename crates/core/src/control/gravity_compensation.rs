@@ -1,8 +1,8 @@
 //! Gravity compensation only: u = phi(q) (the guide's step 4).
 
 use super::{Command, CommandKind, ControlInput};
-use crate::robot::Robot;
-use crate::workspace::Workspace;
+use crate::model::Robot;
+use crate::model::Workspace;
 
 /// u = phi(q) from the controller's model: the arm floats where it is left.
 #[derive(Debug, Clone, Default)]
@@ -17,7 +17,7 @@ impl GravityCompensation {
         out: &mut Command,
     ) {
         // The whole sheet set (M, C, B, phi) so that the page shows them in this mode too.
-        crate::dynamics(model, ws, input.q, input.qd);
+        crate::algorithm::all_terms(model, ws, input.q, input.qd);
         out.kind = CommandKind::Torque;
         out.values.copy_from_slice(ws.phi.as_slice());
     }

@@ -1,13 +1,13 @@
 //! The gravity vector phi(q) = dP/dq (seed eq. 18; Spong eq. 6.60).
 
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// phi_j = -g . d/dq_j (sum_i m_i o_ci), summed from the tip: for a revolute joint through o_{j-1}
 /// about z_{j-1}, -g . (z x (h_j - M_j o_{j-1})), for a prismatic one -M_j g . z, where M_j and h_j
 /// are the mass and first moment of links j..n.
 ///
-/// Needs [`crate::forward_kinematics`]. Lands in `ws.phi`.
+/// Needs [`crate::algorithm::forward_kinematics`]. Lands in `ws.phi`.
 pub fn gravity_torque(robot: &Robot, ws: &mut Workspace) {
     let g = robot.gravity();
     let links = robot.links();

@@ -3,8 +3,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::math::sin_cos;
-use crate::robot::{JointKind, Robot};
-use crate::workspace::Workspace;
+use crate::model::Workspace;
+use crate::model::{JointKind, Robot};
 
 /// Places every link frame and centre of mass in frame 0 for joint values `q`.
 ///

@@ -3,9 +3,9 @@
 
 use core::f64::consts::PI;
 
-use crate::error::IkError;
+use crate::algorithm::IkError;
 use crate::math::{atan2, sqrt};
-use crate::robot::{JointKind, Robot};
+use crate::model::{JointKind, Robot};
 
 /// Which of the two arm solutions to take, by the sign of q2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -3,7 +3,7 @@
 //! builds from its flags.
 //!
 //! ```
-//! use idlab_core::scenario::Scenario;
+//! use idlab_core::lab::scenario::Scenario;
 //! let s = Scenario::from_json(r#"{
 //!     "robot": "scara-vertical",
 //!     "controller": { "kind": "computed-torque", "wn": [5, 5, 5] },
@@ -28,16 +28,17 @@ use alloc::vec;
 use alloc::vec::Vec;
 use core::str::FromStr;
 
+use crate::algorithm::scara_ik::Elbow;
 use crate::control::{
     ComputedTorque, Controller, Derivative, GravityCompensation, PdGravity, Pid, PidGains,
     TaskSpace,
 };
-use crate::error::{ModelError, ReferenceError};
-use crate::ik::Elbow;
-use crate::presets::{self, Orientation, PlantOptions};
+use crate::model::presets::{self, Orientation, PlantOptions};
+use crate::model::ModelError;
+use crate::model::Robot;
+use crate::reference::ReferenceError;
 use crate::reference::{Reference, TaskPath};
-use crate::robot::Robot;
-use crate::session::{Session, SessionConfig, SessionError};
+use crate::sim::{Session, SessionConfig, SessionError};
 
 /// The longest run a scenario may ask for, s (the log keeps every control sample of it).
 pub const MAX_DURATION_S: f64 = 600.0;

@@ -1,0 +1,14 @@
+//! What a robot is: the validated, immutable [`Robot`] (Pinocchio's model), the [`Workspace`]
+//! every algorithm writes into (Pinocchio's data), robot files and the sample robots.
+
+mod error;
+#[cfg(feature = "serde")]
+pub mod json;
+pub mod presets;
+mod robot;
+mod workspace;
+
+pub use error::ModelError;
+pub use presets::Orientation;
+pub use robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+pub use workspace::Workspace;

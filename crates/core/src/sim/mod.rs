@@ -1,0 +1,10 @@
+//! Time: a plant, a controller model, a controller and a reference stepped into a run (rapier's
+//! `pipeline/`). The step is split by phase: the motor drive, external forces, the RK4 stages,
+//! Coulomb friction, joint limits and the divergence check, the pen and its trace, the log.
+
+pub mod metrics;
+mod motor_drive;
+mod session;
+
+pub use motor_drive::{torque_drive, voltage_drive, MotorOutput};
+pub use session::*;
