@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, page, screenshot, tools};
+use crate::{browser_tests, layers, page, screenshot, tools};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -24,6 +24,7 @@ fn shoot(backend: &'static str) -> Box<dyn Fn() -> Result<(), ()>> {
 fn stages() -> Vec<Stage> {
     vec![
         ("format", cargo(&["fmt", "--all", "--check"])),
+        ("layers", Box::new(layers::layers)),
         (
             "setup-web (tools, Chromium)",
             Box::new(|| tools::setup_web(true)),
@@ -133,6 +134,7 @@ mod tests {
             names,
             [
                 "format",
+                "layers",
                 "setup-web (tools, Chromium)",
                 "clippy (native)",
                 "clippy (wasm32, idlab-web)",

@@ -1,7 +1,7 @@
 //! `cargo xtask`: idlab's one task runner, one module per tool (as rerun's `re_dev_tools`).
 //!
 //! - `setup`: installs what the other tasks need (rust targets and components).
-//! - `test`: what CI runs: format, clippy (native and wasm32), every native
+//! - `test`: what CI runs: format, the layer check, clippy (native and wasm32), every native
 //!   test, the no_std and wasm builds, the browser tests, the release `dist/` and screenshots
 //!   of it served ([`ci`]).
 //! - `bench [--native|--page] [--no-build] [filter]`: the core's benchmarks (ns per call,
@@ -14,6 +14,7 @@
 //! - `test-web`: the browser tests (headless Chromium, WebGL2 and WebGPU) ([`browser_tests`]).
 //! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
 //!   `artifacts/`, with the time to the first frame ([`screenshot`], over [`webdriver`]).
+//! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -21,6 +22,7 @@ use std::process::{Command, ExitCode};
 mod bench;
 mod browser_tests;
 mod ci;
+mod layers;
 mod page;
 mod screenshot;
 mod serve;
@@ -39,14 +41,15 @@ fn main() -> ExitCode {
         "serve" => serve::serve(&args[1..]),
         "test-web" => browser_tests::web_tests(),
         "screenshot" => screenshot::screenshot(&args[1..]),
+        "layers" => layers::layers(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve or screenshot");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot or layers");
             Err(())
         }
     };
