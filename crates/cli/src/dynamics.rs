@@ -1,7 +1,7 @@
 //! `idlab dynamics`: every matrix of the equations of motion at one state.
 
 use clap::Args;
-use idlab_core::{all_terms, rnea, Workspace};
+use idlab_core::{all_terms, motor_inverse_dynamics, Workspace};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -60,14 +60,9 @@ pub fn run(a: &DynamicsArgs) -> Result<String, InputError> {
     let mut ws = Workspace::new(&robot);
     all_terms(&robot, &mut ws, &q, &qd);
     let tau = qdd.as_ref().map(|qdd| {
-        // rnea gives D qdd + C qd + phi; add the motor terms J qdd + B qd.
-        rnea(&robot, &mut ws, &qd, qdd);
-        (0..n)
-            .map(|k| {
-                let motor = &robot.links()[k].motor;
-                ws.tau[k] + motor.reflected_inertia() * qdd[k] + ws.b[(k, k)] * qd[k]
-            })
-            .collect::<Vec<f64>>()
+        // u = M qdd + C qd + B qd + phi, the kinematics of q already in ws.
+        motor_inverse_dynamics(&robot, &mut ws, &qd, qdd);
+        ws.tau.iter().copied().collect::<Vec<f64>>()
     });
     let out = Output {
         robot: robot.name().to_string(),

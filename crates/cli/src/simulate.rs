@@ -423,11 +423,12 @@ fn reference_name(r: &ReferenceSpec) -> &'static str {
 /// Runs the command: the JSON summary, and the divergence error if the run stopped early.
 pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     let (s, provenance) = scenario(a)?;
-    let session = s.build().map_err(|e| provenance.explain(&e))?;
+    let mut session = s.build().map_err(|e| provenance.explain(&e))?;
     if a.print_scenario {
-        return Ok(Report::ok(s.to_json()));
+        return Ok(Report::ok(
+            s.to_json().map_err(|e| InputError(e.to_string()))?,
+        ));
     }
-    drop(session);
     // Open the CSV before the run, so that a bad path fails fast.
     let mut csv = a
         .csv
@@ -438,7 +439,7 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
                 .map_err(|e| InputError(format!("--csv {file}: cannot create the file: {e}")))
         })
         .transpose()?;
-    let session = s.run().map_err(|e| provenance.explain(&e))?;
+    s.run_built(&mut session);
     let m = metrics(&session);
     let error = session.error().map(|e| e.to_string());
     if let Some((file, w)) = csv.as_mut() {

@@ -150,3 +150,59 @@ fn simulation_steps_do_not_allocate() {
         );
     }
 }
+
+#[test]
+fn drawing_with_the_pen_down_does_not_allocate() {
+    use idlab_core::control::{ComputedTorque, Controller};
+    use idlab_core::presets::{PlantOptions, PEN_DOWN_M};
+    use idlab_core::reference::{Reference, TaskPath};
+    use idlab_core::scara_ik::Elbow;
+    use idlab_core::{Session, SessionConfig};
+
+    let h = Orientation::Horizontal;
+    let model = presets::scara_model(h);
+    let plant = presets::scara_plant(h, PlantOptions::default()).unwrap();
+    // The circle at the pen's down height: the pen touches the table all the way round.
+    let circle = TaskPath::Circle {
+        center: [0.6, 0.2],
+        z: -PEN_DOWN_M,
+        radius: 0.15,
+        period_s: 4.0,
+    };
+    let reference = Reference::task(&model, circle, Elbow::Negative).unwrap();
+    let config = SessionConfig {
+        trace_capacity: 2_000,
+        ..SessionConfig::default()
+    };
+    let start = [0.0, 0.0, PEN_DOWN_M];
+    let mut s = Session::new(
+        plant,
+        model,
+        Controller::ComputedTorque(ComputedTorque::new(&[10.0; 3])),
+        reference,
+        config,
+        &start,
+    )
+    .unwrap();
+    // Settle onto the circle first, then count: long enough to fill the trace ring and wrap.
+    for _ in 0..2_000 {
+        s.step().unwrap();
+    }
+    let before = allocations();
+    for _ in 0..8_000 {
+        s.step().unwrap();
+    }
+    let after = allocations();
+    assert!(s.pen_touching(), "the pen draws");
+    assert!(
+        s.trace_added() > 2_000,
+        "the trace wrapped its ring ({} points drawn)",
+        s.trace_added()
+    );
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations while drawing",
+        after - before
+    );
+}

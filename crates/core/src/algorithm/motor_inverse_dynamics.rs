@@ -13,6 +13,7 @@ use crate::model::{Robot, Workspace};
 pub fn motor_inverse_dynamics(robot: &Robot, ws: &mut Workspace, qd: &[f64], qdd: &[f64]) {
     rnea(robot, ws, qd, qdd);
     for (k, link) in robot.links().iter().enumerate() {
-        ws.tau[k] += link.motor.reflected_inertia() * qdd[k] + link.motor.damping() * qd[k];
+        ws.tau[k] =
+            ws.tau[k] + link.motor.reflected_inertia() * qdd[k] + link.motor.damping() * qd[k];
     }
 }

@@ -32,6 +32,8 @@ pub struct PidGains {
     pub kd: Vec<f64>,
 }
 
+/// SimTwo's joint PID period, s (its pidposition loop runs every 10 ms).
+pub const PID_PERIOD_S: f64 = 0.01;
 /// The scene's proportional gains (Joint1, Joint2, SlideZ), V/rad and V/m.
 pub const SIMTWO_KP: [f64; 3] = [3.0, 4.0, 5.0];
 /// The scene's derivative gains, V s/rad (past the discrete stability limit of joints 1 and 2
@@ -55,7 +57,7 @@ impl PidGains {
     /// J s^2 + (B + K Kd) s + K Kp (K = r Km / R volts to torque, J = M_kk(q0),
     /// B = r^2 (Bm + Kb Km / R)) critically damped: Kd = max(0, (2 sqrt(J K Kp) - B) / K).
     pub fn critically_damped(model: &Robot, kp: &[f64], q0: &[f64]) -> PidGains {
-        let mut ws = crate::Workspace::new(model);
+        let mut ws = crate::model::Workspace::new(model);
         crate::algorithm::forward_kinematics(model, &mut ws, q0);
         crate::algorithm::crba(model, &mut ws);
         crate::algorithm::motor_terms(model, &mut ws);
@@ -101,7 +103,7 @@ impl Pid {
         let n = gains.kp.len();
         Pid {
             gains,
-            period_s: 0.01,
+            period_s: PID_PERIOD_S,
             derivative: Derivative::Textbook,
             physics_dt_s: 0.001,
             integral: vec![0.0; n],

@@ -325,7 +325,7 @@ impl PlantOptions {
 pub fn scara_plant(
     orientation: Orientation,
     options: PlantOptions,
-) -> Result<Robot, crate::ModelError> {
+) -> Result<Robot, crate::model::ModelError> {
     let base = scara_with_gravity(orientation, options.g);
     let mut links: Vec<Link> = base.links().to_vec();
     for link in links.iter_mut() {

@@ -2,9 +2,18 @@
 //! `pipeline/`). The step is split by phase: the motor drive, external forces, the RK4 stages,
 //! Coulomb friction, joint limits and the divergence check, the pen and its trace, the log.
 
+mod config;
+mod external_force;
+mod friction;
+mod log;
 pub mod metrics;
 mod motor_drive;
+mod pen;
 mod session;
 
+pub use config::{SessionConfig, SessionError, DIVERGED_POSITION, DIVERGED_SPEED};
+pub use external_force::{ForceKind, PointForce};
+pub use log::{Log, LogColumn};
 pub use motor_drive::{torque_drive, voltage_drive, MotorOutput};
-pub use session::*;
+pub use pen::TracePoint;
+pub use session::Session;

@@ -1,0 +1,145 @@
+//! The physics step: classical RK4 on (q, qd) with the command held, friction from the first
+//! stage, then stuck joints settled, limits applied, motors and pen updated.
+
+use super::Session;
+use crate::algorithm::{forward_kinematics, solve_after_kinematics, DynamicsError, MotorDamping};
+use crate::sim::external_force::add_point_force;
+use crate::sim::SessionError;
+
+/// The integrator's stage buffers, reserved once.
+#[derive(Debug, Clone)]
+pub(super) struct Rk4 {
+    stage_q: alloc::vec::Vec<f64>,
+    stage_v: alloc::vec::Vec<f64>,
+    k_v: [alloc::vec::Vec<f64>; 4],
+    k_a: [alloc::vec::Vec<f64>; 4],
+    tau: alloc::vec::Vec<f64>,
+    start_q: alloc::vec::Vec<f64>,
+    start_v: alloc::vec::Vec<f64>,
+}
+
+impl Rk4 {
+    pub(super) fn new(n: usize) -> Rk4 {
+        let zeros = alloc::vec![0.0; n];
+        Rk4 {
+            stage_q: zeros.clone(),
+            stage_v: zeros.clone(),
+            k_v: [zeros.clone(), zeros.clone(), zeros.clone(), zeros.clone()],
+            k_a: [zeros.clone(), zeros.clone(), zeros.clone(), zeros.clone()],
+            tau: zeros.clone(),
+            start_q: zeros.clone(),
+            start_v: zeros,
+        }
+    }
+}
+
+impl Session {
+    /// Joint accelerations at (stage_q, stage_v) into k_a[stage].
+    fn acceleration(&mut self, stage: usize) -> Result<(), DynamicsError> {
+        let n = self.plant.dof();
+        let dt = self.config.dt_s;
+        forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+        for k in 0..n {
+            self.rk4.tau[k] = self.drive(k, self.rk4.stage_v[k], dt).torque;
+        }
+        if let Some(f) = self.force {
+            add_point_force(
+                &self.plant,
+                &self.plant_ws,
+                &f,
+                &self.rk4.stage_v,
+                &mut self.rk4.tau,
+            );
+        }
+        if stage > 0 {
+            for k in 0..n {
+                self.rk4.tau[k] += self.friction.force[k];
+            }
+        }
+        solve_after_kinematics(
+            &self.plant,
+            &mut self.plant_ws,
+            &self.rk4.stage_v,
+            &self.rk4.tau,
+            MotorDamping::Excluded,
+        )?;
+        self.rk4.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
+        self.rk4.k_v[stage].copy_from_slice(&self.rk4.stage_v);
+        Ok(())
+    }
+
+    /// One physics step of `config.dt_s`.
+    pub(super) fn integrate(&mut self) -> Result<(), SessionError> {
+        let n = self.plant.dof();
+        let dt = self.config.dt_s;
+        let t_s = self.t_s;
+        let wrap = |source| SessionError::Dynamics { t_s, source };
+        self.rk4.start_q.copy_from_slice(&self.q);
+        self.rk4.start_v.copy_from_slice(&self.qd);
+        // Classical RK4 on (q, qd) with the command held over the step.
+        for stage in 0..4 {
+            let h = match stage {
+                0 => 0.0,
+                3 => dt,
+                _ => dt / 2.0,
+            };
+            for k in 0..n {
+                let (dq, dv) = if stage == 0 {
+                    (0.0, 0.0)
+                } else {
+                    (self.rk4.k_v[stage - 1][k], self.rk4.k_a[stage - 1][k])
+                };
+                self.rk4.stage_q[k] = self.q[k] + h * dq;
+                self.rk4.stage_v[k] = self.qd[k] + h * dv;
+            }
+            self.acceleration(stage).map_err(wrap)?;
+            if stage == 0 {
+                self.friction.solve(
+                    &self.plant,
+                    &self.plant_ws,
+                    &self.qd,
+                    &mut self.rk4.k_a[0],
+                    dt,
+                );
+            }
+        }
+        let r = &self.rk4;
+        for k in 0..n {
+            self.q[k] +=
+                dt / 6.0 * (r.k_v[0][k] + 2.0 * r.k_v[1][k] + 2.0 * r.k_v[2][k] + r.k_v[3][k]);
+            self.qd[k] +=
+                dt / 6.0 * (r.k_a[0][k] + 2.0 * r.k_a[1][k] + 2.0 * r.k_a[2][k] + r.k_a[3][k]);
+        }
+        self.friction.settle_stuck_joints(
+            &self.plant,
+            dt,
+            (&self.rk4.start_q, &self.rk4.start_v),
+            &mut self.q,
+            &mut self.qd,
+        );
+        self.stop_at_limits();
+        for k in 0..n {
+            let out = self.drive(k, self.qd[k], dt);
+            if out.saturated {
+                self.saturated_s[k] += dt;
+            }
+            self.motor[k] = out;
+        }
+        self.t_s = (self.steps + 1) as f64 * dt;
+        self.steps += 1;
+        self.update_pen();
+        Ok(())
+    }
+
+    fn update_pen(&mut self) {
+        let n = self.plant.dof();
+        let last = &self.plant.links()[n - 1];
+        let touching = last.joint == crate::model::JointKind::Prismatic
+            && self.q[n - 1] >= self.config.pen_contact_m;
+        let (plant, ws, q) = (&self.plant, &mut self.plant_ws, &self.q);
+        self.pen.update(touching, self.config.trace_spacing_m, || {
+            forward_kinematics(plant, ws, q);
+            ws.tool_position()
+        });
+    }
+}
