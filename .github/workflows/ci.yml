@@ -41,7 +41,7 @@ jobs:
             /usr/local/cargo/bin/wasm-pack
             /usr/local/cargo/registry/index
             /usr/local/cargo/registry/cache
-          key: cargo-tools-${{ hashFiles('Cargo.lock', 'xtask/src/web.rs') }}
+          key: cargo-tools-${{ hashFiles('Cargo.lock', 'xtask/src/tools.rs') }}
           restore-keys: cargo-tools-
 
       - name: cargo xtask test

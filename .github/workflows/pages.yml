@@ -36,7 +36,7 @@ jobs:
             ~/.cargo/bin/wasm2es6js
             ~/.cargo/registry/index
             ~/.cargo/registry/cache
-          key: pages-tools-${{ hashFiles('Cargo.lock', 'xtask/src/web.rs') }}
+          key: pages-tools-${{ hashFiles('Cargo.lock', 'xtask/src/tools.rs') }}
           restore-keys: pages-tools-
 
       - name: cargo xtask build

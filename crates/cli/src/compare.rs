@@ -351,11 +351,25 @@ fn findings(out: &mut String, robot: RobotPreset, rows: &[Row]) {
         Some((pid, ct))
     };
     if let Some((pid, ct)) = paths(CIRCLE) {
+        // Whether the plant's unknowns (friction, g) set what is left follows from the same
+        // controller on the exact model, when that run is there.
+        let rest = match paths(CIRCLE_EXACT) {
+            Some((_, ct_exact)) if ct > 2.0 * ct_exact => format!(
+                "; the plant's friction and g, unknown to the model, set most of what is left \
+                 ({} mm with the exact model)",
+                num(ct_exact)
+            ),
+            Some((_, ct_exact)) => format!(
+                "; with the exact model it is {} mm, so the plant's unknowns are not what \
+                 limits it",
+                num(ct_exact)
+            ),
+            None => String::new(),
+        };
         let _ = writeln!(
             out,
             "- {name}, circle on SimTwo's plant: path RMS error {} mm under PID, {} mm under \
-             computed torque at the same 10 ms period ({}x less); friction, unknown to the \
-             model, sets most of what is left.",
+             computed torque at the same 10 ms period ({}x less){rest}.",
             num(pid),
             num(ct),
             num(pid / ct)
@@ -393,19 +407,50 @@ fn findings(out: &mut String, robot: RobotPreset, rows: &[Row]) {
             );
         }
     }
-    let sweep = |experiment: &str, what: &dyn Fn(&Row) -> String| -> String {
+    // (value swept, path mm) in the order the experiments ran (rising period, rising wn).
+    let sweep = |experiment: &str, what: &dyn Fn(&Row) -> String| -> Vec<(String, f64)> {
         rows.iter()
             .filter(|r| r.robot == robot && r.experiment == experiment)
-            .filter_map(|r| Some(format!("{} mm at {}", num(path_mm(r)?), what(r))))
+            .filter_map(|r| Some((what(r), path_mm(r)?)))
+            .collect()
+    };
+    let listed = |points: &[(String, f64)]| -> String {
+        points
+            .iter()
+            .map(|(at, mm)| format!("{} mm at {at}", num(*mm)))
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let _ =
-        writeln!(
-        out,
-        "- {name}, computed torque on the circle with the exact model: {} (the held torque goes \
-         stale between samples); {} at 10 ms (stiffer gains, less error).",
-        sweep(CIRCLE_PERIOD, &|r| format!("{} ms", ms(r.period_s))),
-        sweep(CIRCLE_WN, &|r| r.label.trim_start_matches("computed torque, ").to_string()),
-    );
+    let rising = |points: &[(String, f64)]| points.windows(2).all(|w| w[1].1 > w[0].1);
+    let falling = |points: &[(String, f64)]| points.windows(2).all(|w| w[1].1 < w[0].1);
+    let periods = sweep(CIRCLE_PERIOD, &|r| format!("{} ms", ms(r.period_s)));
+    let wns = sweep(CIRCLE_WN, &|r| {
+        r.label.trim_start_matches("computed torque, ").to_string()
+    });
+    if periods.len() > 1 {
+        let reading = if rising(&periods) {
+            " (the error grows with the period: the held torque goes stale between samples)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "- {name}, computed torque on the circle with the exact model: {}{reading}.",
+            listed(&periods)
+        );
+    }
+    if wns.len() > 1 {
+        let reading = if falling(&wns) {
+            " (stiffer gains, less error)"
+        } else if rising(&wns) {
+            " (stiffer gains, more error at this period)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "- {name}, the same at 10 ms against wn: {}{reading}.",
+            listed(&wns)
+        );
+    }
 }

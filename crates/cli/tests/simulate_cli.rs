@@ -659,6 +659,24 @@ fn compare_prints_the_lab_report() {
         &report,
         &["## Findings", "scara-vertical, set point: PID stops at"],
     );
+    // The findings' readings follow the numbers asserted above: the period sweep rises, the
+    // wn sweep falls, so both readings are there.
+    assert!(report.contains("the held torque goes stale"), "{report}");
+    assert!(report.contains("stiffer gains, less error"), "{report}");
+    // And the friction sentence only where the exact model's run shows it.
+    for robot in ["scara-horizontal", "scara-vertical"] {
+        let plant = path_mm(robot, "circle", "computed torque, wn 5", "10");
+        let exact = path_mm(robot, "circle, exact model", "computed torque, wn 5", "10");
+        let line = report
+            .lines()
+            .find(|l| l.starts_with(&format!("- {robot}, circle on SimTwo's plant")))
+            .unwrap_or_else(|| panic!("no circle finding for {robot}:\n{report}"));
+        assert_eq!(
+            line.contains("set most of what is left"),
+            plant > 2.0 * exact,
+            "{line}"
+        );
+    }
     assert!(
         started.elapsed().as_secs_f64() < 60.0,
         "compare took {:?}",

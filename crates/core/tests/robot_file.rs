@@ -518,3 +518,34 @@ fn keys_inside_strings_do_not_confuse_the_location() {
         .to_string();
     assert!(msg.contains("link 2 motor.km"), "{msg}");
 }
+
+/// The ```json block tagged `tag` in the repository's `docs/file-formats.md`.
+fn documented_example(tag: &str) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/file-formats.md");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let fence = format!("```json {tag}\n");
+    let start = text
+        .find(&fence)
+        .unwrap_or_else(|| panic!("no {fence:?} block"))
+        + fence.len();
+    let len = text[start..].find("```").unwrap();
+    text[start..start + len].to_string()
+}
+
+#[test]
+fn the_documented_robot_file_loads_and_means_what_the_table_says() {
+    let robot = robot_from_json(&documented_example("robot")).unwrap();
+    assert_eq!(robot.name(), "two-link planar arm");
+    assert_eq!(robot.dof(), 2);
+    let (l1, l2) = (&robot.links()[0], &robot.links()[1]);
+    // Link 1 gives a box, link 2 its tensor: the same 1 x 0.05 x 0.05 m rod of 1 kg.
+    let rod = idlab_core::box_inertia(1.0, [1.0, 0.05, 0.05]);
+    assert!((l1.inertia - rod).norm() < 1e-15);
+    assert!((l2.inertia - rod).norm() < 1e-4);
+    assert_eq!(l1.limits.map(|l| (l.min, l.max)), Some((-3.0, 3.0)));
+    assert_eq!(l2.motor.coulomb, 0.05);
+    assert_eq!(l1.motor.jm, 0.0, "jm defaults to 0");
+    let mut ws = Workspace::new(&robot);
+    forward_kinematics(&robot, &mut ws, &[0.0, 0.0]);
+    assert!((ws.tool_position().x - 2.0).abs() < 1e-12, "a = 1 m each");
+}

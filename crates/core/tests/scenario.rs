@@ -390,3 +390,21 @@ fn names_parse_back_and_unknown_ones_list_the_accepted() {
     assert_eq!(e.field(), Some("controller.kind"));
     assert!(e.to_string().contains("computed-torque"), "{e}");
 }
+
+#[test]
+fn the_documented_scenario_runs_as_described() {
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/file-formats.md");
+    let text = std::fs::read_to_string(path).unwrap();
+    let fence = "```json scenario\n";
+    let start = text.find(fence).expect("a scenario example") + fence.len();
+    let len = text[start..].find("```").unwrap();
+    let s = Scenario::from_json(&text[start..start + len]).unwrap();
+    assert_eq!(s.robot, RobotPreset::ScaraVertical);
+    assert_eq!(s.plant.payload_kg, 0.02);
+    assert_eq!(s.plant.g, PlantOptions::default().g, "g keeps its default");
+    let session = s.run().unwrap();
+    assert!(session.error().is_none());
+    // 2 s at 10 ms.
+    assert_eq!(session.log().len(), 200);
+}

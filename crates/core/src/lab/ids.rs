@@ -230,6 +230,7 @@ id_table!(
 );
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use alloc::collections::BTreeSet;

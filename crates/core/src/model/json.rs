@@ -1,4 +1,4 @@
-//! Robot files: the JSON format of DESIGN.md, read strictly and written back.
+//! Robot files: the JSON format of `docs/file-formats.md`, read strictly and written back.
 
 use alloc::format;
 use alloc::string::{String, ToString};

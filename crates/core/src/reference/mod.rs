@@ -6,16 +6,21 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 use core::f64::consts::PI;
-use nalgebra::{Matrix3, Vector3};
 
 use crate::algorithm::scara_ik::{Elbow, Scara};
-use crate::math::{sin_cos, sqrt};
+use crate::math::sin_cos;
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
 
 mod error;
+mod rates;
+mod reach;
+mod timing;
 
 pub use error::ReferenceError;
+use rates::{joint_to_task, task_to_joint_rates};
+use reach::{check_point, check_segment, distance, SEGMENT_CHECKS};
+use timing::{quintic, task_motion};
 
 /// The desired motion at one instant.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,41 +144,6 @@ fn finite(name: &'static str, values: &[f64]) -> Result<(), ReferenceError> {
     }
     Ok(())
 }
-
-/// Quintic time scaling s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 and its first two derivatives
-/// with respect to time, for a move of `duration_s` started at `start_s`.
-fn quintic(t: f64, start_s: f64, duration_s: f64) -> (f64, f64, f64) {
-    let tau = ((t - start_s) / duration_s).clamp(0.0, 1.0);
-    if tau <= 0.0 || tau >= 1.0 {
-        return (tau, 0.0, 0.0);
-    }
-    let (t2, t3) = (tau * tau, tau * tau * tau);
-    let s = 10.0 * t3 - 15.0 * t2 * t2 + 6.0 * t3 * t2;
-    let ds = (30.0 * t2 - 60.0 * t3 + 30.0 * t2 * t2) / duration_s;
-    let dds = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (duration_s * duration_s);
-    (s, ds, dds)
-}
-
-fn check_point(
-    scara: &Scara,
-    what: String,
-    p: [f64; 3],
-    elbow: Elbow,
-) -> Result<(), ReferenceError> {
-    scara
-        .inverse(p[0], p[1], p[2], elbow)
-        .map(|_| ())
-        .map_err(|source| ReferenceError::Unreachable {
-            what,
-            x_m: p[0],
-            y_m: p[1],
-            z_m: p[2],
-            source,
-        })
-}
-
-/// Points checked along each straight segment of a path.
-const SEGMENT_CHECKS: usize = 64;
 
 impl Reference {
     /// Hold joint values `q`.
@@ -380,106 +350,4 @@ fn check_len(what: &'static str, model: &Robot, q: &[f64]) -> Result<(), Referen
             got: q.len(),
         })
     }
-}
-
-fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-}
-
-fn check_segment(
-    scara: &Scara,
-    index: usize,
-    a: [f64; 3],
-    b: [f64; 3],
-    elbow: Elbow,
-) -> Result<(), ReferenceError> {
-    for k in 0..=SEGMENT_CHECKS {
-        let s = k as f64 / SEGMENT_CHECKS as f64;
-        let p = [
-            a[0] + s * (b[0] - a[0]),
-            a[1] + s * (b[1] - a[1]),
-            a[2] + s * (b[2] - a[2]),
-        ];
-        check_point(scara, format!("a point of segment {index}"), p, elbow)?;
-    }
-    Ok(())
-}
-
-type Motion = ([f64; 3], [f64; 3], [f64; 3]);
-
-fn line(from: [f64; 3], to: [f64; 3], (s, ds, dds): (f64, f64, f64)) -> Motion {
-    let mut m = ([0.0; 3], [0.0; 3], [0.0; 3]);
-    for a in 0..3 {
-        let d = to[a] - from[a];
-        m.0[a] = from[a] + d * s;
-        m.1[a] = d * ds;
-        m.2[a] = d * dds;
-    }
-    m
-}
-
-fn task_motion(path: &TaskPath, t: f64) -> Motion {
-    match path {
-        TaskPath::SetPoint(p) => (*p, [0.0; 3], [0.0; 3]),
-        TaskPath::Quintic {
-            from,
-            to,
-            start_s,
-            duration_s,
-        } => line(*from, *to, quintic(t, *start_s, *duration_s)),
-        TaskPath::Circle {
-            center,
-            z,
-            radius,
-            period_s,
-        } => {
-            let w = 2.0 * PI / period_s;
-            let (s, c) = sin_cos(w * t);
-            (
-                [center[0] + radius * c, center[1] + radius * s, *z],
-                [-radius * w * s, radius * w * c, 0.0],
-                [-radius * w * w * c, -radius * w * w * s, 0.0],
-            )
-        }
-        TaskPath::Polyline { points, times, .. } => {
-            let last = points.len() - 1;
-            let seg = times
-                .iter()
-                .rposition(|&start| t >= start)
-                .unwrap_or(0)
-                .min(last - 1);
-            let (t0, t1) = (times[seg], times[seg + 1]);
-            line(points[seg], points[seg + 1], quintic(t, t0, t1 - t0))
-        }
-    }
-}
-
-/// X = FK(q), Xd = J qd, Xdd = J qdd + Jdot qd for a joint-space reference.
-fn joint_to_task(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
-    let n = model.dof();
-    crate::algorithm::forward_kinematics(model, ws, &out.q);
-    let acc = crate::algorithm::tool_acceleration(model, ws, &out.qd, &out.qdd);
-    crate::algorithm::jacobians(model, ws);
-    let x = ws.tool_position();
-    for a in 0..3 {
-        out.x[a] = x[a];
-        out.xd[a] = (0..n).map(|k| ws.jacobian[(a, k)] * out.qd[k]).sum();
-        out.xdd[a] = acc[a];
-    }
-}
-
-/// qd = J^-1 Xd and qdd = J^-1 (Xdd - Jdot qd) at q for a 3-joint task reference.
-fn task_to_joint_rates(model: &Robot, ws: &mut Workspace, out: &mut ReferenceSample) {
-    crate::algorithm::forward_kinematics(model, ws, &out.q);
-    crate::algorithm::jacobians(model, ws);
-    let j: Matrix3<f64> = ws.jacobian.fixed_view::<3, 3>(0, 0).into_owned();
-    // At a singular pose the rates are left at zero (the reference path avoids them).
-    let inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
-    let qd = inv * Vector3::from(out.xd);
-    out.qd.copy_from_slice(qd.as_slice());
-    out.qdd.fill(0.0);
-    let jdot_qd = crate::algorithm::tool_acceleration(model, ws, &out.qd, &out.qdd);
-    let qdd = inv * (Vector3::from(out.xdd) - jdot_qd);
-    out.qdd.copy_from_slice(qdd.as_slice());
 }
