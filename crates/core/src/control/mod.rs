@@ -127,3 +127,13 @@ impl Controller {
         }
     }
 }
+
+/// The diagonal of M(q0) = D(q0) + J: what each joint's motor sees, frozen at q0, for gains
+/// tuned joint by joint (the PID's critical damping, PD + gravity).
+pub(crate) fn mass_diagonal_at(model: &Robot, q0: &[f64]) -> Vec<f64> {
+    let mut ws = Workspace::new(model);
+    crate::algorithm::forward_kinematics(model, &mut ws, q0);
+    crate::algorithm::crba(model, &mut ws);
+    crate::algorithm::motor_terms(model, &mut ws);
+    (0..model.dof()).map(|k| ws.m[(k, k)]).collect()
+}

@@ -24,11 +24,7 @@ impl PdGravity {
     /// Gains that give each joint of the model, frozen at q0, the natural frequency wn_k with
     /// critical damping: Kp = M_kk(q0) wn^2, Kd = 2 M_kk(q0) wn.
     pub fn from_wn(model: &Robot, wn: &[f64], q0: &[f64]) -> PdGravity {
-        let mut ws = Workspace::new(model);
-        crate::algorithm::forward_kinematics(model, &mut ws, q0);
-        crate::algorithm::crba(model, &mut ws);
-        crate::algorithm::motor_terms(model, &mut ws);
-        let m: Vec<f64> = (0..model.dof()).map(|k| ws.m[(k, k)]).collect();
+        let m = super::mass_diagonal_at(model, q0);
         PdGravity {
             kp: m.iter().zip(wn).map(|(m, w)| m * w * w).collect(),
             kd: m.iter().zip(wn).map(|(m, w)| 2.0 * m * w).collect(),

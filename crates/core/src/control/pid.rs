@@ -57,10 +57,7 @@ impl PidGains {
     /// J s^2 + (B + K Kd) s + K Kp (K = r Km / R volts to torque, J = M_kk(q0),
     /// B = r^2 (Bm + Kb Km / R)) critically damped: Kd = max(0, (2 sqrt(J K Kp) - B) / K).
     pub fn critically_damped(model: &Robot, kp: &[f64], q0: &[f64]) -> PidGains {
-        let mut ws = crate::model::Workspace::new(model);
-        crate::algorithm::forward_kinematics(model, &mut ws, q0);
-        crate::algorithm::crba(model, &mut ws);
-        crate::algorithm::motor_terms(model, &mut ws);
+        let mass = super::mass_diagonal_at(model, q0);
         let kd = model
             .links()
             .iter()
@@ -68,7 +65,7 @@ impl PidGains {
             .map(|(k, link)| {
                 let m = &link.motor;
                 let gain = m.gear_ratio * m.km / m.resistance;
-                let j = ws.m[(k, k)];
+                let j = mass[k];
                 ((2.0 * sqrt(j * gain * kp[k]) - m.damping()) / gain).max(0.0)
             })
             .collect();

@@ -1,160 +1,18 @@
-//! `idlab simulate`: one run of the lab (robot, plant, controller, reference) and its metrics.
+//! From `idlab simulate`'s flags to a scenario: points, circles and path files parsed, each
+//! value remembered with the flag it came from so that errors name the flag.
 
-use std::io::Write;
-
-use clap::builder::PossibleValuesParser;
-use clap::Args;
 use idlab_core::lab::scenario::{
     CircleSpec, ControllerKind, GainSet, PathSpec, ReferenceSpec, RobotPreset, Scenario,
     ScenarioError,
 };
 use idlab_core::presets;
 use idlab_core::scara_ik::{Elbow, Scara};
-use idlab_core::sim::metrics::metrics;
-use serde::Serialize;
 
-use crate::{args, InputError, Report};
-
-/// Arguments of `idlab simulate`.
-#[derive(Args, Debug)]
-#[command(after_help = "\
-Every flag is optional; without --scenario the defaults are the lab's headline run: the \
-vertical SCARA on SimTwo's plant (g = 9.81, Coulomb friction 0.03 N m) under computed torque \
-(wn = 5) from the script's model (g = 9.8, no friction), set point (0.6, 0.4, 0) m from q = 0, \
-1 ms physics, 40 ms control, 5 s.
-
-With --scenario FILE the file gives the starting values and every flag given alongside it \
-overrides the file's value (a reference flag replaces the file's whole reference).
-
-Prints one JSON object: per joint final_error, rms_error, max_abs_error (q - q_d, rad or m), \
-settling_time_s (null if never settled), max_abs_u (N m or N), saturated_s; path_rms_error_m \
-for a trajectory (second half of the run); steps. Exit status 2 for bad input (one line on \
-stderr, before the run), 1 when the run diverges (the JSON is still printed, with \"error\").")]
-pub struct SimulateArgs {
-    /// A scenario file (JSON) holding any of the settings; flags given with it override them.
-    #[arg(long, value_name = "FILE")]
-    scenario: Option<String>,
-    /// The robot [default: scara-vertical].
-    #[arg(long, value_parser = PossibleValuesParser::new(["scara-horizontal", "scara-vertical"]))]
-    robot: Option<String>,
-    /// The controller [default: computed-torque].
-    #[arg(long, value_parser = PossibleValuesParser::new(["pid", "computed-torque", "gravity", "pd-gravity", "task-space"]))]
-    controller: Option<String>,
-    /// Natural frequencies, rad/s: per joint (computed torque, PD + gravity) or per task axis
-    /// x,y,z (task space) [default: 5,5,5].
-    #[arg(long, allow_hyphen_values = true, value_name = "W1,W2,W3")]
-    wn: Option<String>,
-    /// The PID's gain set: the scene's Kp with critically damped Kd, or the scene's own
-    /// Kd (25, 50, 1), unstable at 10 ms [default: default].
-    #[arg(long, value_parser = PossibleValuesParser::new(["default", "simtwo"]))]
-    gains: Option<String>,
-    /// PID proportional gains, V/rad or V/m (with the default set, Kd follows them).
-    #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
-    kp: Option<String>,
-    /// PID integral gains, V/(rad s) [default: 0,0,0].
-    #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
-    ki: Option<String>,
-    /// PID derivative gains, V s/rad.
-    #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
-    kd: Option<String>,
-    /// The PID's derivative: over its 10 ms period, or over the 1 ms physics step (SimTwo's
-    /// quirk) [default: textbook].
-    #[arg(long, value_parser = PossibleValuesParser::new(["textbook", "simtwo"]))]
-    derivative: Option<String>,
-    /// Set point of the pen tip, m [default: 0.6,0.4,0].
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "X,Y,Z",
-        group = "reference"
-    )]
-    target: Option<String>,
-    /// Set point in joint space, rad and m.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "Q1,Q2,Q3",
-        group = "reference"
-    )]
-    joint_target: Option<String>,
-    /// A circle of the pen tip: circle:cx,cy,r,period_s (and optionally ,z), m and s.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "circle:CX,CY,R,PERIOD",
-        group = "reference"
-    )]
-    trajectory: Option<String>,
-    /// A polyline of pen-tip points: a CSV file with x,y,z per line (m), an optional header
-    /// line, blank lines and # comments ignored.
-    #[arg(long, value_name = "FILE", group = "reference")]
-    path: Option<String>,
-    /// Mean speed along the --path, m/s [default: 0.1].
-    #[arg(long, allow_hyphen_values = true, value_name = "M_PER_S")]
-    speed: Option<f64>,
-    /// Arm solution of task-space references (sign of q2) [default: negative].
-    #[arg(long, value_parser = PossibleValuesParser::new(["positive", "negative"]))]
-    elbow: Option<String>,
-    /// Initial joint values, at rest [default: 0,0,0].
-    #[arg(long, allow_hyphen_values = true, value_name = "Q1,Q2,Q3")]
-    q0: Option<String>,
-    /// Length of the run, s [default: 5].
-    #[arg(long, allow_hyphen_values = true, value_name = "S")]
-    duration: Option<f64>,
-    /// Control period of every controller but the PID (which runs every 10 ms, as SimTwo's
-    /// pidposition), s [default: 0.04, SimTwo's script].
-    #[arg(long, allow_hyphen_values = true, value_name = "S")]
-    control_period: Option<f64>,
-    /// Physics step, s [default: 0.001].
-    #[arg(long, allow_hyphen_values = true, value_name = "S")]
-    dt: Option<f64>,
-    /// A payload at the pen tip, kg (in the plant only).
-    #[arg(long, allow_hyphen_values = true, value_name = "KG")]
-    payload: Option<f64>,
-    /// The plant's gravity, m/s^2 [default: 9.81, SimTwo's engine].
-    #[arg(long, allow_hyphen_values = true, value_name = "M_PER_S2")]
-    g: Option<f64>,
-    /// No Coulomb friction in the plant.
-    #[arg(long)]
-    no_friction: bool,
-    /// Makes the plant the controller's model: g = 9.8, no friction, no payload.
-    #[arg(long)]
-    exact_model: bool,
-    /// Writes the log (one row per control sample) to this CSV file.
-    #[arg(long, value_name = "FILE")]
-    csv: Option<String>,
-    /// Prints the scenario the flags make (JSON, for --scenario) instead of running it.
-    #[arg(long)]
-    print_scenario: bool,
-}
-
-/// The JSON summary.
-#[derive(Serialize)]
-struct Output {
-    robot: String,
-    controller: String,
-    reference: &'static str,
-    exact_model: bool,
-    duration_s: f64,
-    t_end_s: f64,
-    control_period_s: f64,
-    dt_s: f64,
-    final_error: Vec<f64>,
-    rms_error: Vec<f64>,
-    max_abs_error: Vec<f64>,
-    settling_time_s: Vec<Option<f64>>,
-    max_abs_u: Vec<f64>,
-    saturated_s: Vec<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    path_rms_error_m: Option<f64>,
-    steps: u64,
-    log_rows: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<String>,
-}
+use super::SimulateArgs;
+use crate::{args, InputError};
 
 /// Where each scenario field came from, to name it in an error message.
-struct Provenance {
+pub(super) struct Provenance {
     /// (field prefix, the flag and its value as given).
     flags: Vec<(&'static str, String)>,
     /// The scenario file, if any.
@@ -167,7 +25,7 @@ impl Provenance {
     }
 
     /// The error's message, prefixed with the flag that set the field (or the scenario file).
-    fn explain(&self, e: &ScenarioError) -> InputError {
+    pub(super) fn explain(&self, e: &ScenarioError) -> InputError {
         let message = e.to_string();
         let from_flag = e.field().and_then(|field| {
             self.flags
@@ -270,7 +128,7 @@ fn path_file(file: &str) -> Result<(Vec<[f64; 3]>, Vec<usize>), InputError> {
 }
 
 /// The scenario the file and the flags make, and where each value came from.
-fn scenario(a: &SimulateArgs) -> Result<(Scenario, Provenance), InputError> {
+pub(super) fn scenario(a: &SimulateArgs) -> Result<(Scenario, Provenance), InputError> {
     let mut s = match &a.scenario {
         Some(file) => {
             let text = std::fs::read_to_string(file)
@@ -411,66 +269,11 @@ fn check_path_points(
     Ok(())
 }
 
-fn reference_name(r: &ReferenceSpec) -> &'static str {
+pub(super) fn reference_name(r: &ReferenceSpec) -> &'static str {
     match r {
         ReferenceSpec::Target(_) => "set point",
         ReferenceSpec::Joint(_) => "joint set point",
         ReferenceSpec::Circle(_) => "circle",
         ReferenceSpec::Path(_) => "path",
     }
-}
-
-/// Runs the command: the JSON summary, and the divergence error if the run stopped early.
-pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
-    let (s, provenance) = scenario(a)?;
-    let mut session = s.build().map_err(|e| provenance.explain(&e))?;
-    if a.print_scenario {
-        return Ok(Report::ok(
-            s.to_json().map_err(|e| InputError(e.to_string()))?,
-        ));
-    }
-    // Open the CSV before the run, so that a bad path fails fast.
-    let mut csv = a
-        .csv
-        .as_deref()
-        .map(|file| {
-            std::fs::File::create(file)
-                .map(|f| (file, std::io::BufWriter::new(f)))
-                .map_err(|e| InputError(format!("--csv {file}: cannot create the file: {e}")))
-        })
-        .transpose()?;
-    s.run_built(&mut session);
-    let m = metrics(&session);
-    let error = session.error().map(|e| e.to_string());
-    if let Some((file, w)) = csv.as_mut() {
-        w.write_all(session.log().to_csv().as_bytes())
-            .and_then(|()| w.flush())
-            .map_err(|e| InputError(format!("--csv {file}: cannot write the file: {e}")))?;
-    }
-    let out = Output {
-        robot: s.robot.name().to_string(),
-        controller: s.controller.kind.name().to_string(),
-        reference: reference_name(&s.reference),
-        exact_model: s.exact_model,
-        duration_s: s.duration_s,
-        t_end_s: session.t_s(),
-        control_period_s: s.sample_period_s(),
-        dt_s: s.dt_s,
-        final_error: m.final_error,
-        rms_error: m.rms_error,
-        max_abs_error: m.max_abs_error,
-        settling_time_s: m.settling_time_s,
-        max_abs_u: m.max_abs_u,
-        saturated_s: m.saturated_s,
-        path_rms_error_m: m.path_rms_error_m,
-        steps: m.steps,
-        log_rows: session.log().len(),
-        error: error.clone(),
-    };
-    let json =
-        serde_json::to_string(&out).map_err(|e| InputError(format!("cannot write JSON: {e}")))?;
-    Ok(Report {
-        stdout: json,
-        failure: error,
-    })
 }
