@@ -15,6 +15,7 @@
 //! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
 //!   `artifacts/`, with the time to the first frame ([`screenshot`], over [`webdriver`]).
 //! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
+//! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -22,6 +23,7 @@ use std::process::{Command, ExitCode};
 mod bench;
 mod browser_tests;
 mod ci;
+mod fuzz;
 mod layers;
 mod page;
 mod screenshot;
@@ -42,14 +44,15 @@ fn main() -> ExitCode {
         "test-web" => browser_tests::web_tests(),
         "screenshot" => screenshot::screenshot(&args[1..]),
         "layers" => layers::layers(),
+        "fuzz" => fuzz::fuzz(&args[1..]),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot or layers");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot, layers or fuzz");
             Err(())
         }
     };

@@ -16,9 +16,32 @@ pub fn robot(spec: &str) -> Result<Robot, InputError> {
             presets::NAMES.join(", ")
         )));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError(format!("--robot {spec}: cannot read the file: {e}")))?;
+    let text = read_file("--robot", spec)?;
     idlab_core::json::robot_from_json(&text).map_err(|e| InputError(format!("--robot {spec}: {e}")))
+}
+
+/// The text of the file `path` given to `flag`, refused past
+/// [`idlab_core::bounds::MAX_INPUT_BYTES`] (so `/dev/zero` or a huge file cannot exhaust memory).
+pub fn read_file(flag: &str, path: &str) -> Result<String, InputError> {
+    use std::io::Read;
+    let max = idlab_core::bounds::MAX_INPUT_BYTES;
+    let file = std::fs::File::open(path)
+        .map_err(|e| InputError(format!("{flag} {path}: cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| InputError(format!("{flag} {path}: cannot read the file: {e}")))?;
+    if bytes.len() as u64 > max {
+        return Err(InputError(format!(
+            "{flag} {path}: the file is larger than {max} bytes"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        InputError(format!(
+            "{flag} {path}: cannot read the file: not UTF-8 text (byte {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
 }
 
 /// A comma-separated vector of finite numbers of length `n`, for flag `flag`.

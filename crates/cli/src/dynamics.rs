@@ -64,6 +64,29 @@ pub fn run(a: &DynamicsArgs) -> Result<String, InputError> {
         motor_inverse_dynamics(&robot, &mut ws, &qd, qdd);
         ws.tau.iter().copied().collect::<Vec<f64>>()
     });
+    // JSON has no infinity or NaN: an overflowed result is refused (never printed as null).
+    let results: [(&str, &[f64]); 7] = [
+        ("M", ws.m.as_slice()),
+        ("D", ws.d.as_slice()),
+        ("C", ws.c.as_slice()),
+        ("phi", ws.phi.as_slice()),
+        ("B", ws.b.as_slice()),
+        ("Cqd", ws.cqd.as_slice()),
+        ("tau", tau.as_deref().unwrap_or(&[])),
+    ];
+    for (name, values) in results {
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(InputError(format!(
+                "{name} is {v} for these inputs (--q {}, --qd {}{}): the numbers overflow",
+                a.q,
+                a.qd,
+                a.qdd
+                    .as_deref()
+                    .map(|s| format!(", --qdd {s}"))
+                    .unwrap_or_default()
+            )));
+        }
+    }
     let out = Output {
         robot: robot.name().to_string(),
         q,

@@ -90,7 +90,7 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            eprintln!("idlab: {}", clap_error_line(&e));
+            write_stderr(&clap_error_line(&e));
             return ExitCode::from(2);
         }
     };
@@ -101,18 +101,46 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(report) => {
-            println!("{}", report.stdout.trim_end());
+            // A reader that has gone (`idlab compare | head -1`) is not an error of ours: the
+            // rest of the output is simply not wanted, and the status stays the run's.
+            write_stdout(&report.stdout);
             match report.failure {
                 Some(msg) => {
-                    eprintln!("idlab: {msg}");
+                    write_stderr(&msg);
                     ExitCode::from(1)
                 }
                 None => ExitCode::SUCCESS,
             }
         }
         Err(InputError(msg)) => {
-            eprintln!("idlab: {msg}");
+            write_stderr(&msg);
             ExitCode::from(2)
         }
+    }
+}
+
+/// Writes the report and a newline; a closed or full stdout ends the output quietly.
+fn write_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let result = writeln!(out, "{}", text.trim_end()).and_then(|()| out.flush());
+    if let Err(e) = result {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            write_stderr(&format!("cannot write the output: {e}"));
+        }
+    }
+}
+
+/// One line on stderr, `idlab: <msg>`; nothing more can be done if stderr is closed too.
+fn write_stderr(msg: &str) {
+    use std::io::Write;
+    // Control characters of echoed input (a key with an ESC in it) must not reach the
+    // terminal, and the message stays one line.
+    let clean: String = msg
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if writeln!(std::io::stderr().lock(), "idlab: {clean}").is_err() {
+        // stderr is gone: the exit status is all that is left to say it.
     }
 }

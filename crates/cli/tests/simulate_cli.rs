@@ -333,8 +333,9 @@ fn computed_torque_tracks_the_circle_ten_times_better_than_pid() {
 
 #[test]
 fn a_diverging_run_prints_its_json_and_exits_1() {
-    // wn = 200 rad/s sampled every 40 ms is far past the discrete stability limit.
-    let args = ["simulate", "--wn", "200,200,200", "--duration", "2"];
+    // wn = 90 rad/s sampled every 40 ms (wn T = 3.6) is far past the discrete stability limit,
+    // though within the accepted wn (bounds::WN_MAX).
+    let args = ["simulate", "--wn", "90,90,90", "--duration", "2"];
     let out = idlab(&args);
     assert_eq!(out.status.code(), Some(1), "{out:?}");
     let line = one_line(&args, &out.stderr);

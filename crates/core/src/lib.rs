@@ -47,6 +47,7 @@ pub use algorithm::{
     motor_inverse_dynamics, motor_terms, potential_energy, rnea, scara_ik, tool_acceleration,
     DynamicsError, IkError,
 };
+pub use model::bounds;
 #[cfg(feature = "serde")]
 pub use model::json;
 pub use model::{

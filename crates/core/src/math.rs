@@ -15,6 +15,14 @@ mod imp {
     pub(crate) fn atan2(y: f64, x: f64) -> f64 {
         y.atan2(x)
     }
+    #[inline]
+    pub(crate) fn round(x: f64) -> f64 {
+        x.round()
+    }
+    #[inline]
+    pub(crate) fn ceil(x: f64) -> f64 {
+        x.ceil()
+    }
 }
 
 #[cfg(not(feature = "std"))]
@@ -31,6 +39,14 @@ mod imp {
     pub(crate) fn atan2(y: f64, x: f64) -> f64 {
         libm::atan2(y, x)
     }
+    #[inline]
+    pub(crate) fn round(x: f64) -> f64 {
+        libm::round(x)
+    }
+    #[inline]
+    pub(crate) fn ceil(x: f64) -> f64 {
+        libm::ceil(x)
+    }
 }
 
-pub(crate) use imp::{atan2, sin_cos, sqrt};
+pub(crate) use imp::{atan2, ceil, round, sin_cos, sqrt};

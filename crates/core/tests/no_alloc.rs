@@ -206,3 +206,67 @@ fn drawing_with_the_pen_down_does_not_allocate() {
         after - before
     );
 }
+
+/// One hour of lab time at 1 kHz with the pen drawing and the log and trace rings full: once
+/// they are full nothing is allocated, and after Reset the lab runs exactly as a fresh one.
+#[test]
+fn an_hour_of_lab_time_is_bounded_and_leaves_nothing_behind() {
+    use idlab_core::lab::scenario::Scenario;
+    use idlab_core::lab::Lab;
+
+    let scenario = Scenario::from_json(
+        r#"{ "robot": "scara-horizontal", "exact_model": true,
+             "controller": { "kind": "computed-torque", "wn": [10, 10, 10] },
+             "reference": { "circle": { "center": [0.6, 0.2], "z": -0.075, "radius": 0.15, "period_s": 4 } } }"#,
+    )
+    .unwrap();
+    let mut lab = Lab::new();
+    lab.load_scenario(&scenario).unwrap();
+    // Ten minutes fill the log (20,000 samples at 40 ms = 800 s) and the trace ring.
+    lab.advance(900.0).unwrap();
+    let session = lab.session();
+    assert_eq!(
+        session.log().len(),
+        idlab_core::lab::LOG_CAPACITY,
+        "the log is full"
+    );
+    assert_eq!(
+        session.trace().len(),
+        session.config().trace_capacity,
+        "the trace ring is full"
+    );
+    let before = allocations();
+    for _ in 0..45 {
+        lab.advance(60.0).unwrap();
+    }
+    let after = allocations();
+    assert!(
+        lab.session().t_s() >= 3599.0,
+        "an hour: {}",
+        lab.session().t_s()
+    );
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in the last 45 minutes",
+        after - before
+    );
+
+    // Reset leaves nothing of the hour behind: the same next minute as a fresh lab's.
+    lab.reset();
+    let mut fresh = Lab::new();
+    fresh.load_scenario(&scenario).unwrap();
+    fresh.reset();
+    lab.advance(10.0).unwrap();
+    fresh.advance(10.0).unwrap();
+    assert_eq!(lab.session().q(), fresh.session().q());
+    assert_eq!(lab.session().qd(), fresh.session().qd());
+    let rows = |l: &Lab| {
+        l.session()
+            .log()
+            .rows()
+            .map(<[f64]>::to_vec)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(rows(&lab), rows(&fresh));
+}

@@ -408,3 +408,66 @@ fn the_documented_scenario_runs_as_described() {
     // 2 s at 10 ms.
     assert_eq!(session.log().len(), 200);
 }
+
+#[test]
+fn json_errors_name_the_field_where_the_text_goes_wrong() {
+    for (text, field) in [
+        (r#"{"duration_s":"3"}"#, "duration_s"),
+        (r#"{"controller": {"wn": [5, "x", 5]}}"#, "controller.wn[1]"),
+        (
+            r#"{"reference": {"circle": {"center": [0.6, 0.2], "radius": "big", "period_s": 4}}}"#,
+            "reference.circle.radius",
+        ),
+    ] {
+        let e = Scenario::from_json(text).unwrap_err();
+        assert!(e.to_string().contains(field), "{text}: {e}");
+    }
+}
+
+#[test]
+fn values_past_the_bounds_are_refused_by_field() {
+    use idlab_core::bounds;
+    for (text, field) in [
+        (r#"{"dt_s": 1e-9, "control_period_s": 1e-9}"#, "dt_s"),
+        (
+            r#"{"dt_s": 1e-5, "control_period_s": 1e-5, "duration_s": 600}"#,
+            "duration_s",
+        ),
+        (r#"{"controller": {"wn": [1e200, 5, 5]}}"#, "controller.wn"),
+        (
+            r#"{"controller": {"kind": "pid", "kp": [1e9, 4, 5]}}"#,
+            "controller.kp",
+        ),
+        (r#"{"plant": {"payload_kg": 1e308}}"#, "plant.payload_kg"),
+        (r#"{"plant": {"g": 1e308}}"#, "plant.g"),
+        (
+            r#"{"reference": {"joint": [1e300, 0, 0]}}"#,
+            "reference.joint[0]",
+        ),
+        (
+            r#"{"reference": {"joint": [0, 0, 5]}}"#,
+            "reference.joint[2]",
+        ),
+        (r#"{"q0": [0, 0, 5]}"#, "q0[2]"),
+        (
+            r#"{"reference": {"circle": {"center": [0.6, 0.2], "radius": 0.1, "period_s": 1e-300}}}"#,
+            "reference.circle.period_s",
+        ),
+    ] {
+        let e = Scenario::from_json(text).unwrap().build().unwrap_err();
+        assert!(
+            e.field().is_some_and(|f| f.starts_with(field)),
+            "{text}: field {:?}, {e}",
+            e.field()
+        );
+    }
+    // The bounds themselves are in force, not only the examples.
+    let ok = Scenario {
+        controller: ControllerSpec {
+            wn: Some(vec![bounds::WN_MAX; 3]),
+            ..ControllerSpec::default()
+        },
+        ..Scenario::default()
+    };
+    assert!(ok.build().is_ok(), "wn = WN_MAX is allowed");
+}

@@ -83,8 +83,7 @@ fn trajectory(text: &str) -> Result<CircleSpec, InputError> {
 
 /// The points of a path file and the line each came from.
 fn path_file(file: &str) -> Result<(Vec<[f64; 3]>, Vec<usize>), InputError> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| InputError(format!("--path {file}: cannot read the file: {e}")))?;
+    let text = args::read_file("--path", file)?;
     let mut points = Vec::new();
     let mut lines = Vec::new();
     let mut first = true;
@@ -131,8 +130,7 @@ fn path_file(file: &str) -> Result<(Vec<[f64; 3]>, Vec<usize>), InputError> {
 pub(super) fn scenario(a: &SimulateArgs) -> Result<(Scenario, Provenance), InputError> {
     let mut s = match &a.scenario {
         Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| InputError(format!("--scenario {file}: cannot read the file: {e}")))?;
+            let text = args::read_file("--scenario", file)?;
             Scenario::from_json(&text).map_err(|e| InputError(format!("--scenario {file}: {e}")))?
         }
         None => Scenario::default(),

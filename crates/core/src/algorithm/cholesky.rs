@@ -15,7 +15,10 @@ pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), Dy
         for k in 0..j {
             diag -= a[(j, k)] * a[(j, k)];
         }
-        if diag.is_nan() || diag <= PIVOT_RTOL * scale {
+        if !diag.is_finite() || !scale.is_finite() {
+            return Err(DynamicsError::NonFinite { joint: j + 1 });
+        }
+        if diag <= PIVOT_RTOL * scale {
             return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
         }
         let l = sqrt(diag);

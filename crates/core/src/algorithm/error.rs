@@ -10,6 +10,13 @@ pub enum DynamicsError {
         /// Joint number (1-based).
         joint: usize,
     },
+    /// The state or the robot's numbers made the mass matrix non-finite (an input that the
+    /// bounds should have refused, or a diverged state).
+    #[error("the mass matrix is not finite at this state (joint {joint})")]
+    NonFinite {
+        /// Joint number (1-based).
+        joint: usize,
+    },
 }
 
 /// A task-space point the SCARA cannot reach.

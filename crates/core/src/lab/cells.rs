@@ -4,21 +4,19 @@
 use alloc::format;
 use alloc::string::{String, ToString};
 
-use super::ids::Cell;
+use super::ids::{Cell, Joint};
 use super::Lab;
 use crate::algorithm::scara_ik::Elbow;
 use crate::model::presets::{self, PlantOptions};
 
-/// Largest accepted natural frequency, rad/s.
-pub const WN_MAX: f64 = 40.0;
+pub use crate::model::bounds::{PAYLOAD_MAX_KG, WN_MAX};
 /// Largest accepted manual voltage magnitude, V (the supply clamps at 24 V anyway).
 pub const VOLT_MAX: f64 = 100.0;
 /// Largest accepted manual torque magnitude, N m or N.
 pub const TORQUE_MAX: f64 = 100.0;
-/// Largest payload, kg.
-pub const PAYLOAD_MAX_KG: f64 = 5.0;
-/// Largest pen Up/Down value magnitude, m.
-pub const PEN_VALUE_MAX_M: f64 = 0.2;
+/// Largest DK angle magnitude, degrees (about 16 turns: within
+/// [`crate::model::bounds::JOINT_ANGLE_MAX_RAD`]).
+pub const DK_ANGLE_MAX_DEG: f64 = 5729.0;
 /// The control period cell's range, ms.
 pub const CONTROL_PERIOD_MS: (f64, f64) = (1.0, 100.0);
 
@@ -135,7 +133,24 @@ impl Lab {
                 }
                 self.cells.wn[j.index()] = v;
             }
-            Cell::Dk(j) => self.cells.dk[j.index()] = v,
+            Cell::Dk(Joint::J3) => {
+                let travel = presets::PEN_TRAVEL;
+                if !(travel.min..=travel.max).contains(&v) {
+                    return bad(format!(
+                        "q3 must be within the pen's travel [{}, {}] m, got {v}",
+                        travel.min, travel.max
+                    ));
+                }
+                self.cells.dk[2] = v;
+            }
+            Cell::Dk(j) => {
+                if v.abs() > DK_ANGLE_MAX_DEG {
+                    return bad(format!(
+                        "the angle must be within +-{DK_ANGLE_MAX_DEG} deg, got {v}"
+                    ));
+                }
+                self.cells.dk[j.index()] = v;
+            }
             Cell::Ik(a) => self.cells.ik[a.index()] = v,
             Cell::Volt(j) => {
                 if v.abs() > VOLT_MAX {
@@ -150,9 +165,11 @@ impl Lab {
                 self.cells.torque[j.index()] = v;
             }
             Cell::PenUp | Cell::PenDown => {
-                if !(-PEN_VALUE_MAX_M..=PEN_VALUE_MAX_M).contains(&v) {
+                let travel = presets::PEN_TRAVEL;
+                if !(travel.min..=travel.max).contains(&v) {
                     return bad(format!(
-                        "pen travel must be within +-{PEN_VALUE_MAX_M} m, got {v}"
+                        "the pen joint must be within its travel [{}, {}] m, got {v}",
+                        travel.min, travel.max
                     ));
                 }
                 if cell == Cell::PenUp {

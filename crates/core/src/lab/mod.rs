@@ -16,7 +16,7 @@ mod readouts;
 pub mod scenario;
 
 pub use cells::{
-    CellError, Cells, CONTROL_PERIOD_MS, PAYLOAD_MAX_KG, PEN_VALUE_MAX_M, TORQUE_MAX, VOLT_MAX,
+    CellError, Cells, CONTROL_PERIOD_MS, DK_ANGLE_MAX_DEG, PAYLOAD_MAX_KG, TORQUE_MAX, VOLT_MAX,
     WN_MAX,
 };
 pub use ids::{Axis, Button, Cell, Joint, Switch, UnknownId};

@@ -93,6 +93,34 @@ pub enum ModelError {
         /// Link number (1-based).
         link: usize,
     },
+    /// More links than any real arm has ([`crate::model::bounds::MAX_LINKS`]).
+    #[error("the robot has {got} links; at most {max} are allowed")]
+    TooManyLinks {
+        /// Links given.
+        got: usize,
+        /// The bound.
+        max: usize,
+    },
+    /// A number outside the range the lab accepts ([`crate::model::bounds`]).
+    #[error("{field} must be in [{min:e}, {max:e}], got {value:e}")]
+    OutOfRange {
+        /// Where, as the robot file writes it, e.g. `links[2].mass` (links from 1) or `gravity`.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+    },
+    /// The robot file is larger than [`crate::model::bounds::MAX_INPUT_BYTES`].
+    #[error("robot file: {bytes} bytes is more than the {max} bytes allowed")]
+    TooLarge {
+        /// Size given.
+        bytes: usize,
+        /// The bound.
+        max: u64,
+    },
     /// The robot file is not valid JSON or does not match the schema (unknown key, wrong type).
     #[error("robot file: {message}")]
     Json {

@@ -71,6 +71,12 @@ struct LimitsFile {
 /// Reads and validates a robot file. Unknown keys, wrong types and every check of
 /// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field.
 pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
+    if text.len() as u64 > crate::model::bounds::MAX_INPUT_BYTES {
+        return Err(ModelError::TooLarge {
+            bytes: text.len(),
+            max: crate::model::bounds::MAX_INPUT_BYTES,
+        });
+    }
     let file: RobotFile = serde_json::from_str(text).map_err(|e| {
         let place = locate(text, e.line(), e.column());
         ModelError::Json {
@@ -141,10 +147,53 @@ enum Step {
     Index(usize),
 }
 
-/// Where serde stopped in `text` (its 1-based `line` and `column`), as a path a person reads:
-/// `link 2 motor.km`, `link 1 inertia[0][2]`, `gravity[1]`, or empty at the top level.
-/// serde_json's errors carry only a line and column; this names the link and field.
+/// Where serde stopped in a robot file, as a path a person reads: `link 2 motor.km`,
+/// `link 1 inertia[0][2]`, `gravity[1]`, or empty at the top level.
 fn locate(text: &str, line: usize, column: usize) -> String {
+    let steps = json_steps(text, line, column);
+    let (mut out, rest) = match steps.as_slice() {
+        [Step::Key(k), Step::Index(n), rest @ ..] if k == "links" => {
+            (format!("link {}", n + 1), rest)
+        }
+        _ => (String::new(), steps.as_slice()),
+    };
+    for (j, step) in rest.iter().enumerate() {
+        match step {
+            Step::Key(k) => {
+                if j > 0 {
+                    out.push('.');
+                } else if !out.is_empty() {
+                    out.push(' ');
+                }
+                out.push_str(k);
+            }
+            Step::Index(n) => out.push_str(&format!("[{n}]")),
+        }
+    }
+    out
+}
+
+/// Where serde stopped in any JSON `text` (its 1-based `line` and `column`) as a JSON path:
+/// `controller.wn[1]`, `reference.circle.radius`, or empty at the top level. serde_json's
+/// errors carry only a line and column; this names the field.
+pub fn json_path(text: &str, line: usize, column: usize) -> String {
+    let mut out = String::new();
+    for step in json_steps(text, line, column) {
+        match step {
+            Step::Key(k) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(&k);
+            }
+            Step::Index(n) => out.push_str(&format!("[{n}]")),
+        }
+    }
+    out
+}
+
+/// The keys and indices open at a position of `text`.
+fn json_steps(text: &str, line: usize, column: usize) -> Vec<Step> {
     enum Frame {
         Object { key: Option<String>, in_value: bool },
         Array { index: usize },
@@ -204,33 +253,13 @@ fn locate(text: &str, line: usize, column: usize) -> String {
         }
         i += 1;
     }
-    let steps: Vec<Step> = stack
+    stack
         .into_iter()
         .filter_map(|f| match f {
             Frame::Object { key, .. } => key.map(Step::Key),
             Frame::Array { index } => Some(Step::Index(index)),
         })
-        .collect();
-    let (mut out, rest) = match steps.as_slice() {
-        [Step::Key(k), Step::Index(n), rest @ ..] if k == "links" => {
-            (format!("link {}", n + 1), rest)
-        }
-        _ => (String::new(), steps.as_slice()),
-    };
-    for (j, step) in rest.iter().enumerate() {
-        match step {
-            Step::Key(k) => {
-                if j > 0 {
-                    out.push('.');
-                } else if !out.is_empty() {
-                    out.push(' ');
-                }
-                out.push_str(k);
-            }
-            Step::Index(n) => out.push_str(&format!("[{n}]")),
-        }
-    }
-    out
+        .collect()
 }
 
 /// Writes a robot in the file format (inertia as a full tensor), so that

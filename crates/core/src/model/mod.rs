@@ -1,6 +1,7 @@
 //! What a robot is: the validated, immutable [`Robot`] (Pinocchio's model), the [`Workspace`]
 //! every algorithm writes into (Pinocchio's data), robot files and the sample robots.
 
+pub mod bounds;
 mod error;
 #[cfg(feature = "serde")]
 pub mod json;

@@ -6,6 +6,7 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::math::sin_cos;
+use crate::model::bounds;
 use crate::model::ModelError;
 
 /// How a joint moves: its variable adds to the DH `theta` (revolute) or `d` (prismatic).
@@ -147,9 +148,23 @@ impl Robot {
         if links.is_empty() {
             return Err(ModelError::NoLinks);
         }
+        if links.len() > bounds::MAX_LINKS {
+            return Err(ModelError::TooManyLinks {
+                got: links.len(),
+                max: bounds::MAX_LINKS,
+            });
+        }
         if !gravity.iter().all(|g| g.is_finite()) {
             return Err(ModelError::NonFinite {
                 field: String::from("gravity"),
+            });
+        }
+        if gravity.norm() > bounds::G_MAX {
+            return Err(ModelError::OutOfRange {
+                field: String::from("gravity (magnitude)"),
+                value: gravity.norm(),
+                min: 0.0,
+                max: bounds::G_MAX,
             });
         }
         for (i, link) in links.iter().enumerate() {
@@ -237,6 +252,27 @@ fn validate_link(n: usize, link: &Link) -> Result<(), ModelError> {
             mass: link.mass,
         });
     }
+    let range = |field: &str, value: f64, min: f64, max: f64| {
+        if bounds::within(value, min, max) {
+            Ok(())
+        } else {
+            Err(ModelError::OutOfRange {
+                field: format!("links[{}].{field} (link {n})", n - 1),
+                value,
+                min,
+                max,
+            })
+        }
+    };
+    let l = bounds::LENGTH_MAX_M;
+    range("mass", link.mass, bounds::MASS_MIN_KG, bounds::MASS_MAX_KG)?;
+    range("a", link.a, -l, l)?;
+    range("d", link.d, -l, l)?;
+    for (k, v) in link.com.iter().enumerate() {
+        range(["com[0]", "com[1]", "com[2]"][k], *v, -l, l)?;
+    }
+    let i_max = link.inertia.abs().max();
+    range("inertia (largest entry)", i_max, 0.0, bounds::INERTIA_MAX)?;
     validate_inertia(n, &link.inertia)?;
     validate_motor(n, &link.motor)?;
     if let Some(lim) = link.limits {
@@ -316,6 +352,19 @@ fn validate_motor(n: usize, m: &Motor) -> Result<(), ModelError> {
                 field,
                 rule,
                 value,
+            });
+        }
+        let (min, max) = match field {
+            "resistance" => (bounds::RESISTANCE_MIN_OHM, bounds::MOTOR_VALUE_MAX),
+            "current_rate_max" => (0.0, f64::INFINITY),
+            _ => (0.0, bounds::MOTOR_VALUE_MAX),
+        };
+        if !(min..=max).contains(&value) {
+            return Err(ModelError::OutOfRange {
+                field: format!("links[{}].motor.{field} (link {n})", n - 1),
+                value,
+                min,
+                max,
             });
         }
     }

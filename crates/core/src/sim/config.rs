@@ -3,6 +3,7 @@
 use alloc::string::String;
 
 use crate::algorithm::DynamicsError;
+use crate::model::bounds;
 
 /// Timing and bounds of a session.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +65,20 @@ pub enum SessionError {
         /// Why.
         source: DynamicsError,
     },
+    /// A controller gave a command that is not a finite number.
+    #[error(
+        "at t = {t_s:.3} s: the {controller} controller's command for joint {joint} is {value}"
+    )]
+    NonFiniteCommand {
+        /// The controller's name (`computed-torque`, `pid`, ...).
+        controller: &'static str,
+        /// Joint number (1-based).
+        joint: usize,
+        /// Time, s.
+        t_s: f64,
+        /// The value.
+        value: f64,
+    },
     /// A configuration value out of range.
     #[error("{name} must be {rule}, got {value}")]
     BadConfig {
@@ -86,24 +101,37 @@ pub enum SessionError {
     },
 }
 
+/// The rules as the errors state them (a test keeps them equal to [`bounds`]).
+pub const DT_RULE: &str = "in [1e-5, 0.01] s";
+/// See [`DT_RULE`].
+pub const CONTROL_PERIOD_RULE: &str = "between the physics step and 1 s";
+/// See [`DT_RULE`].
+pub const LOG_RULE: &str = "at most 600002 rows";
+/// See [`DT_RULE`].
+pub const TRACE_RULE: &str = "at most 1000000 points";
+/// See [`DT_RULE`].
+pub const RUN_RULE: &str = "at most 1e7 physics steps per run";
+
 impl SessionConfig {
     /// Checks every value: the one copy of the session's timing rules (the scenario builder and
     /// the sheet's control-period cell call it).
     pub fn validate(&self) -> Result<(), SessionError> {
         let c = self;
         let bad = |name, rule, value| Err(SessionError::BadConfig { name, rule, value });
-        if !(c.dt_s.is_finite() && c.dt_s > 0.0 && c.dt_s <= 0.01) {
-            return bad("dt", "in (0, 0.01] s", c.dt_s);
+        if !bounds::within(c.dt_s, bounds::DT_MIN_S, bounds::DT_MAX_S) {
+            return bad("dt", DT_RULE, c.dt_s);
         }
         if !(c.control_period_s.is_finite()
             && c.control_period_s >= c.dt_s * 0.999
-            && c.control_period_s <= 1.0)
+            && c.control_period_s <= bounds::CONTROL_PERIOD_MAX_S)
         {
-            return bad(
-                "control period",
-                "between the physics step and 1 s",
-                c.control_period_s,
-            );
+            return bad("control period", CONTROL_PERIOD_RULE, c.control_period_s);
+        }
+        if c.log_capacity > bounds::MAX_LOG_ROWS {
+            return bad("log capacity", LOG_RULE, c.log_capacity as f64);
+        }
+        if c.trace_capacity > bounds::MAX_TRACE_POINTS {
+            return bad("trace capacity", TRACE_RULE, c.trace_capacity as f64);
         }
         if !(c.trace_spacing_m.is_finite() && c.trace_spacing_m >= 0.0) {
             return bad("trace spacing", "a finite number >= 0", c.trace_spacing_m);
@@ -112,5 +140,86 @@ impl SessionConfig {
             return bad("pen contact", "finite", c.pen_contact_m);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use alloc::format;
+
+    #[test]
+    fn the_rules_state_the_bounds_in_force() {
+        assert_eq!(
+            DT_RULE,
+            format!("in [{:e}, {}] s", bounds::DT_MIN_S, bounds::DT_MAX_S)
+        );
+        assert_eq!(
+            CONTROL_PERIOD_RULE,
+            format!(
+                "between the physics step and {} s",
+                bounds::CONTROL_PERIOD_MAX_S
+            )
+        );
+        assert_eq!(LOG_RULE, format!("at most {} rows", bounds::MAX_LOG_ROWS));
+        assert_eq!(
+            TRACE_RULE,
+            format!("at most {} points", bounds::MAX_TRACE_POINTS)
+        );
+        assert_eq!(
+            RUN_RULE,
+            format!(
+                "at most {:e} physics steps per run",
+                bounds::MAX_STEPS_PER_RUN
+            )
+        );
+    }
+
+    #[test]
+    fn timing_outside_the_bounds_is_refused_by_name() {
+        for (config, name) in [
+            (
+                SessionConfig {
+                    dt_s: 1e-9,
+                    control_period_s: 1e-9,
+                    ..SessionConfig::default()
+                },
+                "dt",
+            ),
+            (
+                SessionConfig {
+                    dt_s: 0.02,
+                    ..SessionConfig::default()
+                },
+                "dt",
+            ),
+            (
+                SessionConfig {
+                    control_period_s: 2.0,
+                    ..SessionConfig::default()
+                },
+                "control period",
+            ),
+            (
+                SessionConfig {
+                    log_capacity: usize::MAX,
+                    ..SessionConfig::default()
+                },
+                "log capacity",
+            ),
+            (
+                SessionConfig {
+                    trace_capacity: usize::MAX,
+                    ..SessionConfig::default()
+                },
+                "trace capacity",
+            ),
+        ] {
+            match config.validate() {
+                Err(SessionError::BadConfig { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        assert!(SessionConfig::default().validate().is_ok());
     }
 }

@@ -14,7 +14,7 @@ use crate::control::{
     ComputedTorque, Controller, GravityCompensation, PdGravity, Pid, PidGains, TaskSpace,
 };
 use crate::model::presets::{self, Orientation};
-use crate::model::Robot;
+use crate::model::{bounds, JointKind, Robot};
 use crate::reference::{Reference, ReferenceError, TaskPath};
 use crate::sim::{Session, SessionConfig, SessionError};
 
@@ -59,12 +59,44 @@ fn check_len(
     }
 }
 
+/// The shortest circle period, s: faster than this no arm of the lab follows.
+pub const CIRCLE_PERIOD_MIN_S: f64 = 0.1;
+/// The accepted path speeds, m/s.
+pub const PATH_SPEED_M_S: (f64, f64) = (1e-4, 10.0);
+/// The rule of the run's length in physics steps, as its error states it.
+pub const STEPS_RULE: &str = "at most 1e7 physics steps (duration_s / dt_s)";
+/// The rule of the run's length in log rows, as its error states it.
+pub const ROWS_RULE: &str = "at most 600000 control samples (duration_s / control period)";
+
+/// Joint values inside each link's limits, and revolute ones within
+/// [`bounds::JOINT_ANGLE_MAX_RAD`].
+fn check_joints(field: &str, model: &Robot, q: &[f64]) -> Result<(), ScenarioError> {
+    for (k, (link, &v)) in model.links().iter().zip(q).enumerate() {
+        let (lo, hi) = match (link.limits, link.joint) {
+            (Some(l), _) => (l.min, l.max),
+            (None, JointKind::Revolute) => {
+                (-bounds::JOINT_ANGLE_MAX_RAD, bounds::JOINT_ANGLE_MAX_RAD)
+            }
+            (None, JointKind::Prismatic) => (-bounds::LENGTH_MAX_M, bounds::LENGTH_MAX_M),
+        };
+        if !bounds::within(v, lo, hi) {
+            return Err(ScenarioError::BadValue {
+                field: format!("{field}[{k}] (joint limits [{lo}, {hi}])"),
+                rule: "within the joint's limits",
+                value: v,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// The controller's model, the plant, the controller, the reference and the configuration,
     /// all checked, as a session at rest at `q0`.
     pub fn build(&self) -> Result<Session, ScenarioError> {
         self.check_timing()?;
-        let samples = libm::ceil(self.duration_s / self.sample_period_s()) as usize;
+        // Bounded by check_timing: at most bounds::MAX_LOG_ROWS.
+        let samples = crate::math::ceil(self.duration_s / self.sample_period_s()) as usize;
         self.build_with_log(samples + 2)
     }
 
@@ -77,6 +109,7 @@ impl Scenario {
         let n = model.dof();
         check_len("q0", "one per joint", &self.q0, n)?;
         check_finite("q0", &self.q0)?;
+        check_joints("q0", &model, &self.q0)?;
         let plant = self.make_plant(orientation)?;
         let controller = self.make_controller(&model)?;
         let reference = self.make_reference(&model)?;
@@ -128,20 +161,22 @@ impl Scenario {
         {
             return Err(bad("duration_s", DURATION_RULE, self.duration_s));
         }
+        if self.duration_s / self.dt_s > bounds::MAX_STEPS_PER_RUN {
+            return Err(bad("duration_s", STEPS_RULE, self.duration_s));
+        }
+        if self.duration_s / self.sample_period_s() + 2.0 > bounds::MAX_LOG_ROWS as f64 {
+            return Err(bad("duration_s", ROWS_RULE, self.duration_s));
+        }
         Ok(())
     }
 
     fn make_plant(&self, orientation: Orientation) -> Result<Robot, ScenarioError> {
         let p = self.plant;
-        if !(p.g.is_finite() && p.g >= 0.0) {
-            return Err(bad("plant.g", "a finite number >= 0", p.g));
+        if !bounds::within(p.g, 0.0, bounds::G_MAX) {
+            return Err(bad("plant.g", "in [0, 100] m/s^2", p.g));
         }
-        if !(p.payload_kg.is_finite() && p.payload_kg >= 0.0) {
-            return Err(bad(
-                "plant.payload_kg",
-                "a finite number >= 0",
-                p.payload_kg,
-            ));
+        if !bounds::within(p.payload_kg, 0.0, bounds::PAYLOAD_MAX_KG) {
+            return Err(bad("plant.payload_kg", "in [0, 5] kg", p.payload_kg));
         }
         if self.exact_model && p.payload_kg != 0.0 {
             return Err(ScenarioError::Conflict {
@@ -164,6 +199,9 @@ impl Scenario {
                 }
                 for &w in wn {
                     check_positive("controller.wn", w)?;
+                    if w > bounds::WN_MAX {
+                        return Err(bad("controller.wn", "at most 100 rad/s", w));
+                    }
                 }
                 wn.clone()
             }
@@ -178,6 +216,9 @@ impl Scenario {
                 check_len(field, "one per joint", g, n)?;
                 if let Some(&v) = g.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
                     return Err(bad(field, "a finite number >= 0", v));
+                }
+                if let Some(&v) = g.iter().find(|v| **v > bounds::GAIN_MAX) {
+                    return Err(bad(field, "at most 1e4", v));
                 }
             }
         }
@@ -235,6 +276,7 @@ impl Scenario {
             ReferenceSpec::Joint(q) => {
                 check_len("reference.joint", "one per joint", q, n)?;
                 check_finite("reference.joint", q)?;
+                check_joints("reference.joint", model, q)?;
                 Reference::joint_set_point(model, q).map_err(|source| ScenarioError::Reference {
                     field: "reference.joint",
                     source,
@@ -245,6 +287,13 @@ impl Scenario {
                 check_finite("reference.circle.z", &[c.z])?;
                 check_positive("reference.circle.radius", c.radius)?;
                 check_positive("reference.circle.period_s", c.period_s)?;
+                if c.period_s < CIRCLE_PERIOD_MIN_S {
+                    return Err(bad(
+                        "reference.circle.period_s",
+                        "at least 0.1 s",
+                        c.period_s,
+                    ));
+                }
                 let path = TaskPath::Circle {
                     center: c.center,
                     z: c.z,
@@ -267,6 +316,13 @@ impl Scenario {
                         },
                     });
                 }
+                if p.points.len() > bounds::MAX_PATH_POINTS {
+                    return Err(bad(
+                        "reference.path.points",
+                        "at most 100000 points",
+                        p.points.len() as f64,
+                    ));
+                }
                 for (i, point) in p.points.iter().enumerate() {
                     if point.iter().any(|v| !v.is_finite()) {
                         return Err(ScenarioError::BadValue {
@@ -281,6 +337,9 @@ impl Scenario {
                     }
                 }
                 check_positive("reference.path.speed", p.speed)?;
+                if !(PATH_SPEED_M_S.0..=PATH_SPEED_M_S.1).contains(&p.speed) {
+                    return Err(bad("reference.path.speed", "in [1e-4, 10] m/s", p.speed));
+                }
                 let path = TaskPath::Polyline {
                     points: p.points.clone(),
                     speed: p.speed,

@@ -31,6 +31,7 @@ pub use spec::{
     CircleSpec, ControllerKind, ControllerSpec, GainSet, PathSpec, ReferenceSpec, RobotPreset,
 };
 
+use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -99,9 +100,28 @@ impl Default for Scenario {
 
 impl Scenario {
     /// A scenario from its JSON text.
+    /// A scenario from its JSON text. An error names the field where the text goes wrong
+    /// (`duration_s: invalid type: string "3", expected f64 at line 1 column 18`). Text past
+    /// [`crate::model::bounds::MAX_INPUT_BYTES`] is refused unread.
     pub fn from_json(text: &str) -> Result<Scenario, ScenarioError> {
-        serde_json::from_str(text).map_err(|e| ScenarioError::Json {
-            message: e.to_string(),
+        if text.len() as u64 > crate::model::bounds::MAX_INPUT_BYTES {
+            return Err(ScenarioError::Json {
+                message: format!(
+                    "{} bytes is more than the {} bytes allowed",
+                    text.len(),
+                    crate::model::bounds::MAX_INPUT_BYTES
+                ),
+            });
+        }
+        serde_json::from_str(text).map_err(|e| {
+            let path = crate::model::json::json_path(text, e.line(), e.column());
+            ScenarioError::Json {
+                message: if path.is_empty() {
+                    e.to_string()
+                } else {
+                    format!("{path}: {e}")
+                },
+            }
         })
     }
 

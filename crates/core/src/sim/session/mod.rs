@@ -22,6 +22,7 @@ use super::pen::PenTrace;
 use super::{PointForce, SessionConfig, SessionError};
 use crate::algorithm::forward_kinematics;
 use crate::control::{Command, CommandKind, ControlInput, Controller};
+use crate::model::bounds;
 use crate::model::{Robot, Workspace};
 use crate::reference::{Reference, ReferenceSample};
 use integrator::Rk4;
@@ -119,26 +120,42 @@ impl Session {
         if let Some(e) = &self.error {
             return Err(e.clone());
         }
-        if self.t_s + 1e-9 >= self.next_sample_s {
-            self.control_sample();
-        }
-        let result = self.integrate().and_then(|()| self.check_state());
+        let sampled = if self.t_s + 1e-9 >= self.next_sample_s {
+            self.control_sample()
+        } else {
+            Ok(())
+        };
+        let result = sampled
+            .and_then(|()| self.integrate())
+            .and_then(|()| self.check_state());
         if let Err(e) = &result {
             self.error = Some(e.clone());
         }
         result
     }
 
-    /// Runs for `duration_s` of simulated time (a whole number of physics steps).
+    /// Runs for `duration_s` of simulated time (a whole number of physics steps). A duration
+    /// that is negative, not finite, or more than [`crate::model::bounds::MAX_STEPS_PER_RUN`]
+    /// steps is refused before any step.
     pub fn run_for(&mut self, duration_s: f64) -> Result<(), SessionError> {
-        let steps = libm::round(duration_s / self.config.dt_s) as u64;
+        let steps = duration_s / self.config.dt_s;
+        if !bounds::within(steps, 0.0, bounds::MAX_STEPS_PER_RUN) {
+            return Err(SessionError::BadConfig {
+                name: "run length",
+                rule: super::config::RUN_RULE,
+                value: duration_s,
+            });
+        }
+        let steps = crate::math::round(steps) as u64;
         for _ in 0..steps {
             self.step()?;
         }
         Ok(())
     }
 
-    fn control_sample(&mut self) {
+    /// Samples the reference and the controller; a command that is not finite stops the
+    /// session with an error naming the controller, the joint and the time (never zeroed).
+    fn control_sample(&mut self) -> Result<(), SessionError> {
         let period = self
             .controller
             .own_period_s()
@@ -158,16 +175,20 @@ impl Session {
         };
         self.controller
             .update(&self.model, &mut self.model_ws, &input, &mut self.command);
-        for v in self.command.values.iter_mut() {
-            if !v.is_finite() {
-                *v = 0.0;
-            }
+        if let Some(k) = self.command.values.iter().position(|v| !v.is_finite()) {
+            return Err(SessionError::NonFiniteCommand {
+                controller: self.controller.name(),
+                joint: k + 1,
+                t_s: self.t_s,
+                value: self.command.values[k],
+            });
         }
         self.next_sample_s += period;
         if self.next_sample_s <= self.t_s {
             self.next_sample_s = self.t_s + period;
         }
         self.log_sample();
+        Ok(())
     }
 
     fn log_sample(&mut self) {
