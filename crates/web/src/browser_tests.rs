@@ -16,6 +16,7 @@ use wasm_bindgen_test::*;
 
 use crate::gpu::{self, Backend, Want};
 use crate::scene::{Scene, BACKGROUND, LINK1, LINK2, TABLE_TOP_Z_M};
+use crate::test_page::sleep_ms;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -25,16 +26,6 @@ const HEIGHT: u32 = 240;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Largest linear-light residual of a pixel from the nearest shade of the expected colour.
 const SHADE_TOL: f32 = 0.06;
-
-async fn sleep_ms(ms: i32) {
-    let promise = js_sys::Promise::new(&mut |resolve, _| {
-        let window = web_sys::window().expect("a window");
-        window
-            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
-            .expect("setTimeout");
-    });
-    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
-}
 
 /// Draws `scenes` one after the other with one renderer on the backend `want` into an
 /// offscreen texture and returns the RGBA bytes of the last.
@@ -259,11 +250,4 @@ async fn links_appear_where_projected_on_webgl2() {
 #[wasm_bindgen_test]
 async fn links_appear_where_projected_on_webgpu() {
     links_appear_where_projected(Want::WebGpu, Backend::WebGpu).await;
-}
-
-#[wasm_bindgen_test]
-fn the_backend_query_parses() {
-    assert_eq!(Want::from_query("?backend=webgl2"), Want::WebGl2);
-    assert_eq!(Want::from_query("?x=1&backend=webgpu"), Want::WebGpu);
-    assert_eq!(Want::from_query(""), Want::Best);
 }

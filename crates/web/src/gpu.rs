@@ -1,6 +1,9 @@
-//! Starting wgpu on a canvas: WebGPU where the browser has it, WebGL2 otherwise.
+//! Starting wgpu on a canvas: WebGPU where the browser has it, WebGL2 otherwise. Which backend
+//! to want and which one runs are plain values (native too); the start itself is wasm-only.
 
+#[cfg(target_arch = "wasm32")]
 use idlab_render::wgpu;
+#[cfg(target_arch = "wasm32")]
 use web_sys::HtmlCanvasElement;
 
 /// Which browser API draws the lab.
@@ -49,6 +52,7 @@ impl Want {
 }
 
 /// A device drawing to a canvas.
+#[cfg(target_arch = "wasm32")]
 #[derive(Debug)]
 pub struct Gpu {
     /// The canvas's surface.
@@ -73,6 +77,7 @@ acceleration (or WebGL) is not switched off in the browser's settings.";
 /// Starts wgpu on `canvas`. WebGPU is tried first when `want` allows it and the browser gives
 /// an adapter; otherwise WebGL2. A canvas keeps the first context it hands out, so callers
 /// retrying with another backend need a fresh canvas.
+#[cfg(target_arch = "wasm32")]
 pub async fn start(canvas: HtmlCanvasElement, want: Want) -> Result<Gpu, String> {
     let webgpu = want != Want::WebGl2 && wgpu::util::is_browser_webgpu_supported().await;
     if want == Want::WebGpu && !webgpu {
@@ -131,4 +136,18 @@ pub async fn start(canvas: HtmlCanvasElement, want: Want) -> Result<Gpu, String>
         backend,
         format,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_backend_query_parses() {
+        assert_eq!(Want::from_query("?backend=webgl2"), Want::WebGl2);
+        assert_eq!(Want::from_query("?backend=webgl"), Want::WebGl2);
+        assert_eq!(Want::from_query("?x=1&backend=webgpu"), Want::WebGpu);
+        assert_eq!(Want::from_query("?backend=vulkan"), Want::Best);
+        assert_eq!(Want::from_query(""), Want::Best);
+    }
 }

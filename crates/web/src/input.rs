@@ -1,60 +1,18 @@
 //! Input on the canvas: drag a link to push it through a spring (SimTwo's body drag), drag
 //! elsewhere or Ctrl-drag to orbit, right- or shift-drag to pan, wheel or pinch to zoom,
-//! double-click to reset the view. Listeners are owned by [`Listeners`] and removed when it
-//! drops.
+//! double-click to reset the view. The listeners go into the caller's [`Listeners`].
 
 use std::cell::RefCell;
-use std::rc::Rc;
+use std::rc::{Rc, Weak};
 
 use idlab_render::{Camera, Viewport};
-use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{AddEventListenerOptions, EventTarget, HtmlCanvasElement, PointerEvent, WheelEvent};
+use web_sys::{EventTarget, HtmlCanvasElement, PointerEvent, WheelEvent};
+
+use crate::dom::{self, Listeners};
 
 /// Zoom per wheel pixel (the distance scales by exp(delta * this)).
 const WHEEL_ZOOM_PER_PX: f64 = 0.0015;
-
-/// One registered listener: where, for which event, and the closure JS calls.
-type Registration = (
-    EventTarget,
-    &'static str,
-    Closure<dyn FnMut(web_sys::Event)>,
-);
-
-/// Event listeners registered on one target; removed from it on drop.
-#[derive(Default)]
-pub struct Listeners {
-    registered: Vec<Registration>,
-}
-
-impl Listeners {
-    /// Adds `handler` for `event` on `target` (not passive, so it may prevent defaults).
-    pub fn add(
-        &mut self,
-        target: &EventTarget,
-        event: &'static str,
-        handler: impl FnMut(web_sys::Event) + 'static,
-    ) {
-        let closure = Closure::<dyn FnMut(web_sys::Event)>::new(handler);
-        let options = AddEventListenerOptions::new();
-        options.set_passive(false);
-        let _ = target.add_event_listener_with_callback_and_add_event_listener_options(
-            event,
-            closure.as_ref().unchecked_ref(),
-            &options,
-        );
-        self.registered.push((target.clone(), event, closure));
-    }
-}
-
-impl Drop for Listeners {
-    fn drop(&mut self) {
-        for (target, event, closure) in self.registered.drain(..) {
-            let _ =
-                target.remove_event_listener_with_callback(event, closure.as_ref().unchecked_ref());
-        }
-    }
-}
 
 /// The pointers down on the canvas and what a drag does.
 #[derive(Debug, Default)]
@@ -80,33 +38,30 @@ impl Gesture {
     }
 }
 
-/// What the handlers need: the camera to move and the canvas's size in physical px.
+/// What the handlers need: the camera to move, the canvas's size in physical px, and the
+/// drag.
 pub trait CameraHost {
-    /// The camera to steer.
-    fn camera(&mut self) -> &mut Camera;
-    /// The drawable's size, px.
-    fn viewport(&self) -> Viewport;
-    /// The orientation angle, for the reset view.
-    fn rot_up_rad(&self) -> f32;
+    /// The camera to steer and the drawable's size; None while there is no view.
+    fn camera(&mut self) -> Option<(&mut Camera, Viewport)>;
+    /// The camera back to its home view for the current orientation.
+    fn reset_camera(&mut self);
     /// Grabs the body under `pixel` (physical px); false if there is none to hold.
-    fn grab(&mut self, _pixel: [f32; 2]) -> bool {
-        false
-    }
+    fn grab(&mut self, pixel: [f32; 2]) -> bool;
     /// Moves the held body's spring end under `pixel`.
-    fn drag_to(&mut self, _pixel: [f32; 2]) {}
+    fn drag_to(&mut self, pixel: [f32; 2]);
     /// Lets the held body go.
-    fn release(&mut self) {}
+    fn release(&mut self);
 }
 
-/// Wires orbit, pan, zoom and reset on `canvas` to the host's camera.
+/// Wires orbit, pan, zoom, reset and the drag on `canvas` to the host.
 pub fn camera_controls<H: CameraHost + 'static>(
     canvas: &HtmlCanvasElement,
-    host: std::rc::Weak<RefCell<H>>,
-) -> Listeners {
-    let mut listeners = Listeners::default();
+    host: Weak<RefCell<H>>,
+    listeners: &mut Listeners,
+) -> Result<(), String> {
     let gesture = Rc::new(RefCell::new(Gesture::default()));
     let target: &EventTarget = canvas.as_ref();
-    let dpr = || web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
+    let dpr = dom::device_pixel_ratio;
 
     {
         let gesture = gesture.clone();
@@ -116,7 +71,8 @@ pub fn camera_controls<H: CameraHost + 'static>(
             let Some(e) = e.dyn_ref::<PointerEvent>() else {
                 return;
             };
-            let _ = canvas.set_pointer_capture(e.pointer_id());
+            // A synthetic pointer (a test's) cannot be captured; the drag works without.
+            canvas.set_pointer_capture(e.pointer_id()).ok();
             let mut g = gesture.borrow_mut();
             g.pointers.retain(|p| p.0 != e.pointer_id());
             let (x, y) = (f64::from(e.offset_x()), f64::from(e.offset_y()));
@@ -131,7 +87,7 @@ pub fn camera_controls<H: CameraHost + 'static>(
                 }
             }
             e.prevent_default();
-        });
+        })?;
     }
     {
         let gesture = gesture.clone();
@@ -150,25 +106,26 @@ pub fn camera_controls<H: CameraHost + 'static>(
             let (dx, dy) = (x - g.pointers[i].1, y - g.pointers[i].2);
             g.pointers[i] = (e.pointer_id(), x, y);
             let mut h = host.borrow_mut();
-            let viewport = h.viewport();
             let k = dpr();
             if g.holding {
                 h.drag_to([(x * k) as f32, (y * k) as f32]);
                 return;
             }
+            let Some((camera, viewport)) = h.camera() else {
+                return;
+            };
             match (before, g.centre_and_spread()) {
                 // Two fingers: pinch zooms, the midpoint pans.
                 (Some((cx0, cy0, s0)), Some((cx1, cy1, s1))) => {
                     if s1 > 1.0 && s0 > 1.0 {
-                        h.camera().zoom((s0 / s1) as f32);
+                        camera.zoom((s0 / s1) as f32);
                     }
-                    h.camera()
-                        .pan(((cx1 - cx0) * k) as f32, ((cy1 - cy0) * k) as f32, viewport);
+                    camera.pan(((cx1 - cx0) * k) as f32, ((cy1 - cy0) * k) as f32, viewport);
                 }
-                _ if g.pan => h.camera().pan((dx * k) as f32, (dy * k) as f32, viewport),
-                _ => h.camera().orbit(dx as f32, dy as f32),
+                _ if g.pan => camera.pan((dx * k) as f32, (dy * k) as f32, viewport),
+                _ => camera.orbit(dx as f32, dy as f32),
             }
-        });
+        })?;
     }
     for event in ["pointerup", "pointercancel"] {
         let gesture = gesture.clone();
@@ -185,7 +142,7 @@ pub fn camera_controls<H: CameraHost + 'static>(
                     host.borrow_mut().release();
                 }
             }
-        });
+        })?;
     }
     {
         let host = host.clone();
@@ -202,20 +159,19 @@ pub fn camera_controls<H: CameraHost + 'static>(
             };
             if let Some(host) = host.upgrade() {
                 let factor = (e.delta_y() * scale * WHEEL_ZOOM_PER_PX).exp();
-                host.borrow_mut().camera().zoom(factor as f32);
+                if let Some((camera, _)) = host.borrow_mut().camera() {
+                    camera.zoom(factor as f32);
+                }
             }
-        });
+        })?;
     }
     {
         let host = host.clone();
         listeners.add(target, "dblclick", move |_| {
             if let Some(host) = host.upgrade() {
-                let mut h = host.borrow_mut();
-                let rot_up = h.rot_up_rad();
-                h.camera().reset(rot_up);
+                host.borrow_mut().reset_camera();
             }
-        });
+        })?;
     }
-    listeners.add(target, "contextmenu", |e| e.prevent_default());
-    listeners
+    listeners.add(target, "contextmenu", |e| e.prevent_default())
 }

@@ -1,19 +1,32 @@
 //! # idlab-web
 //!
 //! The page's wasm-bindgen entry. Thin: it binds the sheet's HTML panels to the core's
-//! [`idlab_core::lab::Lab`] ([`sheet`]), draws the charts from the session's log, installs
-//! `window.idlab` for scripts, starts wgpu on the canvas (WebGPU, else WebGL2), builds the
-//! renderer's [`idlab_render::Frame`] from the core's forward kinematics ([`scene`]), and owns
-//! the animation loop ([`state`]: fixed-step physics with a capped accumulator). Physics,
-//! control and the sheet's semantics live in `idlab-core`.
+//! [`idlab_core::lab::Lab`], draws the charts from the session's log, installs `window.idlab`
+//! for scripts, and runs one animation loop (eframe's `AppRunner` shape: logic, then paint if
+//! there is a 3D view) that draws the renderer's [`idlab_render::Frame`] with wgpu (WebGPU, else
+//! WebGL2). Physics, control and the sheet's semantics live in `idlab-core`.
 //!
-//! Everything that touches the browser is compiled for `wasm32` only; natively this crate is
-//! just [`scene`], [`state`] and their tests, so `cargo test --workspace` and clippy run
-//! anywhere.
-#![cfg_attr(not(test), warn(clippy::unwrap_used))]
+//! Natively this crate is its pure part, tested with `cargo test`: the page ids ([`ids`]), the
+//! clock ([`page`], [`frames`]), the scene and its trace ([`scene`], [`trace_sync`]), the drag
+//! geometry ([`drag`]), the chart data ([`chart_data`]) and number formats ([`format`]). What
+//! touches the browser is compiled for `wasm32` only:
+//!
+//! - [`app`]: start-up, the `App` handle, destroy;
+//! - [`runner`]: the one frame loop; [`view`]: surface, renderer and scene; [`gpu`]: wgpu start;
+//! - [`dom`]: the one listener registry, element lookups, the clock;
+//! - [`sheet`], [`outputs`], [`controls`]: the lab's controls, what the page shows, the page's
+//!   own controls; [`charts`]: canvases and exports; [`input`]: pointer and wheel on the view;
+//! - [`api`]: `window.idlab`; [`panic`]: the error banner.
 
+pub mod chart_data;
+pub mod drag;
+pub mod format;
+pub mod frames;
+pub mod gpu;
+pub mod ids;
+pub mod page;
 pub mod scene;
-pub mod state;
+pub mod trace_sync;
 
 #[cfg(target_arch = "wasm32")]
 pub mod api;
@@ -22,21 +35,36 @@ pub mod app;
 #[cfg(target_arch = "wasm32")]
 pub mod charts;
 #[cfg(target_arch = "wasm32")]
-pub mod gpu;
+pub mod controls;
+#[cfg(target_arch = "wasm32")]
+pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
+pub mod outputs;
+#[cfg(target_arch = "wasm32")]
 pub mod panic;
 #[cfg(target_arch = "wasm32")]
+pub mod runner;
+#[cfg(target_arch = "wasm32")]
 pub mod sheet;
+#[cfg(target_arch = "wasm32")]
+pub mod view;
+
+#[cfg(test)]
+mod page_check;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod test_page;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod view_tests;
 
 /// Module start (wasm-bindgen calls it when the page loads the module): the panic hook, then
-/// the lab on the page's canvas. Not in test builds, whose harness has no lab page.
+/// the lab on the page. Not in test builds, whose harness has no lab page.
 #[cfg(all(target_arch = "wasm32", not(test)))]
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
 pub fn start() {

@@ -3,25 +3,28 @@
 use wasm_bindgen::JsCast;
 use web_sys::HtmlElement;
 
-/// Id of the banner element (created if the page lacks one).
-pub const BANNER_ID: &str = "error-banner";
+use crate::dom;
+use crate::ids::Output;
 
-/// Shows `message` in the page's error banner and logs it to the console.
+/// Shows `message` in the page's error banner (made if the page lacks one) and logs it to the
+/// console.
 pub fn show_error(message: &str) {
     web_sys::console::error_1(&message.into());
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+    let Some(document) = dom::document() else {
         return;
     };
-    let banner = match document.get_element_by_id(BANNER_ID) {
-        Some(b) => b,
-        None => {
+    let banner = match dom::element(&document, Output::ErrorBanner) {
+        Ok(b) => b,
+        Err(_) => {
             let Ok(b) = document.create_element("div") else {
                 return;
             };
-            b.set_id(BANNER_ID);
-            let _ = b.set_attribute("role", "alert");
+            b.set_id(Output::ErrorBanner.id());
+            dom::set_attribute(&b, "role", Some("alert"));
             if let Some(body) = document.body() {
-                let _ = body.prepend_with_node_1(&b);
+                if let Err(e) = body.prepend_with_node_1(&b) {
+                    dom::warn("cannot show the error banner", &e);
+                }
             }
             b
         }

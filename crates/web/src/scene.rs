@@ -1,10 +1,14 @@
 //! The SCARA as the renderer sees it: link boxes, joint housings and the pen, placed by the
-//! core's forward kinematics. Plain math, compiled and tested natively too.
+//! core's forward kinematics, turned by the lab's orientation, with the pen trace kept in step
+//! with the session's ([`crate::trace_sync`]). Plain math, compiled and tested natively too.
 
+use idlab_core::lab::Lab;
 use idlab_core::scara_ik::{Elbow, Scara};
-use idlab_core::{forward_kinematics, Robot, Workspace};
+use idlab_core::{forward_kinematics, Orientation, Robot, Workspace};
 use idlab_render::{Body, Camera, Frame, Rgba, Table, TracePoint};
 use nalgebra::{Matrix3, Matrix4, Vector3};
+
+use crate::trace_sync::{Synced, TraceFeed, TraceSync};
 
 /// Height of the table's top face in frame 0, m: the pen (a 0.05 m box centred on frame 3)
 /// touches it at SimTwo's pen-down q3 = 0.075 m.
@@ -74,6 +78,8 @@ pub struct Scene {
     pub pen_color: Rgba,
     /// Diameter of one trace dot, m.
     pub trace_dot_m: f32,
+    /// How much of the session's trace [`Scene::trace`] holds.
+    trace_sync: TraceSync,
 }
 
 impl Scene {
@@ -90,6 +96,7 @@ impl Scene {
             rot_up_rad: 0.0,
             pen_color: PEN_COLOR,
             trace_dot_m: TRACE_DOT_M,
+            trace_sync: TraceSync::default(),
         };
         scene.set_pose(q);
         scene
@@ -143,6 +150,32 @@ impl Scene {
             pose(&up, &carriage),
             HOUSING_COLOR,
         ));
+    }
+
+    /// Follows the lab: the pen colour, the bodies at the plant's joints, the orientation
+    /// (SimTwo's RotUp) and the new trace points (the whole trace when it was rewritten).
+    pub fn sync(&mut self, lab: &Lab) {
+        let session = lab.session();
+        let rgb = session.pen_color();
+        self.pen_color = [
+            f32::from(rgb[0]) / 255.0,
+            f32::from(rgb[1]) / 255.0,
+            f32::from(rgb[2]) / 255.0,
+            1.0,
+        ];
+        self.set_pose(session.q());
+        self.rot_up_rad = match lab.orientation() {
+            Orientation::Horizontal => 0.0,
+            Orientation::Vertical => core::f32::consts::FRAC_PI_2,
+        };
+        self.sync_trace(&TraceFeed::of(session));
+    }
+
+    /// Brings [`Scene::trace`] up to `feed`, bumping [`Scene::trace_generation`] on a rewrite.
+    pub fn sync_trace(&mut self, feed: &TraceFeed<'_>) {
+        if self.trace_sync.sync(feed, &mut self.trace) == Synced::Rewritten {
+            self.trace_generation += 1;
+        }
     }
 
     /// The frame to render now.
@@ -205,6 +238,33 @@ mod tests {
         let pen = &scene.bodies[PEN];
         let bottom = pose_origin(&pen.pose).z - 0.5 * pen.size[2];
         assert!((f64::from(bottom) - TABLE_TOP_Z_M).abs() < 1e-6);
+    }
+
+    #[test]
+    fn sync_follows_the_labs_joints_orientation_pen_colour_and_trace() {
+        let mut lab = Lab::new();
+        let mut scene = Scene::new(lab.session().plant().clone(), lab.session().q());
+        lab.set_switch(idlab_core::lab::Switch::Vertical, true)
+            .unwrap();
+        lab.set_pen_color([0, 255, 0]);
+        lab.press(idlab_core::lab::Button::PenDown).unwrap();
+        lab.press(idlab_core::lab::Button::DkGo).unwrap();
+        lab.advance(2.0).unwrap();
+        scene.sync(&lab);
+        assert_eq!(scene.rot_up_rad, core::f32::consts::FRAC_PI_2);
+        assert_eq!(scene.pen_color, [0.0, 1.0, 0.0, 1.0]);
+        let mut ws = Workspace::new(lab.session().plant());
+        forward_kinematics(lab.session().plant(), &mut ws, lab.session().q());
+        let pen = pose_origin(&scene.bodies[PEN].pose);
+        assert!((pen - Point3::from(ws.pos[3].cast::<f32>())).norm() < 1e-6);
+        let trace = lab.session().trace();
+        assert!(!trace.is_empty(), "the pen drew");
+        assert_eq!(scene.trace.len(), trace.len());
+        let generation = scene.trace_generation;
+        lab.press(idlab_core::lab::Button::TraceClear).unwrap();
+        scene.sync(&lab);
+        assert!(scene.trace.is_empty());
+        assert_eq!(scene.trace_generation, generation + 1);
     }
 
     #[test]

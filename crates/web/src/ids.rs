@@ -1,0 +1,447 @@
+//! The page's own element ids, written once, in the style of the core's `lab::ids`: the lab's
+//! controls are the core's [`Cell`], [`Button`] and [`Switch`]; everything else the page names
+//! (its own controls, its outputs, its regions and its chart canvases) is here. Every lookup of
+//! an element goes through [`PageId`], so no id is spelt anywhere else in the crate.
+//!
+//! The one derived id is a refused control's message span, `<id>-msg` ([`message_id`]), which
+//! the sheet creates beside the control on first use; `index.html` does not carry it.
+
+use core::fmt;
+use core::str::FromStr;
+
+use idlab_core::lab::{Axis, Button, Cell, Joint, Switch};
+
+/// An element id of the page.
+pub trait PageId: Copy + fmt::Debug + 'static {
+    /// The id on the page.
+    fn id(self) -> &'static str;
+}
+
+impl PageId for Cell {
+    fn id(self) -> &'static str {
+        Cell::id(self)
+    }
+}
+
+impl PageId for Button {
+    fn id(self) -> &'static str {
+        Button::id(self)
+    }
+}
+
+impl PageId for Switch {
+    fn id(self) -> &'static str {
+        Switch::id(self)
+    }
+}
+
+/// The id of the message span beside a refused control (made on first use).
+pub fn message_id(control: impl PageId) -> String {
+    format!("{}-msg", control.id())
+}
+
+/// An id that names no element of this kind.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownPageId {
+    /// "control", "output", "region" or "chart".
+    pub kind: &'static str,
+    /// The id given.
+    pub id: String,
+}
+
+impl fmt::Display for UnknownPageId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the page has no {} with id {:?}", self.kind, self.id)
+    }
+}
+
+impl std::error::Error for UnknownPageId {}
+
+/// `ALL`, `id()`, [`PageId`], `FromStr` and `Display` of one enum, from one list of pairs.
+macro_rules! page_ids {
+    ($ty:ident, $kind:literal, $n:literal, [$(($v:expr, $id:literal)),* $(,)?]) => {
+        impl $ty {
+            /// Every value, in the page's order.
+            pub const ALL: [$ty; $n] = [$($v),*];
+            const IDS: [&'static str; $n] = [$($id),*];
+
+            /// The element id on the page.
+            pub fn id(self) -> &'static str {
+                let k = Self::ALL
+                    .iter()
+                    .position(|v| *v == self)
+                    .expect("every value is in ALL (checked by the id tests)");
+                Self::IDS[k]
+            }
+        }
+
+        impl PageId for $ty {
+            fn id(self) -> &'static str {
+                $ty::id(self)
+            }
+        }
+
+        impl FromStr for $ty {
+            type Err = UnknownPageId;
+            fn from_str(id: &str) -> Result<$ty, UnknownPageId> {
+                Self::IDS
+                    .iter()
+                    .position(|known| *known == id)
+                    .map(|k| Self::ALL[k])
+                    .ok_or_else(|| UnknownPageId {
+                        kind: $kind,
+                        id: id.to_string(),
+                    })
+            }
+        }
+
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.id())
+            }
+        }
+    };
+}
+
+/// A control of the page itself (the clock, the view, the charts), not of the lab's sheet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Control {
+    /// Pause / Run.
+    RunToggle,
+    /// Step: one control period while paused.
+    StepOnce,
+    /// Reset: back to rest.
+    SimReset,
+    /// The speed slider (log10 of the speed).
+    Speed,
+    /// The pen colour picker.
+    PenColor,
+    /// Freeze / Unfreeze the charts.
+    ChartFreeze,
+    /// Empty the log.
+    ChartClear,
+    /// The log as CSV.
+    ExportCsv,
+    /// The charts as PNG.
+    ExportPng,
+    /// The camera back to its home view.
+    ViewReset,
+}
+
+/// An element the page writes into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Output {
+    /// Measured q (deg, deg, m).
+    Q(Joint),
+    /// Measured pen point, m.
+    Pen(Axis),
+    /// q - q_d (deg, deg, m).
+    Error(Joint),
+    /// Inverse dynamics' r.
+    R(Joint),
+    /// Inverse dynamics' aq.
+    Aq(Joint),
+    /// Inverse dynamics' u.
+    U(Joint),
+    /// The table of M(q).
+    MatM,
+    /// The table of C(q, qd).
+    MatC,
+    /// The table of B.
+    MatB,
+    /// The column of phi(q).
+    Phi,
+    /// ID ON / OFF.
+    IdState,
+    /// Simulated time, s.
+    SimTime,
+    /// DK's pen point, m.
+    DkPen(Axis),
+    /// DK's R03 table.
+    DkR03,
+    /// IK's joint solution.
+    IkQ(Joint),
+    /// Why IK refused the point.
+    IkMsg,
+    /// The speed as text ("1.0x").
+    SpeedValue,
+    /// The simulation's status line (stopped, or a notice).
+    SimStatus,
+    /// The 3D view's backend.
+    Backend,
+    /// The error banner.
+    ErrorBanner,
+}
+
+/// A structural element of the page.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Region {
+    /// The 3D view's canvas.
+    View,
+    /// The sheet (every panel).
+    Sheet,
+    /// The simulation panel.
+    PanelSim,
+    /// The inverse dynamics panel.
+    PanelId,
+    /// The live values panel.
+    PanelLive,
+    /// The kinematics panel.
+    PanelKin,
+    /// The manual panel.
+    PanelManual,
+    /// The charts' section.
+    Charts,
+}
+
+/// A chart canvas, named after the series it shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Chart {
+    /// q (solid) and q_d (dashed).
+    Position,
+    /// q - q_d.
+    Error,
+    /// Joint-side actuator torque.
+    Torque,
+    /// Motor voltage.
+    Voltage,
+    /// Motor current.
+    Current,
+}
+
+use Axis::{X, Y, Z};
+use Joint::{J1, J2, J3};
+
+page_ids!(
+    Control,
+    "control",
+    10,
+    [
+        (Control::RunToggle, "run-toggle"),
+        (Control::StepOnce, "step-once"),
+        (Control::SimReset, "sim-reset"),
+        (Control::Speed, "speed"),
+        (Control::PenColor, "pen-color"),
+        (Control::ChartFreeze, "chart-freeze"),
+        (Control::ChartClear, "chart-clear"),
+        (Control::ExportCsv, "export-csv"),
+        (Control::ExportPng, "export-png"),
+        (Control::ViewReset, "view-reset"),
+    ]
+);
+
+page_ids!(
+    Output,
+    "output",
+    36,
+    [
+        (Output::Q(J1), "q-1"),
+        (Output::Q(J2), "q-2"),
+        (Output::Q(J3), "q-3"),
+        (Output::Pen(X), "pen-x"),
+        (Output::Pen(Y), "pen-y"),
+        (Output::Pen(Z), "pen-z"),
+        (Output::Error(J1), "error-1"),
+        (Output::Error(J2), "error-2"),
+        (Output::Error(J3), "error-3"),
+        (Output::R(J1), "vec-r-1"),
+        (Output::R(J2), "vec-r-2"),
+        (Output::R(J3), "vec-r-3"),
+        (Output::Aq(J1), "vec-aq-1"),
+        (Output::Aq(J2), "vec-aq-2"),
+        (Output::Aq(J3), "vec-aq-3"),
+        (Output::U(J1), "vec-u-1"),
+        (Output::U(J2), "vec-u-2"),
+        (Output::U(J3), "vec-u-3"),
+        (Output::MatM, "mat-M"),
+        (Output::MatC, "mat-C"),
+        (Output::MatB, "mat-B"),
+        (Output::Phi, "vec-phi"),
+        (Output::IdState, "id-state"),
+        (Output::SimTime, "sim-time"),
+        (Output::DkPen(X), "dk-x"),
+        (Output::DkPen(Y), "dk-y"),
+        (Output::DkPen(Z), "dk-z"),
+        (Output::DkR03, "dk-r03"),
+        (Output::IkQ(J1), "ik-q1"),
+        (Output::IkQ(J2), "ik-q2"),
+        (Output::IkQ(J3), "ik-q3"),
+        (Output::IkMsg, "ik-msg"),
+        (Output::SpeedValue, "speed-value"),
+        (Output::SimStatus, "sim-status"),
+        (Output::Backend, "backend"),
+        (Output::ErrorBanner, "error-banner"),
+    ]
+);
+
+page_ids!(
+    Region,
+    "region",
+    8,
+    [
+        (Region::View, "view"),
+        (Region::Sheet, "sheet"),
+        (Region::PanelSim, "panel-sim"),
+        (Region::PanelId, "panel-id"),
+        (Region::PanelLive, "panel-live"),
+        (Region::PanelKin, "panel-kin"),
+        (Region::PanelManual, "panel-manual"),
+        (Region::Charts, "charts"),
+    ]
+);
+
+page_ids!(
+    Chart,
+    "chart",
+    5,
+    [
+        (Chart::Position, "chart-q"),
+        (Chart::Error, "chart-error"),
+        (Chart::Torque, "chart-u"),
+        (Chart::Voltage, "chart-v"),
+        (Chart::Current, "chart-i"),
+    ]
+);
+
+/// The three joints, in order (the core's [`Joint`] has no list of its own).
+pub const JOINTS: [Joint; 3] = [J1, J2, J3];
+/// The three axes, in order.
+pub const AXES: [Axis; 3] = [X, Y, Z];
+
+/// What element an id must name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElementKind {
+    /// `<input>` for text (no `type`, or `type="text"`): a sheet cell.
+    TextInput,
+    /// `<input type="checkbox">`: a switch.
+    Checkbox,
+    /// `<input type="range">`.
+    Slider,
+    /// `<input type="color">`.
+    ColorPicker,
+    /// `<button>`.
+    Button,
+    /// `<canvas>`.
+    Canvas,
+    /// Any element the page writes text or rows into, or a container.
+    Any,
+}
+
+impl ElementKind {
+    /// True if an element `<tag type=...>` is of this kind (`tag` in lower case).
+    pub fn matches(self, tag: &str, input_type: Option<&str>) -> bool {
+        let input = |want: &str| tag == "input" && input_type.unwrap_or("text") == want;
+        match self {
+            ElementKind::TextInput => input("text"),
+            ElementKind::Checkbox => input("checkbox"),
+            ElementKind::Slider => input("range"),
+            ElementKind::ColorPicker => input("color"),
+            ElementKind::Button => tag == "button",
+            ElementKind::Canvas => tag == "canvas",
+            ElementKind::Any => true,
+        }
+    }
+}
+
+/// Every id the page must have, with the kind of element it names: the lab's cells, buttons
+/// and switches, then the page's controls, outputs, regions and charts.
+pub fn every_id() -> Vec<(&'static str, ElementKind)> {
+    let mut ids = Vec::new();
+    ids.extend(Cell::ALL.map(|c| (c.id(), ElementKind::TextInput)));
+    ids.extend(Button::ALL.map(|b| (b.id(), ElementKind::Button)));
+    ids.extend(Switch::ALL.map(|s| (s.id(), ElementKind::Checkbox)));
+    ids.extend(Control::ALL.map(|c| {
+        let kind = match c {
+            Control::Speed => ElementKind::Slider,
+            Control::PenColor => ElementKind::ColorPicker,
+            _ => ElementKind::Button,
+        };
+        (c.id(), kind)
+    }));
+    ids.extend(Output::ALL.map(|o| (o.id(), ElementKind::Any)));
+    ids.extend(Region::ALL.map(|r| {
+        let kind = if r == Region::View {
+            ElementKind::Canvas
+        } else {
+            ElementKind::Any
+        };
+        (r.id(), kind)
+    }));
+    ids.extend(Chart::ALL.map(|c| (c.id(), ElementKind::Canvas)));
+    ids
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn every_id_parses_back_and_no_id_is_used_twice() {
+        fn round_trip<T: PageId + FromStr + PartialEq>(all: &[T]) {
+            for &v in all {
+                assert!(v.id().parse::<T>().ok() == Some(v), "{v:?}");
+            }
+        }
+        round_trip(&Control::ALL);
+        round_trip(&Output::ALL);
+        round_trip(&Region::ALL);
+        round_trip(&Chart::ALL);
+        let mut seen = BTreeSet::new();
+        for (id, _) in every_id() {
+            assert!(
+                seen.insert(id),
+                "{id} is used twice (the core's and the page's ids must differ)"
+            );
+        }
+    }
+
+    #[test]
+    fn every_parametrised_output_is_in_all() {
+        for j in JOINTS {
+            for o in [
+                Output::Q(j),
+                Output::Error(j),
+                Output::R(j),
+                Output::Aq(j),
+                Output::U(j),
+                Output::IkQ(j),
+            ] {
+                assert!(Output::ALL.contains(&o), "{o:?}");
+            }
+        }
+        for a in AXES {
+            assert!(Output::ALL.contains(&Output::Pen(a)));
+            assert!(Output::ALL.contains(&Output::DkPen(a)));
+        }
+    }
+
+    #[test]
+    fn unknown_ids_are_refused_with_their_kind() {
+        let e = "chart-x".parse::<Chart>().unwrap_err();
+        assert_eq!((e.kind, e.id.as_str()), ("chart", "chart-x"));
+        assert!(
+            "wn-1".parse::<Control>().is_err(),
+            "a cell is no page control"
+        );
+        assert!(e.to_string().contains("chart-x"));
+    }
+
+    #[test]
+    fn message_ids_follow_the_control() {
+        assert_eq!(message_id(Cell::Wn(J2)), "wn-2-msg");
+        assert_eq!(message_id(Switch::Vertical), "vertical-msg");
+    }
+
+    #[test]
+    fn element_kinds_read_the_input_type() {
+        assert!(ElementKind::TextInput.matches("input", None));
+        assert!(ElementKind::TextInput.matches("input", Some("text")));
+        assert!(!ElementKind::TextInput.matches("input", Some("checkbox")));
+        assert!(ElementKind::Checkbox.matches("input", Some("checkbox")));
+        assert!(!ElementKind::Button.matches("input", Some("button")));
+        assert!(ElementKind::Canvas.matches("canvas", None));
+        assert!(ElementKind::Any.matches("td", None));
+    }
+}
