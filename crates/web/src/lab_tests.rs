@@ -215,9 +215,16 @@ fn the_page_controls_drive_the_clock_and_the_charts() {
     click(Control::ChartFreeze);
     assert!(m.page.borrow().charts_frozen);
     assert_eq!(text(Control::ChartFreeze), "Unfreeze");
-    slide(Control::Speed, &format!("{}", 2f64.log10()));
-    assert!((m.page.borrow().speed - 2.0).abs() < 1e-9);
-    assert_eq!(text(Output::SpeedValue), "2.0x");
+    slide(Control::Speed, "0.3");
+    // The slider is log10 of the speed (the browser snaps the value to its step).
+    let slider: f64 = input(Control::Speed).value().parse().expect("a number");
+    assert!(slider > 0.0);
+    let speed = m.page.borrow().speed;
+    assert!(
+        (speed - 10f64.powf(slider)).abs() < 1e-9,
+        "{speed}x at {slider}"
+    );
+    assert_eq!(text(Output::SpeedValue), speed_text(speed));
     slide(Control::PenColor, "#00ff00");
     assert_eq!(m.page.borrow().lab.session().pen_color(), [0, 255, 0]);
     run(&m.page, 0.5);
