@@ -9,6 +9,10 @@ use wasm_bindgen_test::*;
 
 use crate::format::{cell_text, color_hex, fixed, speed_text};
 use crate::ids::{every_id, message_id, Control, Output};
+use crate::outputs::{
+    ERROR_DECIMALS, JOINT_DECIMALS, MATRIX_DECIMALS, POSITION_DECIMALS, ROTATION_DECIMALS,
+    TIME_DECIMALS, VECTOR_DECIMALS,
+};
 use crate::sheet::BAD;
 use crate::test_page::*;
 
@@ -108,9 +112,17 @@ fn dk_go_fills_the_pen_outputs_with_the_labs_dk() {
     let page = m.page.borrow();
     let dk = page.lab.dk().expect("DK answered");
     for (k, axis) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
-        assert_eq!(text(Output::DkPen(axis)), fixed(dk.pen[k], 4), "{axis:?}");
+        assert_eq!(
+            text(Output::DkPen(axis)),
+            fixed(dk.pen[k], POSITION_DECIMALS)
+        );
     }
-    let r03: Vec<String> = dk.r03.iter().flatten().map(|v| fixed(*v, 3)).collect();
+    let r03: Vec<String> = dk
+        .r03
+        .iter()
+        .flatten()
+        .map(|v| fixed(*v, ROTATION_DECIMALS))
+        .collect();
     assert_eq!(table_cells(Output::DkR03), r03);
     assert_eq!(page.lab.cells().value(Cell::Dk(Joint::J1)), 30.0);
 }
@@ -127,7 +139,7 @@ fn ik_go_shows_the_labs_solution_or_its_reason() {
         .expect("the default IK point is reachable");
     let shown = [q[0].to_degrees(), q[1].to_degrees(), q[2]];
     for (k, j) in [Joint::J1, Joint::J2, Joint::J3].into_iter().enumerate() {
-        assert_eq!(text(Output::IkQ(j)), fixed(shown[k], [2, 2, 4][k]));
+        assert_eq!(text(Output::IkQ(j)), fixed(shown[k], JOINT_DECIMALS[k]));
     }
     assert_eq!(text(Output::IkMsg), "");
 
@@ -156,11 +168,48 @@ fn the_step_button_runs_one_control_period_and_the_sheet_shows_the_labs_time() {
     };
     assert!(!running, "Step pauses");
     assert!(t > 0.0);
-    assert_eq!(text(Output::SimTime), fixed(t, 2));
+    assert_eq!(text(Output::SimTime), fixed(t, TIME_DECIMALS));
     assert_eq!(text(Control::RunToggle), "Run");
     api("step", &[JsValue::from(0.5)]).expect("a step");
     let t = m.page.borrow().lab.session().t_s();
-    assert_eq!(text(Output::SimTime), fixed(t, 2));
+    assert_eq!(text(Output::SimTime), fixed(t, TIME_DECIMALS));
+}
+
+#[wasm_bindgen_test]
+fn the_live_values_show_the_labs_readouts() {
+    let m = mounted();
+    click(Button::DkGo);
+    api("step", &[JsValue::from(0.3)]).expect("a step");
+    let r = m.page.borrow_mut().lab.readouts();
+    for (k, j) in [Joint::J1, Joint::J2, Joint::J3].into_iter().enumerate() {
+        let rows = [
+            (Output::Q(j), r.q[k], JOINT_DECIMALS[k]),
+            (Output::Error(j), r.error[k], ERROR_DECIMALS[k]),
+            (Output::R(j), r.r[k], VECTOR_DECIMALS),
+            (Output::Aq(j), r.aq[k], VECTOR_DECIMALS),
+            (Output::U(j), r.u[k], VECTOR_DECIMALS),
+        ];
+        for (id, v, decimals) in rows {
+            assert_eq!(text(id), fixed(v, decimals), "#{id}");
+        }
+    }
+    for (k, a) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
+        assert_eq!(text(Output::Pen(a)), fixed(r.pen[k], POSITION_DECIMALS));
+    }
+    for (id, m) in [
+        (Output::MatM, r.m),
+        (Output::MatC, r.c),
+        (Output::MatB, r.b),
+    ] {
+        let want: Vec<String> = m
+            .iter()
+            .flatten()
+            .map(|v| fixed(*v, MATRIX_DECIMALS))
+            .collect();
+        assert_eq!(table_cells(id), want, "#{id}");
+    }
+    let phi: Vec<String> = r.phi.iter().map(|v| fixed(*v, VECTOR_DECIMALS)).collect();
+    assert_eq!(table_cells(Output::Phi), phi);
 }
 
 #[wasm_bindgen_test]
@@ -233,7 +282,7 @@ fn the_page_controls_drive_the_clock_and_the_charts() {
     assert_eq!(m.page.borrow().lab.session().log().len(), 0);
     click(Control::SimReset);
     assert_eq!(m.page.borrow().lab.session().t_s(), 0.0);
-    assert_eq!(text(Output::SimTime), fixed(0.0, 2));
+    assert_eq!(text(Output::SimTime), fixed(0.0, TIME_DECIMALS));
 }
 
 #[wasm_bindgen_test]

@@ -10,19 +10,19 @@ use crate::ids::{Control, Output, PageId, AXES, JOINTS};
 use crate::page::Page;
 
 /// Decimals of q (deg, deg, m), IK's q and their likes.
-const JOINT_DECIMALS: [usize; 3] = [2, 2, 4];
+pub const JOINT_DECIMALS: [usize; 3] = [2, 2, 4];
 /// Decimals of the joint errors (deg, deg, m).
-const ERROR_DECIMALS: [usize; 3] = [3, 3, 5];
+pub const ERROR_DECIMALS: [usize; 3] = [3, 3, 5];
 /// Decimals of r, aq, u and phi.
-const VECTOR_DECIMALS: usize = 3;
+pub const VECTOR_DECIMALS: usize = 3;
 /// Decimals of M, C and B.
-const MATRIX_DECIMALS: usize = 4;
+pub const MATRIX_DECIMALS: usize = 4;
 /// Decimals of a position, m.
-const POSITION_DECIMALS: usize = 4;
+pub const POSITION_DECIMALS: usize = 4;
 /// Decimals of R03.
-const ROTATION_DECIMALS: usize = 3;
+pub const ROTATION_DECIMALS: usize = 3;
 /// Decimals of the simulated time, s.
-const TIME_DECIMALS: usize = 2;
+pub const TIME_DECIMALS: usize = 2;
 
 /// Fills a `<table>` with a grid of numbers, one slice per row.
 fn fill_table(document: &Document, id: impl PageId, rows: &[&[f64]], decimals: usize) {
