@@ -107,7 +107,9 @@ async fn render_pixels(scenes: &[&Scene], want: Want) -> (Backend, Vec<u8>) {
         *flag.borrow_mut() = Some(r);
     });
     for _ in 0..1000 {
-        let _ = g.device.poll(wgpu::PollType::Poll);
+        g.device
+            .poll(wgpu::PollType::Poll)
+            .expect("a non-blocking poll does not time out");
         if mapped.borrow().is_some() {
             break;
         }

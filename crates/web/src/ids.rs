@@ -308,67 +308,21 @@ pub const JOINTS: [Joint; 3] = [J1, J2, J3];
 /// The three axes, in order.
 pub const AXES: [Axis; 3] = [X, Y, Z];
 
-/// What element an id must name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ElementKind {
-    /// `<input>` for text (no `type`, or `type="text"`): a sheet cell.
-    TextInput,
-    /// `<input type="checkbox">`: a switch.
-    Checkbox,
-    /// `<input type="range">`.
-    Slider,
-    /// `<input type="color">`.
-    ColorPicker,
-    /// `<button>`.
-    Button,
-    /// `<canvas>`.
-    Canvas,
-    /// Any element the page writes text or rows into, or a container.
-    Any,
-}
-
-impl ElementKind {
-    /// True if an element `<tag type=...>` is of this kind (`tag` in lower case).
-    pub fn matches(self, tag: &str, input_type: Option<&str>) -> bool {
-        let input = |want: &str| tag == "input" && input_type.unwrap_or("text") == want;
-        match self {
-            ElementKind::TextInput => input("text"),
-            ElementKind::Checkbox => input("checkbox"),
-            ElementKind::Slider => input("range"),
-            ElementKind::ColorPicker => input("color"),
-            ElementKind::Button => tag == "button",
-            ElementKind::Canvas => tag == "canvas",
-            ElementKind::Any => true,
-        }
-    }
-}
-
-/// Every id the page must have, with the kind of element it names: the lab's cells, buttons
-/// and switches, then the page's controls, outputs, regions and charts.
-pub fn every_id() -> Vec<(&'static str, ElementKind)> {
-    let mut ids = Vec::new();
-    ids.extend(Cell::ALL.map(|c| (c.id(), ElementKind::TextInput)));
-    ids.extend(Button::ALL.map(|b| (b.id(), ElementKind::Button)));
-    ids.extend(Switch::ALL.map(|s| (s.id(), ElementKind::Checkbox)));
-    ids.extend(Control::ALL.map(|c| {
-        let kind = match c {
-            Control::Speed => ElementKind::Slider,
-            Control::PenColor => ElementKind::ColorPicker,
-            _ => ElementKind::Button,
-        };
-        (c.id(), kind)
-    }));
-    ids.extend(Output::ALL.map(|o| (o.id(), ElementKind::Any)));
-    ids.extend(Region::ALL.map(|r| {
-        let kind = if r == Region::View {
-            ElementKind::Canvas
-        } else {
-            ElementKind::Any
-        };
-        (r.id(), kind)
-    }));
-    ids.extend(Chart::ALL.map(|c| (c.id(), ElementKind::Canvas)));
-    ids
+/// Every id the page must have: the lab's cells, buttons and switches, then the page's
+/// controls, outputs, regions and charts.
+pub fn all_ids() -> impl Iterator<Item = &'static str> {
+    let lab = Cell::ALL
+        .into_iter()
+        .map(Cell::id)
+        .chain(Button::ALL.into_iter().map(Button::id))
+        .chain(Switch::ALL.into_iter().map(Switch::id));
+    let page = Control::ALL
+        .into_iter()
+        .map(Control::id)
+        .chain(Output::ALL.into_iter().map(Output::id))
+        .chain(Region::ALL.into_iter().map(Region::id))
+        .chain(Chart::ALL.into_iter().map(Chart::id));
+    lab.chain(page)
 }
 
 #[cfg(test)]
@@ -389,7 +343,7 @@ mod tests {
         round_trip(&Region::ALL);
         round_trip(&Chart::ALL);
         let mut seen = BTreeSet::new();
-        for (id, _) in every_id() {
+        for id in all_ids() {
             assert!(
                 seen.insert(id),
                 "{id} is used twice (the core's and the page's ids must differ)"
@@ -432,16 +386,5 @@ mod tests {
     fn message_ids_follow_the_control() {
         assert_eq!(message_id(Cell::Wn(J2)), "wn-2-msg");
         assert_eq!(message_id(Switch::Vertical), "vertical-msg");
-    }
-
-    #[test]
-    fn element_kinds_read_the_input_type() {
-        assert!(ElementKind::TextInput.matches("input", None));
-        assert!(ElementKind::TextInput.matches("input", Some("text")));
-        assert!(!ElementKind::TextInput.matches("input", Some("checkbox")));
-        assert!(ElementKind::Checkbox.matches("input", Some("checkbox")));
-        assert!(!ElementKind::Button.matches("input", Some("button")));
-        assert!(ElementKind::Canvas.matches("canvas", None));
-        assert!(ElementKind::Any.matches("td", None));
     }
 }

@@ -8,11 +8,12 @@ use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
 use crate::format::{cell_text, color_hex, fixed, speed_text};
-use crate::ids::{every_id, message_id, Control, Output};
+use crate::ids::{message_id, Control, Output};
 use crate::outputs::{
     ERROR_DECIMALS, JOINT_DECIMALS, MATRIX_DECIMALS, POSITION_DECIMALS, ROTATION_DECIMALS,
     TIME_DECIMALS, VECTOR_DECIMALS,
 };
+use crate::page_check::every_id;
 use crate::sheet::BAD;
 use crate::test_page::*;
 
@@ -288,7 +289,7 @@ fn the_page_controls_drive_the_clock_and_the_charts() {
 #[wasm_bindgen_test]
 fn the_script_api_reaches_the_same_lab_and_page() {
     let m = mounted();
-    api("press", &[JsValue::from_str("id-toggle")]).expect("pressed");
+    api("press", &[JsValue::from_str(Button::IdToggle.id())]).expect("pressed");
     assert_eq!(text(Output::IdState), "ON");
     api("step", &[JsValue::from(0.2)]).expect("a step");
     let state = api("state", &[]).expect("the state");

@@ -6,9 +6,73 @@
 
 use std::collections::BTreeMap;
 
-use idlab_core::lab::{Cell, Switch};
+use idlab_core::lab::{Button, Cell, Switch};
 
-use crate::ids::{every_id, ElementKind};
+use crate::ids::{Chart, Control, Output, Region};
+
+/// What element an id must name (the native check reads it from the markup, the browser test
+/// from the live DOM).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElementKind {
+    /// `<input>` for text (no `type`, or `type="text"`): a sheet cell.
+    TextInput,
+    /// `<input type="checkbox">`: a switch.
+    Checkbox,
+    /// `<input type="range">`.
+    Slider,
+    /// `<input type="color">`.
+    ColorPicker,
+    /// `<button>`.
+    Button,
+    /// `<canvas>`.
+    Canvas,
+    /// Any element the page writes text or rows into, or a container.
+    Any,
+}
+
+impl ElementKind {
+    /// True if an element `<tag type=...>` is of this kind (`tag` in lower case).
+    pub fn matches(self, tag: &str, input_type: Option<&str>) -> bool {
+        let input = |want: &str| tag == "input" && input_type.unwrap_or("text") == want;
+        match self {
+            ElementKind::TextInput => input("text"),
+            ElementKind::Checkbox => input("checkbox"),
+            ElementKind::Slider => input("range"),
+            ElementKind::ColorPicker => input("color"),
+            ElementKind::Button => tag == "button",
+            ElementKind::Canvas => tag == "canvas",
+            ElementKind::Any => true,
+        }
+    }
+}
+
+/// Every id the page must have, with the kind of element it names: the lab's cells, buttons
+/// and switches, then the page's controls, outputs, regions and charts.
+pub fn every_id() -> Vec<(&'static str, ElementKind)> {
+    let mut ids = Vec::new();
+    ids.extend(Cell::ALL.map(|c| (c.id(), ElementKind::TextInput)));
+    ids.extend(Button::ALL.map(|b| (b.id(), ElementKind::Button)));
+    ids.extend(Switch::ALL.map(|s| (s.id(), ElementKind::Checkbox)));
+    ids.extend(Control::ALL.map(|c| {
+        let kind = match c {
+            Control::Speed => ElementKind::Slider,
+            Control::PenColor => ElementKind::ColorPicker,
+            _ => ElementKind::Button,
+        };
+        (c.id(), kind)
+    }));
+    ids.extend(Output::ALL.map(|o| (o.id(), ElementKind::Any)));
+    ids.extend(Region::ALL.map(|r| {
+        let kind = if r == Region::View {
+            ElementKind::Canvas
+        } else {
+            ElementKind::Any
+        };
+        (r.id(), kind)
+    }));
+    ids.extend(Chart::ALL.map(|c| (c.id(), ElementKind::Canvas)));
+    ids
+}
 
 /// One start tag of the markup: its name (lower case) and attributes (names lower case; a
 /// bare attribute has an empty value).
@@ -176,6 +240,17 @@ pub fn check_page(html: &str) -> Mismatch {
 mod tests {
     use super::*;
 
+    #[test]
+    fn element_kinds_read_the_input_type() {
+        assert!(ElementKind::TextInput.matches("input", None));
+        assert!(ElementKind::TextInput.matches("input", Some("text")));
+        assert!(!ElementKind::TextInput.matches("input", Some("checkbox")));
+        assert!(ElementKind::Checkbox.matches("input", Some("checkbox")));
+        assert!(!ElementKind::Button.matches("input", Some("button")));
+        assert!(ElementKind::Canvas.matches("canvas", None));
+        assert!(ElementKind::Any.matches("td", None));
+    }
+
     /// The page students get.
     const PAGE: &str = include_str!("../../../web/index.html");
 
@@ -186,6 +261,13 @@ mod tests {
             m.is_empty(),
             "web/index.html and the id tables disagree: {m:#?}"
         );
+    }
+
+    #[test]
+    fn every_id_has_a_kind_and_the_id_tables_are_all_there() {
+        let with_kinds: Vec<&str> = every_id().into_iter().map(|(id, _)| id).collect();
+        let all: Vec<&str> = crate::ids::all_ids().collect();
+        assert_eq!(with_kinds, all);
     }
 
     #[test]

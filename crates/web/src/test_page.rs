@@ -14,7 +14,8 @@ use crate::page::Page;
 
 /// The page students get: its `<body>` is mounted, so the ids under test are theirs.
 const PAGE: &str = include_str!("../../../web/index.html");
-/// Id of the container the page is mounted in (beside the test harness's output).
+/// Id of the container the page is mounted in (beside the test harness's output); the tests'
+/// own, not the page's.
 const CONTAINER_ID: &str = "lab-under-test";
 
 /// The test document.
