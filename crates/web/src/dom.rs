@@ -136,21 +136,6 @@ impl Listeners {
         let el = element(document, id)?;
         self.add(el.as_ref(), event, handler)
     }
-
-    /// Takes over every listener of `other`.
-    pub fn append(&mut self, mut other: Listeners) {
-        self.registered.append(&mut other.registered);
-    }
-
-    /// How many listeners are registered.
-    pub fn len(&self) -> usize {
-        self.registered.len()
-    }
-
-    /// True if none is.
-    pub fn is_empty(&self) -> bool {
-        self.registered.is_empty()
-    }
 }
 
 impl Drop for Listeners {

@@ -36,6 +36,27 @@ fn every_id_has_an_element_of_its_kind_on_the_page() {
 }
 
 #[wasm_bindgen_test]
+fn dropping_the_mount_removes_every_listener() {
+    let m = mounted();
+    let page = m.page.clone();
+    let wn = page.borrow().lab.cells().value(Cell::Wn(Joint::J1));
+    drop(m);
+    click(Button::IdToggle);
+    type_into(Cell::Wn(Joint::J1), &cell_text(wn + 1.0));
+    toggle(Switch::Vertical, true);
+    click(Control::RunToggle);
+    let page = page.borrow();
+    assert_eq!(
+        page.lab.mode(),
+        Mode::Pid,
+        "a removed click listener still ran"
+    );
+    assert_eq!(page.lab.cells().value(Cell::Wn(Joint::J1)), wn);
+    assert!(!page.lab.switch(Switch::Vertical));
+    assert!(!page.running);
+}
+
+#[wasm_bindgen_test]
 fn bind_writes_the_labs_cells_and_switches_into_the_inputs() {
     let m = mounted();
     let page = m.page.borrow();
