@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, layers, page, screenshot, tools};
+use crate::{browser_tests, csp, layers, page, screenshot, tools};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -83,6 +83,10 @@ fn stages() -> Vec<Stage> {
         ("release dist/", Box::new(page::build)),
         ("screenshot (WebGL2)", shoot("webgl2")),
         ("screenshot (WebGPU)", shoot("webgpu")),
+        (
+            "CSP (a planted inline script is blocked)",
+            Box::new(csp::planted_inline_script_is_blocked),
+        ),
     ]
 }
 
@@ -145,6 +149,7 @@ mod tests {
                 "release dist/",
                 "screenshot (WebGL2)",
                 "screenshot (WebGPU)",
+                "CSP (a planted inline script is blocked)",
             ]
         );
     }

@@ -15,6 +15,8 @@
 //! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
 //!   `artifacts/`, with the time to the first frame ([`screenshot`], over [`webdriver`]).
 //! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
+//! - `csp`: a copy of the built `dist/` with an inline script planted: it must be blocked and
+//!   reported ([`csp`]; the screenshots check `dist/` itself runs without a violation).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -23,6 +25,7 @@ use std::process::{Command, ExitCode};
 mod bench;
 mod browser_tests;
 mod ci;
+mod csp;
 mod fuzz;
 mod layers;
 mod page;
@@ -45,14 +48,15 @@ fn main() -> ExitCode {
         "screenshot" => screenshot::screenshot(&args[1..]),
         "layers" => layers::layers(),
         "fuzz" => fuzz::fuzz(&args[1..]),
+        "csp" => csp::planted_inline_script_is_blocked(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot, layers or fuzz");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot, layers, fuzz or csp");
             Err(())
         }
     };

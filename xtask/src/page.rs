@@ -49,8 +49,61 @@ pub fn build() -> Result<(), ()> {
             return Err(());
         }
     }
+    externalize_start_script(&dist())?;
     report_sizes(&dist());
     Ok(())
+}
+
+/// Trunk writes its start-up code as an inline `<script type="module">` in `index.html`,
+/// which the page's strict Content-Security-Policy (no `'unsafe-inline'`) refuses; this moves
+/// each inline script into a file of `dist/` named after its content and points a
+/// `<script type="module" src>` at it.
+fn externalize_start_script(dist: &Path) -> Result<(), ()> {
+    let index = dist.join("index.html");
+    let html = std::fs::read_to_string(&index)
+        .map_err(|e| eprintln!("xtask: read {}: {e}", index.display()))?;
+    let (html, files) = externalize_inline_scripts(&html);
+    for (name, code) in &files {
+        std::fs::write(dist.join(name), code).map_err(|e| eprintln!("xtask: write {name}: {e}"))?;
+        eprintln!("xtask: moved an inline script of index.html into {name}");
+    }
+    std::fs::write(&index, html).map_err(|e| eprintln!("xtask: write index.html: {e}"))
+}
+
+/// `html` with every inline `<script ...>code</script>` (no `src`) replaced by
+/// `<script ... src="./start-HASH.js"></script>`, and the files to write (name, code).
+pub fn externalize_inline_scripts(html: &str) -> (String, Vec<(String, String)>) {
+    let mut out = String::with_capacity(html.len());
+    let mut files = Vec::new();
+    let mut rest = html;
+    while let Some(open) = rest.find("<script") {
+        let Some(tag_end) = rest[open..].find('>').map(|k| open + k) else {
+            break;
+        };
+        let tag = &rest[open..tag_end];
+        let Some(close) = rest[tag_end..].find("</script>").map(|k| tag_end + k) else {
+            break;
+        };
+        let code = &rest[tag_end + 1..close];
+        out.push_str(&rest[..open]);
+        if tag.contains(" src=") || code.trim().is_empty() {
+            out.push_str(&rest[open..close + "</script>".len()]);
+        } else {
+            let name = format!("start-{:016x}.js", fnv1a(code.as_bytes()));
+            out.push_str(&format!("{tag} src=\"./{name}\"></script>"));
+            files.push((name, code.to_string()));
+        }
+        rest = &rest[close + "</script>".len()..];
+    }
+    out.push_str(rest);
+    (out, files)
+}
+
+/// FNV-1a, 64 bits: a content name that changes when the code does.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// Counts the bytes written through it.
@@ -145,6 +198,36 @@ mod tests {
         assert_eq!(back, data);
         // The repeated text shrinks to almost nothing, the noise not at all.
         assert!(len > 10_000 && len < 10_500, "{len}");
+    }
+
+    #[test]
+    fn inline_scripts_move_to_files_and_others_stay() {
+        let html = "<head><script src=\"./csp-watch.js\"></script>\n<script type=\"module\">\nimport init from './a.js';\nawait init();\n</script></head><body>x</body>";
+        let (out, files) = externalize_inline_scripts(html);
+        assert_eq!(files.len(), 1);
+        let (name, code) = &files[0];
+        assert!(
+            name.starts_with("start-") && name.ends_with(".js"),
+            "{name}"
+        );
+        assert!(code.contains("await init();"));
+        assert!(
+            out.contains(&format!(
+                "<script type=\"module\" src=\"./{name}\"></script>"
+            )),
+            "{out}"
+        );
+        assert!(out.contains("<script src=\"./csp-watch.js\"></script>"));
+        assert!(
+            !out.contains("import init"),
+            "no inline code is left: {out}"
+        );
+        assert!(out.ends_with("<body>x</body>"));
+        // The same code, the same name; other code, another.
+        let (_, again) = externalize_inline_scripts(html);
+        assert_eq!(again[0].0, *name);
+        let (_, other) = externalize_inline_scripts("<script>let a = 2;</script>");
+        assert_ne!(other[0].0, *name);
     }
 
     #[test]

@@ -57,8 +57,12 @@ pub struct Browser {
 impl Browser {
     /// Serves `dist/` (which must have been built), starts chromedriver and a session.
     pub fn start() -> Result<Browser, ()> {
+        Browser::serving(built_dist()?)
+    }
+
+    /// Serves the folder `dist`, starts chromedriver and a session.
+    pub fn serving(dist: PathBuf) -> Result<Browser, ()> {
         ensure_chromium()?;
-        let dist = built_dist()?;
         let Ok(listener) = TcpListener::bind(("127.0.0.1", 0)) else {
             eprintln!("xtask: cannot listen on 127.0.0.1");
             return Err(());
@@ -177,6 +181,20 @@ impl Browser {
             }
             std::thread::sleep(Duration::from_millis(50));
         }
+    }
+
+    /// The Content-Security-Policy violations the page collected (`web/csp-watch.js`, loaded
+    /// first), one `directive blocked` text each; Err if the page has no collector.
+    pub fn csp_violations(&self) -> Result<Vec<String>, ()> {
+        let text = self.run(
+            "return Array.isArray(window.idlabCspViolations) \
+                ? JSON.stringify(window.idlabCspViolations) : 'none';",
+        )?;
+        if text == "none" {
+            eprintln!("xtask: the page has no CSP violation collector (web/csp-watch.js)");
+            return Err(());
+        }
+        serde_json::from_str(&text).map_err(|e| eprintln!("xtask: CSP violations {text}: {e}"))
     }
 
     /// Saves a PNG of the window to `out`; returns its size in bytes.

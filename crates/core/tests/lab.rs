@@ -248,3 +248,25 @@ fn switches_read_back_what_was_set() {
         assert_eq!(lab.switch(s), !before, "{s}");
     }
 }
+
+#[test]
+fn dk_and_pen_cells_outside_reason_are_refused_and_the_defaults_are_accepted() {
+    let mut lab = Lab::new();
+    for (id, text) in [
+        ("dk-q1", "1e308"),
+        ("dk-q3", "5"),
+        ("pen-down-value", "0.2"),
+    ] {
+        let before = lab.cells().clone();
+        assert!(lab.set_cell(cell(id), text).is_err(), "{id} = {text}");
+        assert_eq!(lab.cells(), &before);
+    }
+    // Retyping what the sheet shows at start is always accepted.
+    let defaults = lab.cells().clone();
+    for c in Cell::ALL {
+        let text = format!("{}", defaults.value(c));
+        lab.set_cell(c, &text)
+            .unwrap_or_else(|e| panic!("{c} = {text}: {e}"));
+    }
+    assert_eq!(lab.cells(), &defaults);
+}

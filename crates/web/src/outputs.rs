@@ -24,22 +24,30 @@ pub const ROTATION_DECIMALS: usize = 3;
 /// Decimals of the simulated time, s.
 pub const TIME_DECIMALS: usize = 2;
 
-/// Fills a `<table>` with a grid of numbers, one slice per row.
+/// Fills a `<table>` with a grid of numbers, one slice per row, through the DOM (no
+/// `innerHTML`, so the page stays within a strict Content-Security-Policy and Trusted Types).
 fn fill_table(document: &Document, id: impl PageId, rows: &[&[f64]], decimals: usize) {
     let Some(table) = document.get_element_by_id(id.id()) else {
         return;
     };
-    let mut html = String::new();
+    table.set_text_content(None);
     for row in rows {
-        html.push_str("<tr>");
+        let Ok(tr) = document.create_element("tr") else {
+            return;
+        };
         for v in row.iter() {
-            html.push_str("<td>");
-            html.push_str(&fixed(*v, decimals));
-            html.push_str("</td>");
+            let Ok(td) = document.create_element("td") else {
+                return;
+            };
+            td.set_text_content(Some(&fixed(*v, decimals)));
+            if tr.append_child(&td).is_err() {
+                return;
+            }
         }
-        html.push_str("</tr>");
+        if table.append_child(&tr).is_err() {
+            return;
+        }
     }
-    table.set_inner_html(&html);
 }
 
 /// Writes the live values into the sheet.

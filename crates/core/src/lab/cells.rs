@@ -17,6 +17,8 @@ pub const TORQUE_MAX: f64 = 100.0;
 /// Largest DK angle magnitude, degrees (about 16 turns: within
 /// [`crate::model::bounds::JOINT_ANGLE_MAX_RAD`]).
 pub const DK_ANGLE_MAX_DEG: f64 = 5729.0;
+/// Largest DK pen-joint magnitude, m (the table stops the pen at the end of its travel).
+pub const DK_PEN_MAX_M: f64 = 0.2;
 /// The control period cell's range, ms.
 pub const CONTROL_PERIOD_MS: (f64, f64) = (1.0, 100.0);
 
@@ -134,11 +136,13 @@ impl Lab {
                 self.cells.wn[j.index()] = v;
             }
             Cell::Dk(Joint::J3) => {
-                let travel = presets::PEN_TRAVEL;
-                if !(travel.min..=travel.max).contains(&v) {
+                // SimTwo's own default (0.12 m) asks for more than the travel: the table
+                // stops the pen at its end, so DK targets may reach past it, within reason.
+                if !(-DK_PEN_MAX_M..=DK_PEN_MAX_M).contains(&v) {
                     return bad(format!(
-                        "q3 must be within the pen's travel [{}, {}] m, got {v}",
-                        travel.min, travel.max
+                        "q3 must be within +-{DK_PEN_MAX_M} m (the pen travels [{}, {}] m), got {v}",
+                        presets::PEN_TRAVEL.min,
+                        presets::PEN_TRAVEL.max
                     ));
                 }
                 self.cells.dk[2] = v;
