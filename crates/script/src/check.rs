@@ -1,0 +1,1 @@
+//! The guide's checks.

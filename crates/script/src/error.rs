@@ -1,0 +1,153 @@
+//! What can go wrong with a script: before the run (it does not compile, has no `fn control`,
+//! calls a function that does not exist) or during it (one call of `control` fails).
+
+use core::fmt;
+
+/// Why a script was refused or stopped. Every message starts with `FILE:LINE:COL:`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScriptError {
+    /// The text does not parse (or uses a variable it never declared).
+    #[error("{file}:{line}:{col}: {message}")]
+    Syntax {
+        /// The script's name (its file).
+        file: String,
+        /// Line, 1-based.
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// What the parser says.
+        message: String,
+    },
+    /// No `fn control(s)` with one parameter.
+    #[error("{file}:{line}:{col}: {message}")]
+    NoControl {
+        /// The script's name.
+        file: String,
+        /// Line, 1-based.
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// What is missing.
+        message: String,
+    },
+    /// A call to a function that neither the script nor the lab defines (found before the run).
+    #[error("{file}:{line}:{col}: {message}")]
+    UnknownFunction {
+        /// The script's name.
+        file: String,
+        /// Line, 1-based.
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// The function's name.
+        name: String,
+        /// Which function, and what exists under that name.
+        message: String,
+    },
+    /// The script's top-level statements failed when it was applied (before the run).
+    #[error("{file}:{line}:{col}: {message}")]
+    Load {
+        /// The script's name.
+        file: String,
+        /// Line, 1-based.
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// What failed.
+        message: String,
+    },
+    /// One call of `control` failed; the run stops at that call.
+    #[error("{file}:{line}:{col}: at t = {t_s:.3} s, control(s): {failure}")]
+    Run {
+        /// The script's name.
+        file: String,
+        /// Line, 1-based (for a bad result: the line of control's last statement).
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// Simulated time of the call, s.
+        t_s: f64,
+        /// What went wrong.
+        failure: Failure,
+    },
+}
+
+impl ScriptError {
+    /// True for the errors found before the run (the CLI exits 2 for them, 1 for a run error).
+    pub fn is_before_run(&self) -> bool {
+        !matches!(self, ScriptError::Run { .. })
+    }
+
+    /// (line, col) of the error.
+    pub fn position(&self) -> (usize, usize) {
+        match self {
+            ScriptError::Syntax { line, col, .. }
+            | ScriptError::NoControl { line, col, .. }
+            | ScriptError::UnknownFunction { line, col, .. }
+            | ScriptError::Load { line, col, .. }
+            | ScriptError::Run { line, col, .. } => (*line, *col),
+        }
+    }
+}
+
+/// What went wrong in one call of `control`.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Failure {
+    /// The script ran past its operation limit in one call (an endless loop?).
+    TooManyOperations {
+        /// The limit.
+        limit: u64,
+    },
+    /// Functions called each other deeper than the limit (a runaway recursion?).
+    TooDeep {
+        /// The limit.
+        limit: usize,
+    },
+    /// An error the script raised or ran into (a type error, a size mismatch, ...).
+    Error(String),
+    /// The result is not a command.
+    NotACommand(String),
+    /// The command has the wrong number of values.
+    WrongLength {
+        /// One per joint.
+        expected: usize,
+        /// What the script returned.
+        got: usize,
+    },
+    /// A value of the command is NaN or infinite.
+    NotFinite {
+        /// Joint, 1-based.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::TooManyOperations { limit } => write!(
+                f,
+                "stopped after {limit} operations in one call (an endless loop?)"
+            ),
+            Failure::TooDeep { limit } => write!(
+                f,
+                "stopped: functions called {limit} levels deep (a runaway recursion?)"
+            ),
+            Failure::Error(message) => f.write_str(message),
+            Failure::NotACommand(what) => write!(
+                f,
+                "returned {what}; it must return a Vector or an array of joint torques, or \
+                 #{{ voltage: [...] }}"
+            ),
+            Failure::WrongLength { expected, got } => {
+                write!(f, "returned {got} values; the robot has {expected} joints")
+            }
+            Failure::NotFinite { joint, value } => {
+                write!(f, "the command of joint {joint} is {value}")
+            }
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! # idlab-script
+//!
+//! Students' control scripts for idlab, in [Rhai](https://rhai.rs): a script defines
+//! `fn control(s)`, which is called once per control period with the measured state, the
+//! reference and the controller model's M, C, B, phi, and returns the joint torques (or
+//! `#{ voltage: [...] }`). The contract, with a complete example, is in the README's section
+//! "Control scripts"; the CLI (`idlab simulate --script`, `idlab check --script`) and the page
+//! use this crate alike. It lives outside idlab-core so that the core stays `no_std`.
+//!
+//! - [`Script`]: compiled and checked once when applied (syntax, `fn control(s)`, every called
+//!   function exists), in a sandbox: no file, network or clock access, and [`Limits`] on
+//!   operations per call, call depth, string, array and map sizes, so that `loop {}` or a
+//!   runaway recursion stops with a message.
+//! - [`ScriptRunner`]: drives a [`idlab_core::Session`] with the script as its controller, at
+//!   the built-in controllers' timing (a sample at t = 0, then every control period,
+//!   zero-order hold), so that the log and the metrics are those of a built-in run.
+//! - [`check`]: the lab guide's experiments graded on a script, from the sessions' own logs.
+//!
+//! ```
+//! use idlab_core::lab::scenario::Scenario;
+//! use idlab_script::{Script, ScriptRunner};
+//!
+//! let script = Script::compile("gravity.rhai", "fn control(s) { s.phi }").unwrap();
+//! let mut session = Scenario::default().build().unwrap();
+//! let mut runner = ScriptRunner::new(script, &session, &[5.0, 5.0, 5.0]);
+//! runner.run_for(&mut session, 0.2).unwrap();
+//! assert_eq!(session.log().len(), 5); // t = 0, 0.04, ..., 0.16
+//! ```
+
+mod api;
+mod calls;
+pub mod check;
+mod error;
+pub mod linalg;
+mod runner;
+mod script;
+mod state;
+
+pub use error::{Failure, ScriptError};
+pub use linalg::{Matrix, Vector};
+pub use runner::{is_vertical, RunError, ScriptRunner};
+pub use script::{Script, CONTROL_FN};
+pub use state::{StateInput, STATE_FIELDS};
+
+/// What one call of `control` may use. A call past a limit stops the run with a message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Limits {
+    /// Operations per call (Rhai counts each expression, statement and loop turn).
+    pub operations: u64,
+    /// Depth of nested function calls.
+    pub call_depth: usize,
+    /// Depth of nested expressions (parse time).
+    pub expression_depth: usize,
+    /// Characters in a string.
+    pub string_size: usize,
+    /// Elements in an array.
+    pub array_size: usize,
+    /// Entries in a map.
+    pub map_size: usize,
+}
+
+impl Default for Limits {
+    /// 200 000 operations per call (the computed-torque script takes about 100), 16 nested
+    /// calls, expressions 64 deep, 10 000 characters in a string or elements in an array,
+    /// 1 000 entries in a map.
+    fn default() -> Limits {
+        Limits {
+            operations: 200_000,
+            call_depth: 16,
+            expression_depth: 64,
+            string_size: 10_000,
+            array_size: 10_000,
+            map_size: 1_000,
+        }
+    }
+}

@@ -1,0 +1,209 @@
+//! A script driving a session: at each control sample the script's command becomes the
+//! session's held manual command, so the session samples, holds and logs it exactly as it does
+//! for its built-in controllers.
+
+use idlab_core::control::{Controller, Manual};
+use idlab_core::reference::{Reference, ReferenceSample};
+use idlab_core::scara_ik::Elbow;
+use idlab_core::{all_terms, Robot, Session, SessionError, Workspace};
+use rhai::{Dynamic, Map};
+
+use crate::error::ScriptError;
+use crate::script::{line_col, Script};
+use crate::state::{command, state_map, StateInput};
+
+/// The session's own tolerance on "a sample is due" (`t + 1e-9 >= next sample`), mirrored so
+/// that the script is called at exactly the steps the session samples at.
+const SAMPLE_TOLERANCE_S: f64 = 1e-9;
+
+/// Why a scripted run stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// The script failed at a call.
+    #[error(transparent)]
+    Script(#[from] ScriptError),
+    /// The simulation stopped (diverged).
+    #[error(transparent)]
+    Session(#[from] SessionError),
+}
+
+/// Runs a [`Script`] as a session's controller: call [`ScriptRunner::step`] instead of
+/// [`Session::step`].
+///
+/// At t = 0 and then every `config().control_period_s` (the built-in controllers' timing),
+/// it samples the reference at the measured time, computes the controller model's M, C, B, phi
+/// at the measured state, calls `control(s)` and sets the result as a held
+/// [`Manual`] command; the session's next step samples it (the log gets its row, with the same
+/// look-ahead of u, V, I as for any controller) and holds it until the next period.
+#[derive(Debug)]
+pub struct ScriptRunner {
+    script: Script,
+    wn: Vec<f64>,
+    memory: Dynamic,
+    model_ws: Workspace,
+    reference_ws: Workspace,
+    sample: ReferenceSample,
+    next_sample_s: f64,
+    last_t_s: f64,
+    calls: u64,
+    error: Option<ScriptError>,
+}
+
+/// True when gravity lies in the arm's plane (the vertical SCARA, SimTwo's RotUp 90 deg).
+pub fn is_vertical(model: &Robot) -> bool {
+    let g = model.gravity();
+    g.y.abs() > g.z.abs()
+}
+
+fn elbow_of(reference: &Reference) -> Elbow {
+    match reference {
+        Reference::Task { elbow, .. } => *elbow,
+        _ => Elbow::default(),
+    }
+}
+
+impl ScriptRunner {
+    /// A runner for `session` from its current time; `wn` is what the script sees as `s.wn`
+    /// (the sheet's natural frequencies).
+    pub fn new(script: Script, session: &Session, wn: &[f64]) -> ScriptRunner {
+        let model = session.model();
+        script.ctx.borrow_mut().bind(model);
+        ScriptRunner {
+            model_ws: Workspace::new(model),
+            reference_ws: Workspace::new(model),
+            sample: ReferenceSample::new(model.dof()),
+            script,
+            wn: wn.to_vec(),
+            memory: Dynamic::from_map(Map::new()).into_shared(),
+            next_sample_s: session.t_s(),
+            last_t_s: session.t_s(),
+            calls: 0,
+            error: None,
+        }
+    }
+
+    /// The script.
+    pub fn script(&self) -> &Script {
+        &self.script
+    }
+
+    /// Calls of `control` so far.
+    pub fn calls(&self) -> u64 {
+        self.calls
+    }
+
+    /// The error that stopped the script, if any.
+    pub fn error(&self) -> Option<&ScriptError> {
+        self.error.as_ref()
+    }
+
+    /// What the script keeps in `s.memory`.
+    pub fn memory(&self) -> Map {
+        self.memory.clone().flatten().cast::<Map>()
+    }
+
+    /// Changes `s.wn`.
+    pub fn set_wn(&mut self, wn: &[f64]) {
+        self.wn = wn.to_vec();
+    }
+
+    /// Starts over at the session's time: empty memory, the error cleared, a call at the next
+    /// step.
+    pub fn reset(&mut self, session: &Session) {
+        self.memory = Dynamic::from_map(Map::new()).into_shared();
+        self.sample = ReferenceSample::new(session.model().dof());
+        self.next_sample_s = session.t_s();
+        self.last_t_s = session.t_s();
+        self.error = None;
+    }
+
+    /// One physics step of `session`, calling the script first when a control sample is due.
+    /// After an error the runner stays stopped (until [`ScriptRunner::reset`]) and returns it
+    /// again.
+    pub fn step(&mut self, session: &mut Session) -> Result<(), RunError> {
+        if let Some(e) = &self.error {
+            return Err(e.clone().into());
+        }
+        let t = session.t_s();
+        if t < self.last_t_s {
+            // The session was reset under us: start over with it.
+            self.reset(session);
+        }
+        self.last_t_s = t;
+        if let Some(e) = session.error() {
+            return Err(e.clone().into());
+        }
+        if t + SAMPLE_TOLERANCE_S >= self.next_sample_s {
+            match self.control(session) {
+                Ok(manual) => session.set_controller(Controller::Manual(manual)),
+                Err(e) => {
+                    self.error = Some(e.clone());
+                    return Err(e.into());
+                }
+            }
+            // As the session computes it after set_controller: its next sample is t + period.
+            self.next_sample_s = t + session.config().control_period_s;
+        }
+        session.step().map_err(RunError::from)
+    }
+
+    /// Runs for `duration_s` of simulated time (a whole number of physics steps, as
+    /// [`Session::run_for`]).
+    pub fn run_for(&mut self, session: &mut Session, duration_s: f64) -> Result<(), RunError> {
+        let steps = (duration_s / session.config().dt_s).round() as u64;
+        for _ in 0..steps {
+            self.step(session)?;
+        }
+        Ok(())
+    }
+
+    /// One call of `control` at the session's current state: the command to hold.
+    fn control(&mut self, session: &Session) -> Result<Manual, ScriptError> {
+        let model = session.model();
+        if self.model_ws.dof() != model.dof() {
+            self.model_ws = Workspace::new(model);
+            self.reference_ws = Workspace::new(model);
+            self.sample = ReferenceSample::new(model.dof());
+        }
+        {
+            let mut ctx = self.script.ctx.borrow_mut();
+            ctx.bind(model);
+            ctx.elbow = elbow_of(session.reference());
+        }
+        let t = session.t_s();
+        session
+            .reference()
+            .sample(model, &mut self.reference_ws, t, &mut self.sample);
+        all_terms(model, &mut self.model_ws, session.q(), session.qd());
+        let input = StateInput {
+            t_s: t,
+            dt_s: session.config().control_period_s,
+            q: session.q(),
+            qd: session.qd(),
+            reference: &self.sample,
+            wn: &self.wn,
+            vertical: is_vertical(model),
+            model: &self.model_ws,
+        };
+        let s = state_map(&input, &self.memory);
+        self.calls += 1;
+        let fail = |position, failure| {
+            let (line, col) = line_col(position);
+            ScriptError::Run {
+                file: self.script.name().to_string(),
+                line,
+                col,
+                t_s: t,
+                failure,
+            }
+        };
+        let result = self
+            .script
+            .call_control(s)
+            .map_err(|(p, failure)| fail(p, failure))?;
+        let (kind, values) = command(result, model.dof())
+            .map_err(|failure| fail(self.script.result_position(), failure))?;
+        Ok(Manual::hold(kind, &values))
+    }
+}
