@@ -1,1 +1,3 @@
+//! Benchmarks of the script engine (written next).
+
 fn main() {}

@@ -72,7 +72,8 @@ pub(crate) fn first_unknown_call(engine: &Engine, ast: &AST) -> Option<UnknownCa
     let mut found = None;
     ast.walk(&mut |path: &[ASTNode]| {
         let (call, position, extra) = match path.last() {
-            Some(ASTNode::Expr(Expr::FnCall(call, pos))) => (call, *pos, 0),
+            Some(ASTNode::Expr(Expr::FnCall(call, pos)))
+            | Some(ASTNode::Stmt(Stmt::FnCall(call, pos))) => (call, *pos, 0),
             Some(ASTNode::Expr(Expr::MethodCall(call, pos))) => (call, *pos, 1),
             _ => return true,
         };

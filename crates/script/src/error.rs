@@ -105,6 +105,8 @@ pub enum Failure {
         /// The limit.
         limit: usize,
     },
+    /// A string, array or map grew past its limit.
+    TooLarge(String),
     /// An error the script raised or ran into (a type error, a size mismatch, ...).
     Error(String),
     /// The result is not a command.
@@ -136,6 +138,7 @@ impl fmt::Display for Failure {
                 f,
                 "stopped: functions called {limit} levels deep (a runaway recursion?)"
             ),
+            Failure::TooLarge(what) => write!(f, "stopped: {what} grew past its limit"),
             Failure::Error(message) => f.write_str(message),
             Failure::NotACommand(what) => write!(
                 f,

@@ -6,7 +6,9 @@ use idlab_core::control::{Controller, Manual};
 use idlab_core::reference::{Reference, ReferenceSample};
 use idlab_core::scara_ik::Elbow;
 use idlab_core::{all_terms, Robot, Session, SessionError, Workspace};
-use rhai::{Dynamic, Map};
+use rhai::Map;
+
+use crate::api::memory::Memory;
 
 use crate::error::ScriptError;
 use crate::script::{line_col, Script};
@@ -40,7 +42,7 @@ pub enum RunError {
 pub struct ScriptRunner {
     script: Script,
     wn: Vec<f64>,
-    memory: Dynamic,
+    memory: Memory,
     model_ws: Workspace,
     reference_ws: Workspace,
     sample: ReferenceSample,
@@ -69,13 +71,14 @@ impl ScriptRunner {
     pub fn new(script: Script, session: &Session, wn: &[f64]) -> ScriptRunner {
         let model = session.model();
         script.ctx.borrow_mut().bind(model);
+        let memory = Memory::new(script.limits().map_size);
         ScriptRunner {
             model_ws: Workspace::new(model),
             reference_ws: Workspace::new(model),
             sample: ReferenceSample::new(model.dof()),
             script,
             wn: wn.to_vec(),
-            memory: Dynamic::from_map(Map::new()).into_shared(),
+            memory,
             next_sample_s: session.t_s(),
             last_t_s: session.t_s(),
             calls: 0,
@@ -100,7 +103,7 @@ impl ScriptRunner {
 
     /// What the script keeps in `s.memory`.
     pub fn memory(&self) -> Map {
-        self.memory.clone().flatten().cast::<Map>()
+        self.memory.snapshot()
     }
 
     /// Changes `s.wn`.
@@ -111,7 +114,7 @@ impl ScriptRunner {
     /// Starts over at the session's time: empty memory, the error cleared, a call at the next
     /// step.
     pub fn reset(&mut self, session: &Session) {
-        self.memory = Dynamic::from_map(Map::new()).into_shared();
+        self.memory = Memory::new(self.script.limits().map_size);
         self.sample = ReferenceSample::new(session.model().dof());
         self.next_sample_s = session.t_s();
         self.last_t_s = session.t_s();
@@ -186,6 +189,8 @@ impl ScriptRunner {
             vertical: is_vertical(model),
             model: &self.model_ws,
         };
+        // The memory as it was, for a replay of a call that hits a limit.
+        let before = self.memory.deep_clone();
         let s = state_map(&input, &self.memory);
         self.calls += 1;
         let fail = |position, failure| {
@@ -200,7 +205,7 @@ impl ScriptRunner {
         };
         let result = self
             .script
-            .call_control(s)
+            .call_control(s, || state_map(&input, &before))
             .map_err(|(p, failure)| fail(p, failure))?;
         let (kind, values) = command(result, model.dof())
             .map_err(|failure| fail(self.script.result_position(), failure))?;

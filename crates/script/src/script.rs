@@ -1,8 +1,9 @@
 //! A compiled script: parsed and checked once when applied, then called every control period.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
+use rhai::debugger::{DebuggerCommand, DebuggerEvent};
 use rhai::{ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, Position, Scope, AST};
 
 use crate::api::model::ModelContext;
@@ -122,7 +123,12 @@ impl Script {
         // The top-level statements run once, now, so that their errors come before the run.
         let mut scope = Scope::new();
         if let Err(e) = script.engine.run_ast_with_scope(&mut scope, &script.ast) {
-            let (position, failure) = script.failure(*e);
+            let (mut position, failure) = script.failure(*e);
+            if position.is_none() {
+                position = script.replay(|engine, ast| {
+                    let _ = engine.run_ast_with_scope(&mut Scope::new(), ast);
+                });
+            }
             let (line, col) = line_col(position);
             return Err(ScriptError::Load {
                 file: script.name,
@@ -158,13 +164,47 @@ impl Script {
         self.result_position
     }
 
-    /// Calls `control(s)`: its result, or where and why it failed.
-    pub(crate) fn call_control(&self, s: Map) -> Result<Dynamic, (Position, Failure)> {
-        let mut scope = Scope::new();
-        let options = CallFnOptions::new().eval_ast(false).rewind_scope(true);
-        self.engine
-            .call_fn_with_options::<Dynamic>(options, &mut scope, &self.ast, CONTROL_FN, (s,))
-            .map_err(|e| self.failure(*e))
+    /// Calls `control(s)`: its result, or where and why it failed. A limit (operations, call
+    /// depth, sizes) comes from Rhai without a position; then `replay` gives `s` as it was
+    /// before this call (with the memory as it was), and the call runs again, stepped, to the
+    /// same point, which gives the line.
+    pub(crate) fn call_control(
+        &self,
+        s: Map,
+        replay: impl FnOnce() -> Map,
+    ) -> Result<Dynamic, (Position, Failure)> {
+        call(&self.engine, &self.ast, s).map_err(|e| {
+            let (position, failure) = self.failure(*e);
+            if position.is_none() {
+                let s = replay();
+                let position = self.replay(|engine, ast| {
+                    let _ = call(engine, ast, s);
+                });
+                (position, failure)
+            } else {
+                (position, failure)
+            }
+        })
+    }
+
+    /// Runs `run` again in an engine like this one, with a debugger that steps through every
+    /// statement and expression: the position of the last one it reached.
+    fn replay(&self, run: impl FnOnce(&Engine, &AST)) -> Position {
+        let mut engine = crate::api::engine(&self.limits, &self.ctx);
+        let last = Rc::new(Cell::new(Position::NONE));
+        let seen = last.clone();
+        #[allow(deprecated)] // Rhai marks its debugger API volatile, not deprecated.
+        engine.register_debugger(
+            |_, debugger| debugger,
+            move |_, event, _, _, position| {
+                if matches!(event, DebuggerEvent::Step) && !position.is_none() {
+                    seen.set(position);
+                }
+                Ok(DebuggerCommand::StepInto)
+            },
+        );
+        run(&engine, &self.ast);
+        last.get()
     }
 
     /// The innermost error of a chain of calls, its position and what it means.
@@ -189,6 +229,9 @@ impl Script {
                         },
                     )
                 }
+                EvalAltResult::ErrorDataTooLarge(what, p) => {
+                    return (p, Failure::TooLarge(what.to_lowercase()))
+                }
                 EvalAltResult::ErrorRuntime(ref value, p) => {
                     let message = match value.clone().into_immutable_string() {
                         Ok(s) => s.to_string(),
@@ -208,4 +251,10 @@ impl Script {
             }
         }
     }
+}
+
+/// One call of `control(s)`.
+fn call(engine: &Engine, ast: &AST, s: Map) -> Result<Dynamic, Box<EvalAltResult>> {
+    let options = CallFnOptions::new().eval_ast(false).rewind_scope(true);
+    engine.call_fn_with_options::<Dynamic>(options, &mut Scope::new(), ast, CONTROL_FN, (s,))
 }

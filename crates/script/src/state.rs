@@ -5,6 +5,7 @@ use idlab_core::reference::ReferenceSample;
 use idlab_core::Workspace;
 use rhai::{Array, Dynamic, Map, INT};
 
+use crate::api::memory::Memory;
 use crate::api::model::insert_terms;
 use crate::error::Failure;
 use crate::linalg::Vector;
@@ -40,8 +41,8 @@ fn vector(values: &[f64]) -> Dynamic {
     Dynamic::from(Vector(values.to_vec()))
 }
 
-/// The map `s`, with `memory` (a shared map that outlives the call) inside.
-pub(crate) fn state_map(input: &StateInput, memory: &Dynamic) -> Map {
+/// The map `s`, with `memory` (a handle to the map that outlives the call) inside.
+pub(crate) fn state_map(input: &StateInput, memory: &Memory) -> Map {
     let r = input.reference;
     let n = input.q.len();
     let mut s = Map::new();
@@ -61,7 +62,7 @@ pub(crate) fn state_map(input: &StateInput, memory: &Dynamic) -> Map {
     s.insert("xdd_d".into(), vector(&r.xdd));
     s.insert("pen".into(), vector(input.model.tool_position().as_slice()));
     insert_terms(&mut s, input.model);
-    s.insert("memory".into(), memory.clone());
+    s.insert("memory".into(), Dynamic::from(memory.clone()));
     s
 }
 

@@ -3,6 +3,9 @@
 
 use rhai::{Engine, INT};
 
+/// A named float function.
+type Unary = (&'static str, fn(f64) -> f64);
+
 /// Registers the extra math functions.
 pub(crate) fn register(engine: &mut Engine) {
     engine
@@ -20,7 +23,7 @@ pub(crate) fn register(engine: &mut Engine) {
             }
         })
         .register_fn("clamp", |x: f64, lo: f64, hi: f64| x.max(lo).min(hi));
-    let unary: [(&str, fn(f64) -> f64); 10] = [
+    let unary: [Unary; 10] = [
         ("sin", f64::sin),
         ("cos", f64::cos),
         ("tan", f64::tan),

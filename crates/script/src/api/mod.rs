@@ -3,6 +3,7 @@
 
 pub(crate) mod linalg;
 mod math;
+pub(crate) mod memory;
 pub(crate) mod model;
 
 use std::cell::RefCell;
@@ -48,6 +49,7 @@ pub(crate) fn engine(limits: &Limits, ctx: &Rc<RefCell<ModelContext>>) -> Engine
     engine.on_debug(|_, _, _| {});
     linalg::register(&mut engine);
     math::register(&mut engine);
+    memory::register(&mut engine);
     model::register(&mut engine, ctx);
     engine
 }
