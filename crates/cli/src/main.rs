@@ -1,6 +1,7 @@
 //! `idlab`: the lab's dynamics and simulations from the command line.
 //!
-//! `dynamics` and `simulate` print one JSON object on stdout, `compare` a markdown report. Bad
+//! `dynamics` and `simulate` print one JSON object on stdout, `compare` a markdown report,
+//! `check` a pass/fail table of the guide's checks on a student's script (exit 1 if one fails). Bad
 //! input exits with status 2 and one line on stderr that says what was wrong and where; a
 //! simulation that diverges exits with status 1, its JSON still printed and the error on one
 //! stderr line.
@@ -10,6 +11,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod args;
+mod check;
 mod compare;
 mod dynamics;
 mod simulate;
@@ -34,6 +36,8 @@ enum Command {
     Simulate(Box<simulate::SimulateArgs>),
     /// Runs the lab's experiments and prints their metrics as a markdown report.
     Compare(compare::CompareArgs),
+    /// Grades a student's control script on the guide's experiments (a pass/fail table).
+    Check(check::CheckArgs),
 }
 
 /// What a command produced: its output, and the error that stopped it after the output was
@@ -64,7 +68,9 @@ pub struct InputError(pub String);
 fn clap_error_line(e: &clap::Error) -> String {
     use clap::error::ErrorKind;
     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-        return String::from("missing command (dynamics, simulate, compare); see idlab --help");
+        return String::from(
+            "missing command (dynamics, simulate, compare, check); see idlab --help",
+        );
     }
     let text = e.to_string();
     let line = text
@@ -98,6 +104,7 @@ fn main() -> ExitCode {
         Command::Dynamics(a) => dynamics::run(&a).map(Report::ok),
         Command::Simulate(a) => simulate::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Check(a) => check::run(&a),
     };
     match result {
         Ok(report) => {

@@ -207,8 +207,10 @@ impl ScriptRunner {
             .script
             .call_control(s, || state_map(&input, &before))
             .map_err(|(p, failure)| fail(p, failure))?;
-        let (kind, values) = command(result, model.dof())
-            .map_err(|failure| fail(self.script.result_position(), failure))?;
+        let (kind, values) = command(result, model.dof()).map_err(|failure| {
+            let position = self.script.result_position(state_map(&input, &before));
+            fail(position, failure)
+        })?;
         Ok(Manual::hold(kind, &values))
     }
 }

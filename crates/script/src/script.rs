@@ -4,7 +4,9 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use rhai::debugger::{DebuggerCommand, DebuggerEvent};
-use rhai::{ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, Position, Scope, AST};
+use rhai::{
+    ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, Position, Scope, Stmt, AST,
+};
 
 use crate::api::model::ModelContext;
 use crate::error::{Failure, ScriptError};
@@ -32,6 +34,15 @@ impl core::fmt::Debug for Script {
             .field("limits", &self.limits)
             .finish_non_exhaustive()
     }
+}
+
+/// What a stepped replay saw.
+#[derive(Debug, Clone, Copy, Default)]
+struct Trace {
+    /// The last statement or expression reached.
+    last: Position,
+    /// The last `return` reached in the replayed function itself (not in one it called).
+    returned: Option<Position>,
 }
 
 /// (line, col) of a Rhai position, 1-based (1:1 when unknown).
@@ -125,9 +136,11 @@ impl Script {
         if let Err(e) = script.engine.run_ast_with_scope(&mut scope, &script.ast) {
             let (mut position, failure) = script.failure(*e);
             if position.is_none() {
-                position = script.replay(|engine, ast| {
-                    let _ = engine.run_ast_with_scope(&mut Scope::new(), ast);
-                });
+                position = script
+                    .replay(|engine, ast| {
+                        let _ = engine.run_ast_with_scope(&mut Scope::new(), ast);
+                    })
+                    .last;
             }
             let (line, col) = line_col(position);
             return Err(ScriptError::Load {
@@ -159,9 +172,15 @@ impl Script {
         self.engine.on_debug(move |text, _, _| sink(text));
     }
 
-    /// Where a bad result is reported.
-    pub(crate) fn result_position(&self) -> Position {
-        self.result_position
+    /// Where control's result came from in this call: the `return` it took, else its last
+    /// statement. `s` is the call's state as it was (with the memory as it was): the call runs
+    /// again, stepped.
+    pub(crate) fn result_position(&self, s: Map) -> Position {
+        self.replay(|engine, ast| {
+            let _ = call(engine, ast, s);
+        })
+        .returned
+        .unwrap_or(self.result_position)
     }
 
     /// Calls `control(s)`: its result, or where and why it failed. A limit (operations, call
@@ -177,10 +196,10 @@ impl Script {
             let (position, failure) = self.failure(*e);
             if position.is_none() {
                 let s = replay();
-                let position = self.replay(|engine, ast| {
+                let trace = self.replay(|engine, ast| {
                     let _ = call(engine, ast, s);
                 });
-                (position, failure)
+                (trace.last, failure)
             } else {
                 (position, failure)
             }
@@ -188,23 +207,32 @@ impl Script {
     }
 
     /// Runs `run` again in an engine like this one, with a debugger that steps through every
-    /// statement and expression: the position of the last one it reached.
-    fn replay(&self, run: impl FnOnce(&Engine, &AST)) -> Position {
+    /// statement and expression.
+    fn replay(&self, run: impl FnOnce(&Engine, &AST)) -> Trace {
         let mut engine = crate::api::engine(&self.limits, &self.ctx);
-        let last = Rc::new(Cell::new(Position::NONE));
-        let seen = last.clone();
+        let trace = Rc::new(Cell::new(Trace::default()));
+        let seen = trace.clone();
+        let top_level = Rc::new(Cell::new(None));
         #[allow(deprecated)] // Rhai marks its debugger API volatile, not deprecated.
         engine.register_debugger(
             |_, debugger| debugger,
-            move |_, event, _, _, position| {
+            move |context, event, node, _, position| {
                 if matches!(event, DebuggerEvent::Step) && !position.is_none() {
-                    seen.set(position);
+                    let level = context.call_level();
+                    let top = *top_level.get().get_or_insert(level);
+                    top_level.set(Some(top));
+                    let mut t = seen.get();
+                    t.last = position;
+                    if level == top && matches!(node, ASTNode::Stmt(Stmt::Return(..))) {
+                        t.returned = Some(position);
+                    }
+                    seen.set(t);
                 }
                 Ok(DebuggerCommand::StepInto)
             },
         );
         run(&engine, &self.ast);
-        last.get()
+        trace.get()
     }
 
     /// The innermost error of a chain of calls, its position and what it means.

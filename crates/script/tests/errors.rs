@@ -274,3 +274,19 @@ fn the_sandbox_has_no_files_clock_or_eval() {
         );
     }
 }
+
+#[test]
+fn a_bad_result_is_reported_at_the_return_it_came_from() {
+    let (e, calls, _) = run_error(
+        "fn helper(s) {\n    return s.q;\n}\nfn control(s) {\n    let u = helper(s);\n    if s.t > 0.1 {\n        return vector(1.0, 2.0);\n    }\n    u\n}\n",
+    );
+    assert_eq!(calls, 4);
+    assert!(
+        e.to_string()
+            .starts_with("student.rhai:7:9: at t = 0.120 s"),
+        "{e}"
+    );
+    // Without a return, the last statement: its line.
+    let (e, _, _) = run_error("fn control(s) {\n    let u = s.phi;\n    [u[0], u[1]]\n}\n");
+    assert!(matches!(e, ScriptError::Run { line: 3, .. }), "{e:?}");
+}

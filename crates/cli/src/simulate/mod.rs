@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::{InputError, Report};
 
 mod input;
+mod script;
 
 use input::{reference_name, scenario};
 
@@ -27,7 +28,14 @@ overrides the file's value (a reference flag replaces the file's whole reference
 Prints one JSON object: per joint final_error, rms_error, max_abs_error (q - q_d, rad or m), \
 settling_time_s (null if never settled), max_abs_u (N m or N), saturated_s; path_rms_error_m \
 for a trajectory (second half of the run); steps. Exit status 2 for bad input (one line on \
-stderr, before the run), 1 when the run diverges (the JSON is still printed, with \"error\").")]
+stderr, before the run), 1 when the run diverges (the JSON is still printed, with \"error\").
+
+With --script FILE a control script is the controller (\"controller\": \"script\"), called at t = 0 \
+and every --control-period with the measured state; --wn is its s.wn. A script that does not \
+compile, defines no fn control(s) or calls an unknown function exits 2 with FILE:LINE:COL: what; \
+one that fails at a call (a wrong-sized or non-finite command, a type error, its operation \
+limit) stops the run there: the JSON is printed with \"error\" (FILE:LINE:COL: at t = .. s, \
+what) and the exit status is 1. What the script prints goes to stderr.")]
 pub struct SimulateArgs {
     /// A scenario file (JSON) holding any of the settings; flags given with it override them.
     #[arg(long, value_name = "FILE")]
@@ -124,6 +132,10 @@ pub struct SimulateArgs {
     /// Prints the scenario the flags make (JSON, for --scenario) instead of running it.
     #[arg(long)]
     print_scenario: bool,
+    /// A control script (Rhai, `fn control(s)`; see the README's "Control scripts") as the
+    /// controller, every --control-period, with --wn as its s.wn; the other flags as without.
+    #[arg(long, value_name = "FILE", conflicts_with = "print_scenario")]
+    script: Option<String>,
 }
 
 /// The JSON summary.
@@ -131,6 +143,8 @@ pub struct SimulateArgs {
 struct Output {
     robot: String,
     controller: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    script: Option<String>,
     reference: &'static str,
     exact_model: bool,
     duration_s: f64,
@@ -160,6 +174,8 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
             s.to_json().map_err(|e| InputError(e.to_string()))?,
         ));
     }
+    // The script is compiled and checked before anything is written.
+    let script = a.script.as_deref().map(script::load).transpose()?;
     // Open the CSV before the run, so that a bad path fails fast.
     let mut csv = a
         .csv
@@ -170,9 +186,18 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
                 .map_err(|e| InputError(format!("--csv {file}: cannot create the file: {e}")))
         })
         .transpose()?;
-    s.run_built(&mut session);
+    let controller = match &script {
+        Some(_) => String::from("script"),
+        None => s.controller.kind.name().to_string(),
+    };
+    let (control_period_s, error) = match script {
+        Some(script) => (s.control_period_s, script::run(script, &s, &mut session)),
+        None => {
+            s.run_built(&mut session);
+            (s.sample_period_s(), session.error().map(|e| e.to_string()))
+        }
+    };
     let m = metrics(&session);
-    let error = session.error().map(|e| e.to_string());
     if let Some((file, w)) = csv.as_mut() {
         w.write_all(session.log().to_csv().as_bytes())
             .and_then(|()| w.flush())
@@ -180,12 +205,13 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     }
     let out = Output {
         robot: s.robot.name().to_string(),
-        controller: s.controller.kind.name().to_string(),
+        controller,
+        script: a.script.clone(),
         reference: reference_name(&s.reference),
         exact_model: s.exact_model,
         duration_s: s.duration_s,
         t_end_s: session.t_s(),
-        control_period_s: s.sample_period_s(),
+        control_period_s,
         dt_s: s.dt_s,
         final_error: m.final_error,
         rms_error: m.rms_error,
