@@ -1,4 +1,4 @@
-//! `cargo xtask bench`: the core's benchmarks, then the page's budgets measured in headless
+//! `cargo xtask bench`: the core's and the script engine's benchmarks, then the page's budgets measured in headless
 //! Chromium.
 
 use crate::page::{build, dist, wasm_sizes};
@@ -20,12 +20,14 @@ pub fn bench(extra: &[String]) -> Result<(), ()> {
         }
     }
     if native {
-        let mut args = vec!["bench", "-p", "idlab-core", "--bench", "dynamics"];
-        if !filter.is_empty() {
-            args.push("--");
-            args.extend(filter.iter().copied());
+        for (package, bench) in [("idlab-core", "dynamics"), ("idlab-script", "script")] {
+            let mut args = vec!["bench", "-p", package, "--bench", bench];
+            if !filter.is_empty() {
+                args.push("--");
+                args.extend(filter.iter().copied());
+            }
+            run("cargo", &args)?;
         }
-        run("cargo", &args)?;
     }
     if page && filter.is_empty() {
         bench_page(build_first)?;

@@ -79,6 +79,17 @@ fn stages() -> Vec<Stage> {
                 "wasm32-unknown-unknown",
             ]),
         ),
+        // The page will run students' scripts too: the engine must build for the browser.
+        (
+            "script engine build (wasm32)",
+            cargo(&[
+                "build",
+                "-p",
+                "idlab-script",
+                "--target",
+                "wasm32-unknown-unknown",
+            ]),
+        ),
         ("browser tests", Box::new(browser_tests::web_tests)),
         ("release dist/", Box::new(page::build)),
         ("screenshot (WebGL2)", shoot("webgl2")),

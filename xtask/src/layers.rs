@@ -41,9 +41,16 @@ pub const LAYERS: [(&str, &str); 7] = [
 
 /// The crate arrows that may not exist: a crate (`*`: every crate) and what it may not
 /// depend on.
-pub const FORBIDDEN_ARROWS: [(&str, &[&str]); 4] = [
-    ("idlab-render", &["idlab-core", "idlab-web", "idlab-cli"]),
-    ("idlab-core", &["idlab-render", "idlab-web", "idlab-cli"]),
+pub const FORBIDDEN_ARROWS: [(&str, &[&str]); 5] = [
+    (
+        "idlab-render",
+        &["idlab-core", "idlab-script", "idlab-web", "idlab-cli"],
+    ),
+    (
+        "idlab-core",
+        &["idlab-render", "idlab-script", "idlab-web", "idlab-cli"],
+    ),
+    ("idlab-script", &["idlab-render", "idlab-web", "idlab-cli"]),
     ("idlab-cli", &["idlab-web", "idlab-render"]),
     ("*", &["idlab-web", "idlab-cli"]),
 ];

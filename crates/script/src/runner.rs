@@ -2,7 +2,7 @@
 //! session's held manual command, so the session samples, holds and logs it exactly as it does
 //! for its built-in controllers.
 
-use idlab_core::control::{Controller, Manual};
+use idlab_core::control::{Command, Controller, Manual};
 use idlab_core::reference::{Reference, ReferenceSample};
 use idlab_core::scara_ik::Elbow;
 use idlab_core::{all_terms, Robot, Session, SessionError, Workspace};
@@ -138,8 +138,10 @@ impl ScriptRunner {
             return Err(e.clone().into());
         }
         if t + SAMPLE_TOLERANCE_S >= self.next_sample_s {
-            match self.control(session) {
-                Ok(manual) => session.set_controller(Controller::Manual(manual)),
+            match self.command(session) {
+                Ok(c) => {
+                    session.set_controller(Controller::Manual(Manual::hold(c.kind, &c.values)))
+                }
                 Err(e) => {
                     self.error = Some(e.clone());
                     return Err(e.into());
@@ -161,8 +163,10 @@ impl ScriptRunner {
         Ok(())
     }
 
-    /// One call of `control` at the session's current state: the command to hold.
-    fn control(&mut self, session: &Session) -> Result<Manual, ScriptError> {
+    /// One call of `control` at the session's current state: the command it returns (what
+    /// [`ScriptRunner::step`] holds for the next period; the page can show it without
+    /// stepping). The call counts in [`ScriptRunner::calls`] and may change `s.memory`.
+    pub fn command(&mut self, session: &Session) -> Result<Command, ScriptError> {
         let model = session.model();
         if self.model_ws.dof() != model.dof() {
             self.model_ws = Workspace::new(model);
@@ -211,6 +215,6 @@ impl ScriptRunner {
             let position = self.script.result_position(state_map(&input, &before));
             fail(position, failure)
         })?;
-        Ok(Manual::hold(kind, &values))
+        Ok(Command { kind, values })
     }
 }

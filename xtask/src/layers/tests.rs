@@ -170,8 +170,8 @@ fn forbidden_crate_arrows_fail_with_manifest_and_line() {
     assert_eq!(
         r.violations,
         [
-            "crates/core/Cargo.toml:9: idlab-core depends on idlab-web (idlab-core may depend on none of idlab-render, idlab-web, idlab-cli)",
-            "crates/render/Cargo.toml:6: idlab-render depends on idlab-core (idlab-render may depend on none of idlab-core, idlab-web, idlab-cli)",
+            "crates/core/Cargo.toml:9: idlab-core depends on idlab-web (idlab-core may depend on none of idlab-render, idlab-script, idlab-web, idlab-cli)",
+            "crates/render/Cargo.toml:6: idlab-render depends on idlab-core (idlab-render may depend on none of idlab-core, idlab-script, idlab-web, idlab-cli)",
             "crates/cli/Cargo.toml:5: idlab-cli depends on idlab-render (idlab-cli may depend on none of idlab-web, idlab-render)",
         ]
     );
@@ -181,6 +181,39 @@ fn forbidden_crate_arrows_fail_with_manifest_and_line() {
         &"crates/web/Cargo.toml:6: idlab-web depends on idlab-cli (nothing depends on idlab-cli)"
             .to_string()
     ));
+}
+
+#[test]
+fn the_script_crate_depends_on_the_core_only_and_the_core_not_on_it() {
+    let tree = Tree::clean("script");
+    tree.file(
+        "Cargo.toml",
+        "[workspace]\nmembers = [\"crates/core\", \"crates/script\", \"crates/cli\"]\n",
+    );
+    tree.manifest(
+        "script",
+        "[dependencies]\nidlab-core = { path = \"../core\" }\n",
+    );
+    tree.manifest(
+        "cli",
+        "[dependencies]\nidlab-core = { path = \"../core\" }\nidlab-script = { path = \"../script\" }\n",
+    );
+    assert_eq!(tree.check().violations, Vec::<String>::new());
+    tree.manifest(
+        "core",
+        "[dependencies]\nidlab-script = { path = \"../script\" }\n",
+    );
+    tree.manifest(
+        "script",
+        "[dependencies]\nidlab-core = { path = \"../core\" }\nidlab-cli = { path = \"../cli\" }\n",
+    );
+    assert_eq!(
+        tree.check().violations,
+        [
+            "crates/core/Cargo.toml:6: idlab-core depends on idlab-script (idlab-core may depend on none of idlab-render, idlab-script, idlab-web, idlab-cli)",
+            "crates/script/Cargo.toml:7: idlab-script depends on idlab-cli (idlab-script may depend on none of idlab-render, idlab-web, idlab-cli)",
+        ]
+    );
 }
 
 #[test]
