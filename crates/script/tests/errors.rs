@@ -290,3 +290,32 @@ fn a_bad_result_is_reported_at_the_return_it_came_from() {
     let (e, _, _) = run_error("fn control(s) {\n    let u = s.phi;\n    [u[0], u[1]]\n}\n");
     assert!(matches!(e, ScriptError::Run { line: 3, .. }), "{e:?}");
 }
+
+#[test]
+fn the_limits_are_the_scripts_own_and_the_solution_is_far_below_them() {
+    use idlab_script::Limits;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/scripts/computed_torque.rhai"
+    );
+    let solution = std::fs::read_to_string(path).unwrap();
+    // The solution runs under a hundredth of the default operation limit...
+    let tight = Limits {
+        operations: Limits::default().operations / 100,
+        ..Limits::default()
+    };
+    let script = Script::compile_with_limits("ct.rhai", &solution, tight.clone()).unwrap();
+    let mut session = Scenario::default().build().unwrap();
+    let mut runner = ScriptRunner::new(script, &session, &[5.0; 3]);
+    runner.run_for(&mut session, 0.5).unwrap();
+    // ... and a loop of a thousand turns does not.
+    let looping = "fn control(s) {\n    let k = 0;\n    while k < 1000 { k += 1; }\n    s.phi\n}\n";
+    let script = Script::compile_with_limits("loop.rhai", looping, tight.clone()).unwrap();
+    let mut runner = ScriptRunner::new(script, &session, &[5.0; 3]);
+    let e = runner.step(&mut session).unwrap_err();
+    let limit = tight.operations;
+    assert!(
+        matches!(e, RunError::Script(ScriptError::Run { failure: Failure::TooManyOperations { limit: l }, line: 3, .. }) if l == limit),
+        "{e:?}"
+    );
+}
