@@ -1,0 +1,288 @@
+//! A compiled script: parsed and checked once when applied, then called every control period.
+
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+
+use rhai::debugger::{DebuggerCommand, DebuggerEvent};
+use rhai::{
+    ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, Position, Scope, Stmt, AST,
+};
+
+use crate::api::model::ModelContext;
+use crate::error::{Failure, ScriptError};
+use crate::Limits;
+
+/// The function every script defines.
+pub const CONTROL_FN: &str = "control";
+
+/// A student's script, compiled and checked: it parses, defines `fn control(s)`, calls only
+/// functions that exist, and its top-level statements ran once without error.
+pub struct Script {
+    name: String,
+    engine: Engine,
+    ast: AST,
+    limits: Limits,
+    pub(crate) ctx: Rc<RefCell<ModelContext>>,
+    /// Where a bad result is reported: control's last statement.
+    result_position: Position,
+}
+
+impl core::fmt::Debug for Script {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Script")
+            .field("name", &self.name)
+            .field("limits", &self.limits)
+            .finish_non_exhaustive()
+    }
+}
+
+/// What a stepped replay saw.
+#[derive(Debug, Clone, Copy, Default)]
+struct Trace {
+    /// The last statement or expression reached.
+    last: Position,
+    /// The last `return` reached in the replayed function itself (not in one it called).
+    returned: Option<Position>,
+}
+
+/// (line, col) of a Rhai position, 1-based (1:1 when unknown).
+pub(crate) fn line_col(p: Position) -> (usize, usize) {
+    (p.line().unwrap_or(1), p.position().unwrap_or(1))
+}
+
+fn before(a: Position, b: Position) -> bool {
+    line_col(a) < line_col(b)
+}
+
+impl Script {
+    /// Compiles `source` with the default [`Limits`]; `name` (the file) prefixes every message.
+    pub fn compile(name: &str, source: &str) -> Result<Script, ScriptError> {
+        Script::compile_with_limits(name, source, Limits::default())
+    }
+
+    /// Compiles `source` with these limits.
+    pub fn compile_with_limits(
+        name: &str,
+        source: &str,
+        limits: Limits,
+    ) -> Result<Script, ScriptError> {
+        let ctx = Rc::new(RefCell::new(ModelContext::default()));
+        let engine = crate::api::engine(&limits, &ctx);
+        let file = name.to_string();
+        let ast = engine.compile(source).map_err(|e| {
+            let (line, col) = line_col(e.position());
+            ScriptError::Syntax {
+                file: file.clone(),
+                line,
+                col,
+                message: e.err_type().to_string(),
+            }
+        })?;
+        let control = ast.iter_fn_def().find(|f| f.name == CONTROL_FN);
+        let (start, end) = match control {
+            Some(f) if f.params.len() == 1 => (f.body.start_position(), f.body.end_position()),
+            Some(f) => {
+                let (line, col) = line_col(f.body.start_position());
+                return Err(ScriptError::NoControl {
+                    file,
+                    line,
+                    col,
+                    message: format!(
+                        "fn control must take one parameter (the state s), it takes {}",
+                        f.params.len()
+                    ),
+                });
+            }
+            None => return Err(ScriptError::NoControl {
+                file,
+                line: 1,
+                col: 1,
+                message: String::from(
+                    "the script defines no fn control(s), the function called every control period",
+                ),
+            }),
+        };
+        if let Some(call) = crate::calls::first_unknown_call(&engine, &ast) {
+            let (line, col) = line_col(call.position);
+            return Err(ScriptError::UnknownFunction {
+                file,
+                line,
+                col,
+                name: call.name,
+                message: call.message,
+            });
+        }
+        // control's last statement: the last one at its body's top level.
+        let mut result_position = start;
+        ast.walk(&mut |path: &[ASTNode]| {
+            if let [ASTNode::Stmt(stmt)] = path {
+                let p = stmt.position();
+                if before(start, p) && before(p, end) && before(result_position, p) {
+                    result_position = p;
+                }
+            }
+            true
+        });
+        let script = Script {
+            name: file,
+            engine,
+            ast,
+            limits,
+            ctx,
+            result_position,
+        };
+        // The top-level statements run once, now, so that their errors come before the run.
+        let mut scope = Scope::new();
+        if let Err(e) = script.engine.run_ast_with_scope(&mut scope, &script.ast) {
+            let (mut position, failure) = script.failure(*e);
+            if position.is_none() {
+                position = script
+                    .replay(|engine, ast| {
+                        let _ = engine.run_ast_with_scope(&mut Scope::new(), ast);
+                    })
+                    .last;
+            }
+            let (line, col) = line_col(position);
+            return Err(ScriptError::Load {
+                file: script.name,
+                line,
+                col,
+                message: failure.to_string(),
+            });
+        }
+        Ok(script)
+    }
+
+    /// The script's name (its file), as the messages give it.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The limits it runs under.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// Sends what the script prints (`print(x)`, `debug(x)`) to `sink`; by default it goes
+    /// nowhere.
+    pub fn on_print(&mut self, sink: impl Fn(&str) + 'static) {
+        let sink = Rc::new(sink);
+        let s = sink.clone();
+        self.engine.on_print(move |text| s(text));
+        self.engine.on_debug(move |text, _, _| sink(text));
+    }
+
+    /// Where control's result came from in this call: the `return` it took, else its last
+    /// statement. `s` is the call's state as it was (with the memory as it was): the call runs
+    /// again, stepped.
+    pub(crate) fn result_position(&self, s: Map) -> Position {
+        self.replay(|engine, ast| {
+            let _ = call(engine, ast, s);
+        })
+        .returned
+        .unwrap_or(self.result_position)
+    }
+
+    /// Calls `control(s)`: its result, or where and why it failed. A limit (operations, call
+    /// depth, sizes) comes from Rhai without a position; then `replay` gives `s` as it was
+    /// before this call (with the memory as it was), and the call runs again, stepped, to the
+    /// same point, which gives the line.
+    pub(crate) fn call_control(
+        &self,
+        s: Map,
+        replay: impl FnOnce() -> Map,
+    ) -> Result<Dynamic, (Position, Failure)> {
+        call(&self.engine, &self.ast, s).map_err(|e| {
+            let (position, failure) = self.failure(*e);
+            if position.is_none() {
+                let s = replay();
+                let trace = self.replay(|engine, ast| {
+                    let _ = call(engine, ast, s);
+                });
+                (trace.last, failure)
+            } else {
+                (position, failure)
+            }
+        })
+    }
+
+    /// Runs `run` again in an engine like this one, with a debugger that steps through every
+    /// statement and expression.
+    fn replay(&self, run: impl FnOnce(&Engine, &AST)) -> Trace {
+        let mut engine = crate::api::engine(&self.limits, &self.ctx);
+        let trace = Rc::new(Cell::new(Trace::default()));
+        let seen = trace.clone();
+        let top_level = Rc::new(Cell::new(None));
+        #[allow(deprecated)] // Rhai marks its debugger API volatile, not deprecated.
+        engine.register_debugger(
+            |_, debugger| debugger,
+            move |context, event, node, _, position| {
+                if matches!(event, DebuggerEvent::Step) && !position.is_none() {
+                    let level = context.call_level();
+                    let top = *top_level.get().get_or_insert(level);
+                    top_level.set(Some(top));
+                    let mut t = seen.get();
+                    t.last = position;
+                    if level == top && matches!(node, ASTNode::Stmt(Stmt::Return(..))) {
+                        t.returned = Some(position);
+                    }
+                    seen.set(t);
+                }
+                Ok(DebuggerCommand::StepInto)
+            },
+        );
+        run(&engine, &self.ast);
+        trace.get()
+    }
+
+    /// The innermost error of a chain of calls, its position and what it means.
+    fn failure(&self, e: EvalAltResult) -> (Position, Failure) {
+        let mut e = e;
+        loop {
+            match e {
+                EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => e = *inner,
+                EvalAltResult::ErrorTooManyOperations(p) => {
+                    return (
+                        p,
+                        Failure::TooManyOperations {
+                            limit: self.limits.operations,
+                        },
+                    )
+                }
+                EvalAltResult::ErrorStackOverflow(p) => {
+                    return (
+                        p,
+                        Failure::TooDeep {
+                            limit: self.limits.call_depth,
+                        },
+                    )
+                }
+                EvalAltResult::ErrorDataTooLarge(what, p) => {
+                    return (p, Failure::TooLarge(what.to_lowercase()))
+                }
+                EvalAltResult::ErrorRuntime(ref value, p) => {
+                    let message = match value.clone().into_immutable_string() {
+                        Ok(s) => s.to_string(),
+                        Err(_) => format!("the script threw {value}"),
+                    };
+                    return (p, Failure::Error(message));
+                }
+                other => {
+                    let p = other.position();
+                    let mut message = other.to_string();
+                    // Rhai appends " (line L, position C)"; the prefix already says where.
+                    if let Some(i) = message.rfind(" (line ") {
+                        message.truncate(i);
+                    }
+                    return (p, Failure::Error(message));
+                }
+            }
+        }
+    }
+}
+
+/// One call of `control(s)`.
+fn call(engine: &Engine, ast: &AST, s: Map) -> Result<Dynamic, Box<EvalAltResult>> {
+    let options = CallFnOptions::new().eval_ast(false).rewind_scope(true);
+    engine.call_fn_with_options::<Dynamic>(options, &mut Scope::new(), ast, CONTROL_FN, (s,))
+}
