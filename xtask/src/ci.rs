@@ -156,6 +156,7 @@ mod tests {
                 "native tests",
                 "no_std build (thumbv7em)",
                 "core build (wasm32)",
+                "script engine build (wasm32)",
                 "browser tests",
                 "release dist/",
                 "screenshot (WebGL2)",
