@@ -76,15 +76,7 @@ fn pid_droops_by_the_fixed_point_its_gains_predict_under_gravity() {
     let q_d = s.reference_sample().q.clone();
     // The fixed point e = phi(q_d - e) / (Kp K) with the plant's gravity (e = q_d - q).
     let mut ws = Workspace::new(&plant);
-    let mut e = [0.0; 3];
-    for _ in 0..200 {
-        let q: Vec<f64> = (0..3).map(|k| q_d[k] - e[k]).collect();
-        forward_kinematics(&plant, &mut ws, &q);
-        gravity_torque(&plant, &mut ws);
-        for k in 0..3 {
-            e[k] = ws.phi[k] / (gains.kp[k] * volt_gain(&plant, k));
-        }
-    }
+    let e = idlab_core::control::pid_droop(&plant, &q_d, &gains.kp);
     let got = error(&s);
     // At rest each joint's friction makes up the difference between gravity and the motor,
     // and that takes no more than Fc ...

@@ -31,7 +31,12 @@ pub(super) fn findings(out: &mut String, robot: RobotPreset, rows: &[Row]) {
                 .reference()
                 .sample(session.model(), &mut ws, 0.0, &mut sample);
             let kp = idlab_core::control::PidGains::simtwo().kp;
-            let predicted = pid_steady_state(session.plant(), &sample.q, &kp);
+            // e = q_d - q at the fixed point; the table shows q - q_d.
+            let predicted: Vec<f64> =
+                idlab_core::control::pid_droop(session.plant(), &sample.q, &kp)
+                    .iter()
+                    .map(|e| -e)
+                    .collect();
             let _ = writeln!(
                 out,
                 "- {name}, set point: PID stops at ({}) (deg, deg, mm); its gains predict ({}), \

@@ -11,7 +11,7 @@ use idlab_core::lab::scenario::{
 use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::ReferenceSample;
 use idlab_core::sim::metrics::{metrics, Metrics};
-use idlab_core::{forward_kinematics, gravity_torque, JointKind, Robot, Workspace};
+use idlab_core::{JointKind, Robot, Workspace};
 
 use crate::{InputError, Report};
 
@@ -193,29 +193,6 @@ fn plain(values: &[f64]) -> String {
         .map(|v| num(*v))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-/// The PID's predicted steady-state error q - q_d at a set point: -e, e the fixed point of
-/// e = phi(q_d - e) / (Kp r Km / R) on the plant (friction left out), per joint.
-fn pid_steady_state(plant: &Robot, q_d: &[f64], kp: &[f64]) -> Vec<f64> {
-    let n = plant.dof();
-    let mut ws = Workspace::new(plant);
-    let mut e = vec![0.0; n];
-    let gain: Vec<f64> = plant
-        .links()
-        .iter()
-        .zip(kp)
-        .map(|(l, kp)| kp * l.motor.gear_ratio * l.motor.km / l.motor.resistance)
-        .collect();
-    for _ in 0..200 {
-        let q: Vec<f64> = (0..n).map(|k| q_d[k] - e[k]).collect();
-        forward_kinematics(plant, &mut ws, &q);
-        gravity_torque(plant, &mut ws);
-        for k in 0..n {
-            e[k] = ws.phi[k] / gain[k];
-        }
-    }
-    e.iter().map(|e| -e).collect()
 }
 
 fn path_mm(row: &Row) -> Option<f64> {

@@ -16,7 +16,7 @@ pub use computed_torque::{inner_loop_torque, outer_loop};
 pub use gravity_compensation::GravityCompensation;
 pub use manual::Manual;
 pub use pd_gravity::PdGravity;
-pub use pid::{Derivative, Pid, PidGains, PID_PERIOD_S, SIMTWO_KD, SIMTWO_KP};
+pub use pid::{pid_droop, Derivative, Pid, PidGains, PID_PERIOD_S, SIMTWO_KD, SIMTWO_KP};
 pub use task_space::TaskSpace;
 
 use crate::model::Robot;

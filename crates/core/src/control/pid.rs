@@ -143,3 +143,37 @@ impl Pid {
         self.started = true;
     }
 }
+
+/// The steady error e = q_d - q where a joint PID on voltage (no integral) holds the arm
+/// against gravity: the fixed point of e = phi(q_d - e) / (Kp r Km / R) (the seed's droop of
+/// independent joint control), found by iteration. Friction is left out: it widens the set of
+/// rest points around this one by at most Fc / (Kp r Km / R).
+///
+/// # Panics
+/// If `q_d` or `kp` is shorter than the robot's joints.
+pub fn pid_droop(plant: &Robot, q_d: &[f64], kp: &[f64]) -> Vec<f64> {
+    let n = plant.dof();
+    let mut ws = crate::model::Workspace::new(plant);
+    let mut e = vec![0.0; n];
+    let mut q = vec![0.0; n];
+    let gain: Vec<f64> = plant
+        .links()
+        .iter()
+        .zip(kp)
+        .map(|(l, kp)| kp * l.motor.gear_ratio * l.motor.km / l.motor.resistance)
+        .collect();
+    for _ in 0..DROOP_ITERATIONS {
+        for k in 0..n {
+            q[k] = q_d[k] - e[k];
+        }
+        crate::algorithm::forward_kinematics(plant, &mut ws, &q);
+        crate::algorithm::gravity_torque(plant, &mut ws);
+        for k in 0..n {
+            e[k] = ws.phi[k] / gain[k];
+        }
+    }
+    e
+}
+
+/// Iterations of [`pid_droop`]'s fixed point (a contraction for any PID that holds the arm).
+const DROOP_ITERATIONS: usize = 200;
