@@ -341,3 +341,72 @@ fn the_script_api_reaches_the_same_lab_and_page() {
     api("setRunning", &[JsValue::TRUE]).expect("set");
     assert!(m.page.borrow().running);
 }
+
+/// A student (or a script) at its worst: every kind of bad text in every cell, every button
+/// and switch in a scrambled order, bad scenarios through `window.idlab`, for a while. The page
+/// keeps answering, the lab keeps its last good values, the simulation keeps running (or says
+/// why it stopped, and Reset brings it back), and the panic banner never shows.
+#[wasm_bindgen_test]
+fn the_page_survives_a_student_at_its_worst() {
+    let m = mounted();
+    let page = m.page.clone();
+    let bad_texts = [
+        "abc", "", "NaN", "inf", "-inf", "1e308", "-1e308", "0x10", "5,5", "€", "1e-320",
+    ];
+    let buttons = Button::ALL;
+    let switches = Switch::ALL;
+    // A small deterministic scramble (no RNG crate in the page).
+    let mut state: u32 = 12345;
+    let mut next = move |n: usize| {
+        state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+        (state >> 16) as usize % n
+    };
+    for round in 0..300 {
+        match next(4) {
+            0 => {
+                let cell = Cell::ALL[next(Cell::ALL.len())];
+                let before = page.borrow().lab.cells().clone();
+                type_into(cell, bad_texts[next(bad_texts.len())]);
+                let after = page.borrow().lab.cells().clone();
+                // A refused edit changes nothing; an accepted one ("1e-320" is a number) is
+                // the lab's own value.
+                if has_class(cell, BAD) {
+                    assert_eq!(after, before, "round {round}: #{cell} refused yet changed");
+                }
+            }
+            1 => click(buttons[next(buttons.len())]),
+            2 => toggle(switches[next(switches.len())], next(2) == 0),
+            _ => run(&page, 0.05),
+        }
+    }
+    for bad in [
+        r#"{"dt_s": 1e-9, "control_period_s": 1e-9}"#,
+        r#"{"controller": {"wn": [1e200, 5, 5]}}"#,
+        r#"{"reference": {"target": [5, 0, 0]}}"#,
+        r#"{"nonsense": 1}"#,
+        "not json",
+    ] {
+        let t = page.borrow().lab.session().t_s();
+        assert!(
+            api("loadScenario", &[bad.into()]).is_err(),
+            "{bad} was accepted"
+        );
+        assert_eq!(page.borrow().lab.session().t_s(), t, "{bad}: the run stays");
+    }
+    // Still answering: Reset, a good scenario and a short run behave as on a fresh page.
+    click(Control::SimReset);
+    assert!(page.borrow().stopped.is_none(), "Reset clears a stop");
+    api("loadScenario", &[r#"{"robot": "scara-horizontal"}"#.into()]).expect("a good scenario");
+    let t = page.borrow().lab.session().t_s();
+    run(&page, 0.2);
+    assert!(
+        page.borrow().lab.session().t_s() > t + 0.19,
+        "the simulation runs"
+    );
+    let banner = element(Output::ErrorBanner);
+    assert!(
+        banner.has_attribute("hidden"),
+        "the banner shows: {:?}",
+        banner.text_content()
+    );
+}
