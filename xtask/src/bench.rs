@@ -1,36 +1,275 @@
 //! `cargo xtask bench`: the core's benchmarks, then the page's budgets measured in headless
 //! Chromium.
 
+use std::process::{Command, Stdio};
+
 use crate::page::{build, dist, wasm_sizes};
-use crate::run;
 use crate::webdriver::{Browser, PageStart};
 
-/// `cargo xtask bench [--native|--page] [--no-build] [filter]`: the core's benchmarks (ns
-/// per call; a filter keeps the rows whose name contains it, and skips the page), then the
-/// page's budgets from a release `dist/` in headless Chromium.
+/// `cargo xtask bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
+/// core's benchmarks (ns per call; a filter keeps the rows whose robot, routine or controller
+/// contains it, and skips the page), then the page's budgets from a release `dist/` in
+/// headless Chromium.
+///
+/// `--json` prints one JSON object per line instead of tables: the core's rows as
+/// `{"robot","routine","ns"}` (routines `fk`, `crba`, `coriolis`, `gravity`, `rnea`,
+/// `forward_dynamics`, each including the forward kinematics, and more) and
+/// `{"robot","routine":"lab_step","controller","ns","steps_per_s"}`, and the page's budgets
+/// (only with `--page`) as `{"backend",...}`. `--peer BIN` runs the peer benchmark `BIN`
+/// (`/work/shared/bench/build-pinocchio.sh` prints its path) and the core's bench in turn,
+/// `--rounds N` times (3 by default) and the peer once more, so that both come from one run on
+/// a noisy machine; it prints the medians (the peer's line first, every line with its `runs`),
+/// or a table of idlab against the peer.
 pub fn bench(extra: &[String]) -> Result<(), ()> {
-    let (mut native, mut page, mut build_first) = (true, true, true);
+    let (mut native, mut page, mut build_first, mut json) = (true, true, true, false);
+    let mut page_asked = false;
+    let mut peer = None;
+    let mut rounds = PEER_ROUNDS;
     let mut filter = Vec::new();
-    for a in extra {
+    let mut args = extra.iter();
+    while let Some(a) = args.next() {
         match a.as_str() {
             "--native" => page = false,
-            "--page" => native = false,
+            "--page" => {
+                native = false;
+                page_asked = true;
+            }
             "--no-build" => build_first = false,
+            "--json" => json = true,
+            "--peer" => match args.next() {
+                Some(bin) => peer = Some(bin.clone()),
+                None => {
+                    eprintln!("xtask: bench: --peer needs the peer binary's path");
+                    return Err(());
+                }
+            },
+            "--rounds" => match args.next().and_then(|r| r.parse().ok()) {
+                Some(r) => rounds = r,
+                None => {
+                    eprintln!("xtask: bench: --rounds needs a number");
+                    return Err(());
+                }
+            },
             other => filter.push(other),
         }
     }
+    if json && !page_asked {
+        // The page's budgets come as JSON only when asked for (`--page --json`).
+        page = false;
+    }
     if native {
-        let mut args = vec!["bench", "-p", "idlab-core", "--bench", "dynamics"];
-        if !filter.is_empty() {
-            args.push("--");
-            args.extend(filter.iter().copied());
-        }
-        run("cargo", &args)?;
+        bench_native(&filter, json, peer.as_deref(), rounds)?;
     }
     if page && filter.is_empty() {
-        bench_page(build_first)?;
+        bench_page(build_first, json)?;
     }
     Ok(())
+}
+
+/// Rounds of the comparison with `--peer` unless `--rounds N` says otherwise: the peer and the
+/// core alternate, the peer once more at the end, and each number is the median of its runs.
+const PEER_ROUNDS: usize = 3;
+
+/// The core's bench (`cargo bench -p idlab-core --bench dynamics`), with the peer around it.
+fn bench_native(filter: &[&str], json: bool, peer: Option<&str>, rounds: usize) -> Result<(), ()> {
+    let mut args = vec!["bench", "-p", "idlab-core", "--bench", "dynamics", "--"];
+    if json || peer.is_some() {
+        args.push("--json");
+    }
+    args.extend(filter.iter().copied());
+    let Some(peer) = peer else {
+        return crate::run("cargo", &args);
+    };
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    for _ in 0..rounds.max(1) {
+        theirs.push(captured(peer, &[])?);
+        ours.push(captured("cargo", &args)?);
+    }
+    theirs.push(captured(peer, &[])?);
+    let ours = median_rows(&ours);
+    let theirs = median_peer(&theirs);
+    if json {
+        for p in &theirs {
+            println!("{}", p.json);
+        }
+        for r in &ours {
+            println!("{}", r.json);
+        }
+    } else {
+        print_comparison(&ours, &theirs);
+    }
+    Ok(())
+}
+
+/// Stdout of a command (stderr goes to ours), or Err when it fails.
+fn captured(program: &str, args: &[&str]) -> Result<String, ()> {
+    eprintln!("xtask: $ {program} {}", args.join(" "));
+    match Command::new(program)
+        .args(args)
+        .stderr(Stdio::inherit())
+        .output()
+    {
+        Ok(out) if out.status.success() => Ok(String::from_utf8_lossy(&out.stdout).into_owned()),
+        Ok(out) => {
+            eprintln!(
+                "xtask: `{program} {}` failed ({})",
+                args.join(" "),
+                out.status
+            );
+            Err(())
+        }
+        Err(e) => {
+            eprintln!("xtask: cannot run `{program}`: {e}");
+            Err(())
+        }
+    }
+}
+
+/// The peer's keys for the core's routine names, in the peer's order.
+const PEER_KEYS: [(&str, &str); 5] = [
+    ("crba", "crba_ns"),
+    ("coriolis", "coriolis_ns"),
+    ("gravity", "gravity_ns"),
+    ("rnea", "rnea_ns"),
+    ("forward_dynamics", "aba_ns"),
+];
+
+fn json_lines(text: &str) -> impl Iterator<Item = serde_json::Value> + '_ {
+    text.lines().filter_map(|l| serde_json::from_str(l).ok())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// One of the core's rows, its numbers the medians over the runs.
+struct Row {
+    robot: String,
+    routine: String,
+    controller: String,
+    ns: f64,
+    json: String,
+}
+
+fn median_rows(runs: &[String]) -> Vec<Row> {
+    let parsed: Vec<Vec<serde_json::Value>> =
+        runs.iter().map(|r| json_lines(r).collect()).collect();
+    let key = |v: &serde_json::Value| {
+        let s = |k: &str| v[k].as_str().unwrap_or("").to_string();
+        (s("robot"), s("routine"), s("controller"))
+    };
+    let mut rows = Vec::new();
+    for first in parsed.first().map_or(&[][..], Vec::as_slice) {
+        let (robot, routine, controller) = key(first);
+        let same: Vec<&serde_json::Value> = parsed
+            .iter()
+            .flatten()
+            .filter(|v| key(v) == (robot.clone(), routine.clone(), controller.clone()))
+            .collect();
+        let ns = median(same.iter().filter_map(|v| v["ns"].as_f64()).collect());
+        let runs = same.len();
+        let json = if controller.is_empty() {
+            format!("{{\"robot\":\"{robot}\",\"routine\":\"{routine}\",\"ns\":{ns:.1},\"runs\":{runs}}}")
+        } else {
+            let steps = median(
+                same.iter()
+                    .filter_map(|v| v["steps_per_s"].as_f64())
+                    .collect(),
+            );
+            format!(
+                "{{\"robot\":\"{robot}\",\"routine\":\"{routine}\",\"controller\":\"{controller}\",\"ns\":{ns:.1},\"steps_per_s\":{steps:.0},\"runs\":{runs}}}"
+            )
+        };
+        rows.push(Row {
+            robot,
+            routine,
+            controller,
+            ns,
+            json,
+        });
+    }
+    rows
+}
+
+/// The peer's numbers per robot, medians over its runs.
+struct PeerRow {
+    robot: String,
+    ns: Vec<(&'static str, f64)>,
+    json: String,
+}
+
+fn median_peer(runs: &[String]) -> Vec<PeerRow> {
+    let lines: Vec<serde_json::Value> = runs.iter().flat_map(|r| json_lines(r)).collect();
+    let mut robots: Vec<String> = Vec::new();
+    for l in &lines {
+        if let Some(r) = l["robot"].as_str() {
+            if !robots.iter().any(|x| x == r) {
+                robots.push(r.to_string());
+            }
+        }
+    }
+    robots
+        .into_iter()
+        .map(|robot| {
+            let mine: Vec<&serde_json::Value> = lines
+                .iter()
+                .filter(|l| l["robot"] == robot.as_str())
+                .collect();
+            let peer = mine[0]["peer"].as_str().unwrap_or("peer").to_string();
+            let ns: Vec<(&'static str, f64)> = PEER_KEYS
+                .iter()
+                .map(|&(routine, key)| {
+                    (
+                        routine,
+                        median(mine.iter().filter_map(|l| l[key].as_f64()).collect()),
+                    )
+                })
+                .collect();
+            let fields: String = PEER_KEYS
+                .iter()
+                .zip(&ns)
+                .map(|((_, key), (_, v))| format!(",\"{key}\":{v:.1}"))
+                .collect();
+            let json = format!(
+                "{{\"peer\":\"{peer}\",\"robot\":\"{robot}\"{fields},\"runs\":{}}}",
+                mine.len()
+            );
+            PeerRow { robot, ns, json }
+        })
+        .collect()
+}
+
+/// A table of the core's rows with the peer's median where it has the routine.
+fn print_comparison(ours: &[Row], theirs: &[PeerRow]) {
+    println!(
+        "{:<18} {:<18} {:<16} {:>10} {:>14} {:>10}",
+        "robot", "routine", "controller", "idlab ns", "pinocchio ns", "speed-up"
+    );
+    for row in ours {
+        let peer = theirs
+            .iter()
+            .find(|p| p.robot == row.robot)
+            .and_then(|p| p.ns.iter().find(|(r, _)| *r == row.routine))
+            .map(|&(_, v)| v);
+        let (peer_ns, ratio) = match peer {
+            Some(p) => (format!("{p:.1}"), format!("{:.2}x", p / row.ns)),
+            None => (String::new(), String::new()),
+        };
+        let steps = if row.controller.is_empty() {
+            String::new()
+        } else {
+            format!("  {:.2} M steps/s", 1e3 / row.ns)
+        };
+        println!(
+            "{:<18} {:<18} {:<16} {:>10.1} {peer_ns:>14} {ratio:>10}{steps}",
+            row.robot, row.routine, row.controller, row.ns
+        );
+    }
 }
 
 /// One backend's page budgets, measured in headless Chromium.
@@ -137,7 +376,7 @@ const started = performance.now();
 
 /// `cargo xtask bench --page [--no-build]`: builds `dist/`, measures it on WebGL2 and WebGPU
 /// and prints the page's budgets as a table.
-pub fn bench_page(build_first: bool) -> Result<(), ()> {
+pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     if build_first {
         build()?;
     }
@@ -151,6 +390,20 @@ pub fn bench_page(build_first: bool) -> Result<(), ()> {
     for b in backends {
         eprintln!("xtask: bench: measuring the page on {b}");
         measured.push(measure_page(b)?);
+    }
+    if json {
+        for (b, m) in backends.iter().zip(&measured) {
+            println!(
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2}}}",
+                gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
+                m.first_frame_ms,
+                m.frame_interval_ms,
+                m.frame_ms[0],
+                m.steps_per_second,
+                m.step_speed
+            );
+        }
+        return Ok(());
     }
     let mb = |b: u64| format!("{:.2} MB", b as f64 / 1_000_000.0);
     let mut rows: Vec<(String, String, String, String)> = vec![

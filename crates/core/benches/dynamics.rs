@@ -1,19 +1,36 @@
-//! Nanoseconds per call of the dynamics algorithms, natively (`cargo xtask bench`).
+//! Nanoseconds per call of the dynamics algorithms, and physics steps per second of the lab,
+//! natively (`cargo xtask bench`).
 //!
 //! A plain harness: each routine runs in batches sized to about 20 ms; the median batch gives
-//! ns per call. Prerequisites (kinematics, Jacobians) are computed once outside the timed loop
-//! unless the row says "incl. FK".
+//! ns per call. The routines of the comparison with Pinocchio (`fk`, `crba`, `coriolis`,
+//! `gravity`, `rnea`, `forward_dynamics`) each include the forward kinematics and cycle over
+//! the same 1024 random states as the peer's benchmark (every value uniform in [-2, 2]).
+//!
+//! Arguments: `--json` prints one JSON object per line (`{"robot","routine","ns"}`, and for
+//! whole lab steps `{"robot","routine":"lab_step","controller","ns","steps_per_s"}`); any other
+//! word filters rows by robot, routine or controller; `--profile ROBOT ROUTINE [CALLS]` runs
+//! one row a fixed number of times without timing (for `valgrind --tool=callgrind`), with
+//! ROBOT `lab` and ROUTINE a controller for the lab step.
 
 use std::hint::black_box;
 use std::time::Instant;
 
+use idlab_core::control::{
+    ComputedTorque, Controller, GravityCompensation, PdGravity, Pid, PidGains, TaskSpace,
+};
+use idlab_core::presets::{PlantOptions, PEN_DOWN_M};
+use idlab_core::reference::{Reference, TaskPath};
+use idlab_core::scara_ik::Elbow;
 use idlab_core::{
     all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
-    gravity_torque, inertia_sum, jacobians, presets, rnea, Orientation, Robot, Workspace,
+    gravity_torque, inertia_sum, jacobians, presets, rnea, Orientation, Robot, Session,
+    SessionConfig, Workspace,
 };
 
 const BATCHES: usize = 15;
 const BATCH_TARGET_S: f64 = 0.02;
+/// States cycled through by the per-routine rows (as the peer's benchmark).
+const STATES: usize = 1024;
 
 fn time(mut f: impl FnMut()) -> f64 {
     // Size a batch.
@@ -43,94 +60,203 @@ fn time(mut f: impl FnMut()) -> f64 {
     per_call[BATCHES / 2]
 }
 
-/// One timed routine, writing into the workspace.
-type Routine<'a> = Box<dyn FnMut(&mut Workspace) + 'a>;
+/// How the bench runs: timed rows (human or JSON), or one row untimed for a profiler.
+#[derive(Clone)]
+enum Mode {
+    Table,
+    Json,
+    Profile {
+        robot: String,
+        routine: String,
+        calls: usize,
+    },
+}
 
-fn bench_robot(robot: &Robot, filter: Option<&str>) {
+impl Mode {
+    fn wants(&self, filter: Option<&str>, robot: &str, routine: &str) -> bool {
+        match self {
+            Mode::Profile {
+                robot: r,
+                routine: t,
+                ..
+            } => r == robot && t == routine,
+            _ => filter.is_none_or(|p| robot.contains(p) || routine.contains(p)),
+        }
+    }
+
+    /// Runs `f` as this mode says; the ns per call when timed.
+    fn measure(&self, mut f: impl FnMut()) -> Option<f64> {
+        match self {
+            Mode::Profile { calls, .. } => {
+                for _ in 0..*calls {
+                    f();
+                }
+                None
+            }
+            _ => Some(time(f)),
+        }
+    }
+}
+
+/// A small deterministic generator (the states only need to be the same from run to run).
+struct Lcg(u64);
+
+impl Lcg {
+    /// Uniform in [-2, 2).
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 4.0 - 2.0
+    }
+}
+
+/// `STATES` states of `n` joints, flat: q, qd, qdd and u of state s at `s * n`.
+struct States {
+    n: usize,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    u: Vec<f64>,
+}
+
+impl States {
+    fn new(n: usize) -> States {
+        let mut rng = Lcg(7);
+        let mut v = || (0..STATES * n).map(|_| rng.next()).collect::<Vec<_>>();
+        States {
+            n,
+            q: v(),
+            qd: v(),
+            qdd: v(),
+            u: v(),
+        }
+    }
+
+    fn at(v: &[f64], n: usize, s: usize) -> &[f64] {
+        let s = s & (STATES - 1);
+        &v[s * n..(s + 1) * n]
+    }
+}
+
+/// One timed routine: state index, workspace.
+type Routine<'a> = Box<dyn FnMut(usize, &mut Workspace) + 'a>;
+
+fn bench_robot(robot: &Robot, mode: &Mode, filter: Option<&str>) {
     let n = robot.dof();
-    let q: Vec<f64> = (0..n).map(|i| 0.3 - 0.2 * i as f64).collect();
-    let qd: Vec<f64> = (0..n).map(|i| 1.0 - 0.5 * i as f64).collect();
-    let qdd: Vec<f64> = (0..n).map(|i| 0.2 * i as f64).collect();
-    let u = vec![0.5; n];
+    let st = States::new(n);
+    let (q, qd, qdd, u) = (&st.q, &st.qd, &st.qdd, &st.u);
+    let at = |v, s| States::at(v, st.n, s);
     let mut ws = Workspace::new(robot);
-    forward_kinematics(robot, &mut ws, &q);
-    jacobians(robot, &mut ws);
-    let rows: Vec<(&str, Routine)> = vec![
+    // (name in JSON, what, routine): each includes the forward kinematics.
+    let rows: Vec<(&str, &str, Routine)> = vec![
         (
+            "fk",
             "forward kinematics",
-            Box::new(|ws| forward_kinematics(robot, ws, black_box(&q))),
+            Box::new(|s, ws| forward_kinematics(robot, ws, black_box(at(q, s)))),
         ),
-        ("jacobians", Box::new(|ws| jacobians(robot, ws))),
         (
-            "D by textbook sum (eq. 14)",
-            Box::new(|ws| inertia_sum(robot, ws)),
-        ),
-        ("D by CRBA", Box::new(|ws| crba(robot, ws))),
-        (
-            "D by CRBA incl. FK",
-            Box::new(|ws| {
-                forward_kinematics(robot, ws, black_box(&q));
+            "crba",
+            "D by CRBA",
+            Box::new(|s, ws| {
+                forward_kinematics(robot, ws, black_box(at(q, s)));
                 crba(robot, ws)
             }),
         ),
         (
-            "Christoffel symbols + C",
-            Box::new(|ws| {
+            "coriolis",
+            "Jacobians, Christoffel symbols, C",
+            Box::new(|s, ws| {
+                forward_kinematics(robot, ws, black_box(at(q, s)));
+                jacobians(robot, ws);
                 christoffel(robot, ws);
-                coriolis_matrix(ws, black_box(&qd))
+                coriolis_matrix(ws, black_box(at(qd, s)))
             }),
         ),
-        ("phi", Box::new(|ws| gravity_torque(robot, ws))),
+        (
+            "gravity",
+            "phi",
+            Box::new(|s, ws| {
+                forward_kinematics(robot, ws, black_box(at(q, s)));
+                gravity_torque(robot, ws)
+            }),
+        ),
         (
             "rnea",
-            Box::new(|ws| rnea(robot, ws, black_box(&qd), black_box(&qdd))),
-        ),
-        (
-            "rnea incl. FK",
-            Box::new(|ws| {
-                forward_kinematics(robot, ws, black_box(&q));
-                rnea(robot, ws, black_box(&qd), black_box(&qdd))
+            "recursive Newton-Euler",
+            Box::new(|s, ws| {
+                forward_kinematics(robot, ws, black_box(at(q, s)));
+                rnea(robot, ws, black_box(at(qd, s)), black_box(at(qdd, s)))
             }),
         ),
         (
-            "forward dynamics incl. FK",
-            Box::new(|ws| {
-                let _ = forward_dynamics(robot, ws, black_box(&q), black_box(&qd), black_box(&u));
+            "forward_dynamics",
+            "CRBA + bias + Cholesky",
+            Box::new(|s, ws| {
+                let _ = forward_dynamics(
+                    robot,
+                    ws,
+                    black_box(at(q, s)),
+                    black_box(at(qd, s)),
+                    black_box(at(u, s)),
+                );
             }),
         ),
         (
-            "all sheet matrices (all_terms)",
-            Box::new(|ws| all_terms(robot, ws, black_box(&q), black_box(&qd))),
+            "inertia_sum",
+            "Jacobians, D by textbook sum",
+            Box::new(|s, ws| {
+                forward_kinematics(robot, ws, black_box(at(q, s)));
+                jacobians(robot, ws);
+                inertia_sum(robot, ws)
+            }),
+        ),
+        (
+            "all_terms",
+            "all sheet matrices",
+            Box::new(|s, ws| all_terms(robot, ws, black_box(at(q, s)), black_box(at(qd, s)))),
         ),
     ];
-    for (name, mut f) in rows {
-        if filter.is_some_and(|p| !name.contains(p) && !robot.name().contains(p)) {
+    for (name, what, mut f) in rows {
+        if !mode.wants(filter, robot.name(), name) {
             continue;
         }
-        let ns = time(|| f(&mut ws));
-        black_box(&ws.d);
-        println!("{:<18} {:<32} {:>10.1} ns", robot.name(), name, ns);
+        let mut s = 0usize;
+        let ns = mode.measure(|| {
+            f(s, &mut ws);
+            s = s.wrapping_add(1);
+        });
+        black_box(&ws);
+        match (mode, ns) {
+            (Mode::Json, Some(ns)) => println!(
+                "{{\"robot\":\"{}\",\"routine\":\"{name}\",\"ns\":{ns:.1}}}",
+                robot.name()
+            ),
+            (_, Some(ns)) => println!(
+                "{:<18} {:<18} {:<34} {:>10.1} ns",
+                robot.name(),
+                name,
+                what,
+                ns
+            ),
+            _ => {}
+        }
     }
 }
 
-/// Physics steps per second of the SCARA lab with each controller (1 ms steps, 10 ms control
-/// period, a circle reference, SimTwo's plant with Coulomb friction).
-fn bench_simulation(filter: Option<&str>) {
-    use idlab_core::control::{
-        ComputedTorque, Controller, GravityCompensation, PdGravity, Pid, PidGains, TaskSpace,
-    };
-    use idlab_core::presets::PlantOptions;
-    use idlab_core::reference::{Reference, TaskPath};
-    use idlab_core::scara_ik::Elbow;
-    use idlab_core::{Session, SessionConfig};
-
-    let v = Orientation::Vertical;
-    let model = presets::scara_model(v);
-    let plant = presets::scara_plant(v, PlantOptions::default()).expect("plant");
-    let q0 = [0.3, -0.6, 0.0];
+/// Physics steps per second of the lab (SCARA, horizontal as the lab opens, SimTwo's plant
+/// with Coulomb friction, 1 ms steps, 40 ms control period (the PID its 10 ms), pen down on a
+/// circle) with each controller.
+fn bench_lab_step(mode: &Mode, filter: Option<&str>) {
+    let h = Orientation::Horizontal;
+    let model = presets::scara_model(h);
+    let plant = presets::scara_plant(h, PlantOptions::default()).expect("plant");
+    let q0 = [0.3, -0.6, PEN_DOWN_M];
+    // The circle at the pen's down height: the pen touches the table all the way round.
     let circle = TaskPath::Circle {
         center: [0.6, 0.2],
-        z: 0.0,
+        z: -PEN_DOWN_M,
         radius: 0.15,
         period_s: 4.0,
     };
@@ -146,13 +272,18 @@ fn bench_simulation(filter: Option<&str>) {
         Controller::PdGravity(PdGravity::from_wn(&model, &[5.0; 3], &q0)),
         Controller::TaskSpace(TaskSpace::new([5.0; 3], 3)),
     ];
+    let robot = plant.name().to_string();
     for controller in controllers {
-        let label = format!("session step, {}", controller.name());
-        if filter.is_some_and(|p| !label.contains(p)) {
+        let name = controller.name();
+        let wanted = match mode {
+            Mode::Profile { robot, routine, .. } => robot == "lab" && routine == name,
+            _ => filter.is_none_or(|p| "lab_step".contains(p) || name.contains(p)),
+        };
+        if !wanted {
             continue;
         }
         let config = SessionConfig {
-            control_period_s: 0.01,
+            trace_capacity: 20_000,
             ..SessionConfig::default()
         };
         let mut s = Session::new(
@@ -164,28 +295,72 @@ fn bench_simulation(filter: Option<&str>) {
             &q0,
         )
         .expect("session");
-        let ns = time(|| {
+        // Settle onto the circle before timing.
+        let _ = s.run_for(2.0);
+        let ns = mode.measure(|| {
             if s.step().is_err() || s.t_s() > 60.0 {
                 let _ = s.reset(&q0);
             }
         });
-        println!(
-            "{:<18} {:<32} {:>10.1} ns  {:>6.2} M steps/s  {:>6.0}x real time",
-            "scara-vertical",
-            label,
-            ns,
-            1e3 / ns,
-            1e6 / ns
-        );
+        match (mode, ns) {
+            (Mode::Json, Some(ns)) => println!(
+                "{{\"robot\":\"{robot}\",\"routine\":\"lab_step\",\"controller\":\"{name}\",\"ns\":{ns:.1},\"steps_per_s\":{:.0}}}",
+                1e9 / ns
+            ),
+            (_, Some(ns)) => println!(
+                "{:<18} {:<18} {:<34} {:>10.1} ns  {:>6.2} M steps/s  {:>6.0}x real time",
+                robot,
+                "lab_step",
+                name,
+                ns,
+                1e3 / ns,
+                1e6 / ns
+            ),
+            _ => {}
+        }
     }
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; any other argument filters rows.
-    let filter = std::env::args().skip(1).find(|a| !a.starts_with("--"));
-    println!("{:<18} {:<32} {:>13}", "robot", "routine", "per call");
-    for robot in [presets::scara(Orientation::Vertical), presets::puma560()] {
-        bench_robot(&robot, filter.as_deref());
+    // `cargo bench` passes `--bench`.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut mode = Mode::Table;
+    let mut filter = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--json" => mode = Mode::Json,
+            "--profile" => {
+                let robot = args.get(i + 1).cloned().unwrap_or_default();
+                let routine = args.get(i + 2).cloned().unwrap_or_default();
+                let calls = args
+                    .get(i + 3)
+                    .and_then(|c| c.parse().ok())
+                    .unwrap_or(100_000);
+                i += if args.get(i + 3).is_some_and(|c| c.parse::<usize>().is_ok()) {
+                    3
+                } else {
+                    2
+                };
+                mode = Mode::Profile {
+                    robot,
+                    routine,
+                    calls,
+                };
+            }
+            a if a.starts_with("--") => {}
+            a => filter = Some(a.to_string()),
+        }
+        i += 1;
     }
-    bench_simulation(filter.as_deref());
+    if matches!(mode, Mode::Table) {
+        println!(
+            "{:<18} {:<18} {:<34} {:>13}",
+            "robot", "routine", "what (each incl. FK)", "per call"
+        );
+    }
+    for robot in [presets::scara(Orientation::Vertical), presets::puma560()] {
+        bench_robot(&robot, &mode, filter.as_deref());
+    }
+    bench_lab_step(&mode, filter.as_deref());
 }
