@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::small::{cross, dot, mat_vec};
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
 
@@ -22,26 +23,35 @@ impl Composite {
         inertia: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     };
 
-    /// Adds a body of mass m at c with tensor `ic` about its centre (parallel axis theorem).
+    /// Adds a body of mass m at c with tensor `ic` about its centre (parallel axis theorem):
+    /// I += ic + m (|c|^2 1 - c c^T).
+    #[inline(always)]
     pub(crate) fn add(&mut self, m: f64, c: Vector3<f64>, ic: &Matrix3<f64>) {
         self.mass += m;
         self.moment += m * c;
-        let cc = c.dot(&c);
-        self.inertia += ic + m * (Matrix3::from_diagonal_element(cc) - c * c.transpose());
+        let cc = dot(&c, &c);
+        for col in 0..3 {
+            for row in 0..3 {
+                let outer = c[row] * c[col];
+                let shifted = if row == col { cc - outer } else { -outer };
+                self.inertia[(row, col)] += ic[(row, col)] + m * shifted;
+            }
+        }
     }
 
     /// Momentum (angular about the origin, linear) of the composite moving with the spatial
     /// velocity (omega, v_o), v_o the velocity of the body point at the origin.
+    #[inline(always)]
     fn momentum(&self, omega: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let linear = self.mass * v + omega.cross(&self.moment);
-        let angular = self.inertia * omega + self.moment.cross(v);
+        let linear = self.mass * v + cross(omega, &self.moment);
+        let angular = mat_vec(&self.inertia, omega) + cross(&self.moment, v);
         (angular, linear)
     }
 }
 
 /// Spatial motion axis of joint j (0-based) in frame 0 at the origin: (z, o x z) for a revolute
 /// joint through o, (0, z) for a prismatic one.
-#[inline]
+#[inline(always)]
 pub(crate) fn motion_axis(
     kind: JointKind,
     ws: &Workspace,
@@ -49,7 +59,7 @@ pub(crate) fn motion_axis(
 ) -> (Vector3<f64>, Vector3<f64>) {
     let z = ws.rot[j].column(2).into_owned();
     match kind {
-        JointKind::Revolute => (z, ws.pos[j].cross(&z)),
+        JointKind::Revolute => (z, cross(&ws.pos[j], &z)),
         JointKind::Prismatic => (Vector3::zeros(), z),
     }
 }
@@ -60,19 +70,26 @@ pub(crate) fn motion_axis(
 /// Needs [`crate::algorithm::forward_kinematics`]. Lands in `ws.d`.
 pub fn crba(robot: &Robot, ws: &mut Workspace) {
     let links = robot.links();
+    let n = links.len();
     for (j, link) in links.iter().enumerate() {
         let (w, v) = motion_axis(link.joint, ws, j);
         ws.axis_w[j] = w;
         ws.axis_v[j] = v;
     }
+    let axis_w = &ws.axis_w[..n];
+    let axis_v = &ws.axis_v[..n];
+    let com = &ws.com[..n];
+    let inertia_world = &ws.inertia_world[..n];
+    let d = &mut ws.d.as_mut_slice()[..n * n];
     let mut composite = Composite::EMPTY;
-    for j in (0..links.len()).rev() {
-        composite.add(links[j].mass, ws.com[j], &ws.inertia_world[j]);
-        let (angular, linear) = composite.momentum(&ws.axis_w[j], &ws.axis_v[j]);
+    for j in (0..n).rev() {
+        composite.add(links[j].mass, com[j], &inertia_world[j]);
+        let (angular, linear) = composite.momentum(&axis_w[j], &axis_v[j]);
         for i in 0..=j {
-            let v = ws.axis_w[i].dot(&angular) + ws.axis_v[i].dot(&linear);
-            ws.d[(i, j)] = v;
-            ws.d[(j, i)] = v;
+            let v = dot(&axis_w[i], &angular) + dot(&axis_v[i], &linear);
+            // Column-major: (i, j) at i + j n.
+            d[i + j * n] = v;
+            d[j + i * n] = v;
         }
     }
 }

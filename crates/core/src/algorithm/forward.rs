@@ -79,16 +79,18 @@ pub fn solve_after_kinematics(
     motor_terms(robot, ws);
     // Reuse qdd as the zero acceleration of the bias computation, then as the solution.
     ws.qdd.fill(0.0);
-    let zeros = core::mem::replace(&mut ws.qdd, nalgebra::DVector::zeros(0));
+    let mut zeros = core::mem::replace(&mut ws.qdd, nalgebra::DVector::zeros(0));
     rnea(robot, ws, qd, zeros.as_slice());
-    ws.qdd = zeros;
+    let (qdd, tau) = (&mut zeros.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
+    let (u, qd) = (&u[..n], &qd[..n]);
     for k in 0..n {
         let b_qd = match damping {
             MotorDamping::Included => ws.b[(k, k)] * qd[k],
             MotorDamping::Excluded => 0.0,
         };
-        ws.qdd[k] = u[k] - ws.tau[k] - b_qd;
+        qdd[k] = u[k] - tau[k] - b_qd;
     }
+    ws.qdd = zeros;
     ws.chol.copy_from(&ws.m);
     cholesky_in_place(&mut ws.chol)?;
     cholesky_solve(&ws.chol, ws.qdd.as_mut_slice());

@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::small::{mat_mul, mat_mul_transpose, mat_vec};
 use crate::math::sin_cos;
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
@@ -12,32 +13,52 @@ use crate::model::{JointKind, Robot};
 /// q_i adds to theta_i and a prismatic joint's to d_i. Lands in `ws.rot`, `ws.pos` (frames 0..n),
 /// `ws.com` and `ws.inertia_world` (links 1..n).
 ///
+/// One sine-cosine pair per joint; the frames are composed as rotation and translation (no 4x4
+/// products): with x, y, z the columns of R_{i-1}, R_i = [ct x + st y, -st ca x + ct ca y + sa z,
+/// st sa x - ct sa y + ca z] and o_i = o_{i-1} + a ct x + a st y + d z.
+///
 /// # Panics
 /// If `q.len()` differs from the robot's number of joints.
 pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
     let n = robot.dof();
     assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
-    ws.rot[0] = Matrix3::identity();
-    ws.pos[0] = Vector3::zeros();
-    for (i, link) in robot.links().iter().enumerate() {
+    let links = &robot.links()[..n];
+    let rot = &mut ws.rot[..=n];
+    let pos = &mut ws.pos[..=n];
+    let com = &mut ws.com[..n];
+    let inertia_world = &mut ws.inertia_world[..n];
+    let mut r = Matrix3::identity();
+    let mut o = Vector3::zeros();
+    rot[0] = r;
+    pos[0] = o;
+    for (i, link) in links.iter().enumerate() {
         let (theta, d) = match link.joint {
             JointKind::Revolute => (link.theta + q[i], link.d),
             JointKind::Prismatic => (link.theta, link.d + q[i]),
         };
         let (st, ct) = sin_cos(theta);
         let (sa, ca) = robot.alpha_trig(i);
-        #[rustfmt::skip]
-        let r_local = Matrix3::new(
-            ct, -st * ca,  st * sa,
-            st,  ct * ca, -ct * sa,
-            0.0,      sa,       ca,
+        // The rotation part of A_i: [[ct, -st ca, st sa], [st, ct ca, -ct sa], [0, sa, ca]].
+        let (m01, m02, m11, m12) = (-st * ca, st * sa, ct * ca, -ct * sa);
+        let (x, y, z) = (r.column(0), r.column(1), r.column(2));
+        // o_i = o_{i-1} + R_{i-1} (a ct, a st, d).
+        let (act, ast) = (link.a * ct, link.a * st);
+        o += Vector3::new(
+            x[0] * act + y[0] * ast + z[0] * d,
+            x[1] * act + y[1] * ast + z[1] * d,
+            x[2] * act + y[2] * ast + z[2] * d,
         );
-        let p_local = Vector3::new(link.a * ct, link.a * st, d);
-        let rot_prev = ws.rot[i];
-        ws.pos[i + 1] = ws.pos[i] + rot_prev * p_local;
-        let rot = rot_prev * r_local;
-        ws.rot[i + 1] = rot;
-        ws.com[i] = ws.pos[i + 1] + rot * link.com;
-        ws.inertia_world[i] = rot * link.inertia * rot.transpose();
+        // Columns of R_{i-1} Rz(theta) Rx(alpha); the third row of Rz Rx has a zero first entry.
+        #[rustfmt::skip]
+        let next = Matrix3::new(
+            x[0] * ct + y[0] * st, x[0] * m01 + y[0] * m11 + z[0] * sa, x[0] * m02 + y[0] * m12 + z[0] * ca,
+            x[1] * ct + y[1] * st, x[1] * m01 + y[1] * m11 + z[1] * sa, x[1] * m02 + y[1] * m12 + z[1] * ca,
+            x[2] * ct + y[2] * st, x[2] * m01 + y[2] * m11 + z[2] * sa, x[2] * m02 + y[2] * m12 + z[2] * ca,
+        );
+        r = next;
+        rot[i + 1] = r;
+        pos[i + 1] = o;
+        com[i] = o + mat_vec(&r, &link.com);
+        inertia_world[i] = mat_mul_transpose(&mat_mul(&r, &link.inertia), &r);
     }
 }

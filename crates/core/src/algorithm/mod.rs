@@ -35,6 +35,7 @@ mod motor_inverse_dynamics;
 mod motor_terms;
 mod rnea;
 pub mod scara_ik;
+mod small;
 mod tool_acceleration;
 
 pub use all_terms::all_terms;

@@ -7,10 +7,13 @@ use crate::model::Workspace;
 ///
 /// Needs `ws.d` ([`crate::algorithm::crba`] or [`crate::algorithm::inertia_sum`]). Lands in `ws.m` and `ws.b`.
 pub fn motor_terms(robot: &Robot, ws: &mut Workspace) {
-    ws.m.copy_from(&ws.d);
-    ws.b.fill(0.0);
+    let n = robot.dof();
+    let m = &mut ws.m.as_mut_slice()[..n * n];
+    let b = &mut ws.b.as_mut_slice()[..n * n];
+    m.copy_from_slice(&ws.d.as_slice()[..n * n]);
+    b.fill(0.0);
     for (k, link) in robot.links().iter().enumerate() {
-        ws.m[(k, k)] += link.motor.reflected_inertia();
-        ws.b[(k, k)] = link.motor.damping();
+        m[k + k * n] += link.motor.reflected_inertia();
+        b[k + k * n] = link.motor.damping();
     }
 }

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 
+use super::small::{cross, dot, mat_vec};
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
 
@@ -37,55 +38,67 @@ pub(crate) fn rnea_with_gravity(
         qdd.len(),
         n
     );
-    let links = robot.links();
-    ws.omega[0] = Vector3::zeros();
-    ws.omega_dot[0] = Vector3::zeros();
-    ws.acc[0] = -gravity;
+    let links = &robot.links()[..n];
+    let (qd, qdd) = (&qd[..n], &qdd[..n]);
+    let rot = &ws.rot[..=n];
+    let pos = &ws.pos[..=n];
+    let com = &ws.com[..n];
+    let inertia_world = &ws.inertia_world[..n];
+    let omega = &mut ws.omega[..=n];
+    let omega_dot = &mut ws.omega_dot[..=n];
+    let acc = &mut ws.acc[..=n];
+    let (mut w0, mut wd0, mut a0) = (Vector3::zeros(), Vector3::zeros(), -gravity);
+    omega[0] = w0;
+    omega_dot[0] = wd0;
+    acc[0] = a0;
     for i in 0..n {
-        let z = ws.rot[i].column(2).into_owned();
-        let r = ws.pos[i + 1] - ws.pos[i];
-        let (w0, wd0, a0) = (ws.omega[i], ws.omega_dot[i], ws.acc[i]);
+        let z = rot[i].column(2).into_owned();
+        let r = pos[i + 1] - pos[i];
         let (w, wd, a) = match links[i].joint {
             JointKind::Revolute => {
                 let w = w0 + z * qd[i];
-                let wd = wd0 + z * qdd[i] + w0.cross(&z) * qd[i];
-                (w, wd, a0 + wd.cross(&r) + w.cross(&w.cross(&r)))
+                let wd = wd0 + z * qdd[i] + cross(&w0, &z) * qd[i];
+                (w, wd, a0 + cross(&wd, &r) + cross(&w, &cross(&w, &r)))
             }
             JointKind::Prismatic => {
                 let a = a0
-                    + wd0.cross(&r)
-                    + w0.cross(&w0.cross(&r))
-                    + 2.0 * w0.cross(&z) * qd[i]
+                    + cross(&wd0, &r)
+                    + cross(&w0, &cross(&w0, &r))
+                    + 2.0 * cross(&w0, &z) * qd[i]
                     + z * qdd[i];
                 (w0, wd0, a)
             }
         };
-        ws.omega[i + 1] = w;
-        ws.omega_dot[i + 1] = wd;
-        ws.acc[i + 1] = a;
+        omega[i + 1] = w;
+        omega_dot[i + 1] = wd;
+        acc[i + 1] = a;
+        (w0, wd0, a0) = (w, wd, a);
     }
+    let force = &mut ws.force[..=n];
+    let moment_out = &mut ws.moment[..=n];
+    let tau = &mut ws.tau.as_mut_slice()[..n];
     let mut f_next = Vector3::zeros();
     let mut n_next = Vector3::zeros();
     for i in (0..n).rev() {
-        let (w, wd, a) = (ws.omega[i + 1], ws.omega_dot[i + 1], ws.acc[i + 1]);
-        let rc = ws.com[i] - ws.pos[i + 1];
-        let a_c = a + wd.cross(&rc) + w.cross(&w.cross(&rc));
-        let inertia = &ws.inertia_world[i];
+        let (w, wd, a) = (omega[i + 1], omega_dot[i + 1], acc[i + 1]);
+        let rc = com[i] - pos[i + 1];
+        let a_c = a + cross(&wd, &rc) + cross(&w, &cross(&w, &rc));
+        let inertia = &inertia_world[i];
         let m_a = links[i].mass * a_c;
         let f = f_next + m_a;
-        let joint = ws.pos[i];
+        let joint = pos[i];
         let moment = n_next
-            + (ws.pos[i + 1] - joint).cross(&f_next)
-            + (ws.com[i] - joint).cross(&m_a)
-            + inertia * wd
-            + w.cross(&(inertia * w));
-        let z = ws.rot[i].column(2).into_owned();
-        ws.tau[i] = match links[i].joint {
-            JointKind::Revolute => z.dot(&moment),
-            JointKind::Prismatic => z.dot(&f),
+            + cross(&(pos[i + 1] - joint), &f_next)
+            + cross(&(com[i] - joint), &m_a)
+            + mat_vec(inertia, &wd)
+            + cross(&w, &mat_vec(inertia, &w));
+        let z = rot[i].column(2).into_owned();
+        tau[i] = match links[i].joint {
+            JointKind::Revolute => dot(&z, &moment),
+            JointKind::Prismatic => dot(&z, &f),
         };
-        ws.force[i] = f;
-        ws.moment[i] = moment;
+        force[i] = f;
+        moment_out[i] = moment;
         f_next = f;
         n_next = moment;
     }
