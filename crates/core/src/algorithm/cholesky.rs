@@ -40,19 +40,22 @@ pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), Dy
 pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
     let n = b.len();
     let l = &l.as_slice()[..n * n];
+    // Forward: L y = b, row i of L is l[i + k n], k < i.
     for i in 0..n {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[i + k * n] * b[k];
+        for (k, bk) in b[..i].iter().enumerate() {
+            s -= l[i + k * n] * bk;
         }
         b[i] = s / l[i + i * n];
     }
+    // Back: L^T x = y, column i of L below the diagonal is l[i n + k], k > i.
     for i in (0..n).rev() {
-        let mut s = b[i];
-        let col_i = &l[i * n..(i + 1) * n];
-        for k in (i + 1)..n {
-            s -= col_i[k] * b[k];
+        let col = &l[i * n..(i + 1) * n];
+        let (head, tail) = b.split_at_mut(i + 1);
+        let mut s = head[i];
+        for (lk, bk) in col[i + 1..].iter().zip(tail.iter()) {
+            s -= lk * bk;
         }
-        b[i] = s / col_i[i];
+        head[i] = s / col[i];
     }
 }

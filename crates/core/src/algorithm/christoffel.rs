@@ -2,6 +2,7 @@
 
 use nalgebra::{DVectorView, Matrix3, Vector3};
 
+use super::small::{cross, dot, mat_vec};
 use crate::model::Robot;
 use crate::model::Workspace;
 
@@ -21,41 +22,34 @@ pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
     for (i, link) in robot.links().iter().enumerate() {
         let base = i * n;
         let inertia: Matrix3<f64> = ws.inertia_world[i];
+        let (jv, jw) = (&ws.jv[base..base + i + 1], &ws.jw[base..base + i + 1]);
+        let iw = &mut ws.scratch_a[..=i];
         for b in 0..=i {
-            ws.scratch_a[b] = inertia * ws.jw[base + b];
+            iw[b] = mat_vec(&inertia, &jw[b]);
         }
         for k in 0..=i {
-            let wk = ws.jw[base + k];
+            let wk = jw[k];
+            let (dv, dw) = (&mut ws.scratch_dv[..=i], &mut ws.scratch_dw[..=i]);
+            let (wk_iw, wk_w) = (&mut ws.scratch_wk_iw[..=i], &mut ws.scratch_wk_w[..=i]);
             for a in 0..=i {
-                let (dv, dw) = column_derivative(ws, base, a, k);
-                ws.scratch_dv[a] = dv;
-                ws.scratch_dw[a] = dw;
+                (dv[a], dw[a]) = column_derivative(jv, jw, a, k);
+                wk_iw[a] = cross(&wk, &iw[a]);
+                wk_w[a] = cross(&wk, &jw[a]);
             }
+            let ddk = &mut ws.dd[k];
             for a in 0..=i {
-                let (va, wa, dva, dwa) = (
-                    ws.jv[base + a],
-                    ws.jw[base + a],
-                    ws.scratch_dv[a],
-                    ws.scratch_dw[a],
-                );
-                let iwa = ws.scratch_a[a];
+                let (va, wa, dva, dwa, iwa) = (jv[a], jw[a], dv[a], dw[a], iw[a]);
                 for b in a..=i {
-                    let (vb, wb, dvb, dwb) = (
-                        ws.jv[base + b],
-                        ws.jw[base + b],
-                        ws.scratch_dv[b],
-                        ws.scratch_dw[b],
-                    );
-                    let iwb = ws.scratch_a[b];
+                    let (vb, dvb, dwb, iwb) = (jv[b], dv[b], dw[b], iw[b]);
                     // wa . ([wk]x RIR^T - RIR^T [wk]x) wb, RIR^T symmetric.
-                    let d_inertia = wa.dot(&wk.cross(&iwb)) - iwa.dot(&wk.cross(&wb));
-                    let v = link.mass * (dva.dot(&vb) + va.dot(&dvb))
-                        + dwa.dot(&iwb)
-                        + iwa.dot(&dwb)
+                    let d_inertia = dot(&wa, &wk_iw[b]) - dot(&iwa, &wk_w[b]);
+                    let v = link.mass * (dot(&dva, &vb) + dot(&va, &dvb))
+                        + dot(&dwa, &iwb)
+                        + dot(&iwa, &dwb)
                         + d_inertia;
-                    ws.dd[k][(a, b)] += v;
+                    ddk[(a, b)] += v;
                     if a != b {
-                        ws.dd[k][(b, a)] += v;
+                        ddk[(b, a)] += v;
                     }
                 }
             }
@@ -71,25 +65,25 @@ pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
     }
 }
 
-/// d/dq_k of column a of link i's (Jv, Jw), `base` = i * n.
-#[inline]
+/// d/dq_k of column a of link i's (Jv, Jw) (the link's columns `jv`, `jw`).
+#[inline(always)]
 fn column_derivative(
-    ws: &Workspace,
-    base: usize,
+    jv: &[Vector3<f64>],
+    jw: &[Vector3<f64>],
     a: usize,
     k: usize,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let wk = ws.jw[base + k];
-    let wa = ws.jw[base + a];
+    let wk = jw[k];
+    let wa = jw[a];
     if k <= a {
         let dw = if k < a {
-            wk.cross(&wa)
+            cross(&wk, &wa)
         } else {
             Vector3::zeros()
         };
-        (wk.cross(&ws.jv[base + a]), dw)
+        (cross(&wk, &jv[a]), dw)
     } else {
-        (wa.cross(&ws.jv[base + k]), Vector3::zeros())
+        (cross(&wa, &jv[k]), Vector3::zeros())
     }
 }
 

@@ -1,11 +1,10 @@
 //! Forward dynamics: joint accelerations from joint forces (seed eq. 24 solved for qdd).
 
+use super::chain::{inverse_dynamics_and_mass, link_constants};
 use super::cholesky::{cholesky_in_place, cholesky_solve};
-use super::crba::crba;
 use super::error::DynamicsError;
 use super::kinematics::forward_kinematics;
 use super::motor_terms::motor_terms;
-use super::rnea::rnea;
 use crate::model::{Robot, Workspace};
 
 /// Whether the motors' damping B qd is part of the solve.
@@ -18,7 +17,9 @@ pub enum MotorDamping {
 }
 
 /// Solves M(q) qdd = u - C(q, qd) qd - B qd - phi(q) for qdd by Cholesky factorisation, with
-/// M from [`crba`] plus the rotor inertias and C qd + phi from [`rnea`] at qdd = 0.
+/// M = D + J, D by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0,
+/// both in joint frames (the same D and tau as [`super::crba`] and [`super::rnea`] up to
+/// rounding).
 ///
 /// `u` is the joint-side generalised force of the actuators (N m or N). Lands in `ws.qdd` (and
 /// leaves `ws.m`, `ws.b` and, in `ws.tau`, C qd + phi at this state).
@@ -73,24 +74,41 @@ pub fn solve_after_kinematics(
     u: &[f64],
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
+    let mut constants = core::mem::take(&mut ws.link_constants);
+    link_constants(robot, &mut constants);
+    let result = solve_in_joint_frames(robot, &constants, ws, qd, u, damping);
+    ws.link_constants = constants;
+    result
+}
+
+/// [`solve_after_kinematics`] with the robot's joint-frame `constants` given (a session keeps
+/// its plant's): needs only `ws.joint_trig` at q ([`super::joint_trig`] or the kinematics).
+///
+/// D(q) by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0, both
+/// in joint frames (`chain.rs`), M = D + J, then Cholesky. Lands in `ws.qdd` (and leaves
+/// `ws.d`, `ws.m`, `ws.b`, `ws.chol` and, in `ws.tau`, C qd + phi).
+pub(crate) fn solve_in_joint_frames(
+    robot: &Robot,
+    constants: &[[f64; 13]],
+    ws: &mut Workspace,
+    qd: &[f64],
+    u: &[f64],
+    damping: MotorDamping,
+) -> Result<(), DynamicsError> {
     let n = robot.dof();
     assert_eq!(u.len(), n, "u has {} values for {} joints", u.len(), n);
-    crba(robot, ws);
+    assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
+    inverse_dynamics_and_mass(robot, constants, ws, qd, None, &robot.gravity(), true);
     motor_terms(robot, ws);
-    // Reuse qdd as the zero acceleration of the bias computation, then as the solution.
-    ws.qdd.fill(0.0);
-    let mut zeros = core::mem::replace(&mut ws.qdd, nalgebra::DVector::zeros(0));
-    rnea(robot, ws, qd, zeros.as_slice());
-    let (qdd, tau) = (&mut zeros.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
+    let (qdd, tau) = (&mut ws.qdd.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
     let (u, qd) = (&u[..n], &qd[..n]);
-    for k in 0..n {
+    for (k, link) in robot.links().iter().enumerate() {
         let b_qd = match damping {
-            MotorDamping::Included => ws.b[(k, k)] * qd[k],
+            MotorDamping::Included => link.motor.damping() * qd[k],
             MotorDamping::Excluded => 0.0,
         };
         qdd[k] = u[k] - tau[k] - b_qd;
     }
-    ws.qdd = zeros;
     ws.chol.copy_from(&ws.m);
     cholesky_in_place(&mut ws.chol)?;
     cholesky_solve(&ws.chol, ws.qdd.as_mut_slice());

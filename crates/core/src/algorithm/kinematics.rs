@@ -2,10 +2,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::chain::joint_trig;
 use super::small::{mat_mul, mat_mul_transpose, mat_vec};
-use crate::math::sin_cos;
+use crate::model::Robot;
 use crate::model::Workspace;
-use crate::model::{JointKind, Robot};
 
 /// Places every link frame and centre of mass in frame 0 for joint values `q`.
 ///
@@ -20,23 +20,40 @@ use crate::model::{JointKind, Robot};
 /// # Panics
 /// If `q.len()` differs from the robot's number of joints.
 pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
+    frames(robot, ws, q);
     let n = robot.dof();
-    assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
     let links = &robot.links()[..n];
-    let rot = &mut ws.rot[..=n];
-    let pos = &mut ws.pos[..=n];
+    let (rot, pos) = (&ws.rot[1..=n], &ws.pos[1..=n]);
     let com = &mut ws.com[..n];
     let inertia_world = &mut ws.inertia_world[..n];
+    for (i, link) in links.iter().enumerate() {
+        let r = &rot[i];
+        com[i] = pos[i] + mat_vec(r, &link.com);
+        inertia_world[i] = mat_mul_transpose(&mat_mul(r, &link.inertia), r);
+    }
+}
+
+/// The frames alone: `ws.rot` and `ws.pos` (and the joints' sines and cosines) for `q`, as
+/// [`forward_kinematics`] places them, without the centres of mass and inertia tensors (the
+/// pen's point, the log's). Sines and cosines already there for a joint's theta are reused.
+///
+/// # Panics
+/// If `q.len()` differs from the robot's number of joints.
+pub(crate) fn frames(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
+    let n = robot.dof();
+    assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
+    // All the sines and cosines first, so that no call interrupts the chain below.
+    joint_trig(robot, q, &mut ws.joint_trig);
+    let links = &robot.links()[..n];
+    let trig = &ws.joint_trig[..n];
+    let rot = &mut ws.rot[..=n];
+    let pos = &mut ws.pos[..=n];
     let mut r = Matrix3::identity();
     let mut o = Vector3::zeros();
     rot[0] = r;
     pos[0] = o;
     for (i, link) in links.iter().enumerate() {
-        let (theta, d) = match link.joint {
-            JointKind::Revolute => (link.theta + q[i], link.d),
-            JointKind::Prismatic => (link.theta, link.d + q[i]),
-        };
-        let (st, ct) = sin_cos(theta);
+        let [_, st, ct, d] = trig[i];
         let (sa, ca) = robot.alpha_trig(i);
         // The rotation part of A_i: [[ct, -st ca, st sa], [st, ct ca, -ct sa], [0, sa, ca]].
         let (m01, m02, m11, m12) = (-st * ca, st * sa, ct * ca, -ct * sa);
@@ -58,7 +75,5 @@ pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
         r = next;
         rot[i + 1] = r;
         pos[i + 1] = o;
-        com[i] = o + mat_vec(&r, &link.com);
-        inertia_world[i] = mat_mul_transpose(&mat_mul(&r, &link.inertia), &r);
     }
 }

@@ -21,6 +21,7 @@
 //! | SCARA inverse kinematics (eq. 34-37) | [`scara_ik::Scara`] | the robot | returned |
 
 mod all_terms;
+mod chain;
 mod cholesky;
 mod christoffel;
 mod crba;
@@ -39,10 +40,12 @@ mod small;
 mod tool_acceleration;
 
 pub use all_terms::all_terms;
+pub(crate) use chain::{joint_trig, link_constants};
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, IkError};
+pub(crate) use forward::solve_in_joint_frames;
 pub use forward::{
     forward_dynamics, forward_dynamics_undamped, solve_after_kinematics, solve_last_mass_matrix,
     MotorDamping,
@@ -51,6 +54,7 @@ pub use gravity_torque::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;
 pub use kinematics::forward_kinematics;
+pub(crate) use kinematics::frames;
 pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
 pub use rnea::rnea;

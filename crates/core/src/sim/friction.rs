@@ -41,6 +41,7 @@ impl CoulombFriction {
     /// hence no back-EMF braking, and holds exactly.
     ///
     /// Needs the plant's forward dynamics of the first stage in `ws` (its mass matrix factor).
+    /// When every joint can stick, M^-1 is not formed (one solve gives M^-1 lambda).
     pub(super) fn solve(
         &mut self,
         plant: &Robot,
@@ -55,14 +56,6 @@ impl CoulombFriction {
         if links.iter().all(|l| l.motor.coulomb == 0.0) {
             return;
         }
-        for j in 0..n {
-            self.column.fill(0.0);
-            self.column[j] = 1.0;
-            solve_last_mass_matrix(ws, &mut self.column);
-            for i in 0..n {
-                self.minv[(i, j)] = self.column[i];
-            }
-        }
         // The common case at rest: every joint can stick, lambda = -M (qd + dt qdd_0).
         let mut all_stick = true;
         for k in 0..n {
@@ -76,10 +69,28 @@ impl CoulombFriction {
                 break;
             }
         }
-        if !all_stick {
-            self.impulse.fill(0.0);
-            self.sweep(plant, qd, qdd_0, dt);
+        if all_stick {
+            // qdd_0 += M^-1 lambda / dt by one solve: the sweeps, and so M^-1, are not needed.
+            for k in 0..n {
+                self.force[k] = self.impulse[k] / dt;
+            }
+            self.column.copy_from_slice(&self.force);
+            solve_last_mass_matrix(ws, &mut self.column);
+            for k in 0..n {
+                qdd_0[k] += self.column[k];
+            }
+            return;
         }
+        for j in 0..n {
+            self.column.fill(0.0);
+            self.column[j] = 1.0;
+            solve_last_mass_matrix(ws, &mut self.column);
+            for i in 0..n {
+                self.minv[(i, j)] = self.column[i];
+            }
+        }
+        self.impulse.fill(0.0);
+        self.sweep(plant, qd, qdd_0, dt);
         for k in 0..n {
             self.force[k] = self.impulse[k] / dt;
         }

@@ -56,6 +56,7 @@ impl Session {
                 got: plant.dof(),
             });
         }
+        crate::algorithm::link_constants(&plant, &mut self.plant_constants);
         self.plant = plant;
         Ok(())
     }

@@ -2,7 +2,9 @@
 //! stage, then stuck joints settled, limits applied, motors and pen updated.
 
 use super::Session;
-use crate::algorithm::{forward_kinematics, solve_after_kinematics, DynamicsError, MotorDamping};
+use crate::algorithm::{
+    forward_kinematics, frames, joint_trig, solve_in_joint_frames, DynamicsError, MotorDamping,
+};
 use crate::sim::external_force::add_point_force;
 use crate::sim::SessionError;
 
@@ -38,7 +40,18 @@ impl Session {
     fn acceleration(&mut self, stage: usize) -> Result<(), DynamicsError> {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
-        forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+        if self.force.is_some() {
+            // The force's point and Jacobian need the frame-0 kinematics.
+            forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+        } else {
+            // The joint-frame solve needs only the joints' sines and cosines (those of the
+            // step's start are still there from the pen or the last stage when q is the same).
+            joint_trig(
+                &self.plant,
+                &self.rk4.stage_q,
+                &mut self.plant_ws.joint_trig,
+            );
+        }
         for k in 0..n {
             self.rk4.tau[k] = self.drive(k, self.rk4.stage_v[k], dt).torque;
         }
@@ -56,8 +69,9 @@ impl Session {
                 self.rk4.tau[k] += self.friction.force[k];
             }
         }
-        solve_after_kinematics(
+        solve_in_joint_frames(
             &self.plant,
+            &self.plant_constants,
             &mut self.plant_ws,
             &self.rk4.stage_v,
             &self.rk4.tau,
@@ -138,7 +152,7 @@ impl Session {
             && self.q[n - 1] >= self.config.pen_contact_m;
         let (plant, ws, q) = (&self.plant, &mut self.plant_ws, &self.q);
         self.pen.update(touching, self.config.trace_spacing_m, || {
-            forward_kinematics(plant, ws, q);
+            frames(plant, ws, q);
             ws.tool_position()
         });
     }

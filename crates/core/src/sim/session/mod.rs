@@ -20,7 +20,7 @@ use super::log::{Log, LogColumn};
 use super::motor_drive::{torque_drive, voltage_drive, MotorOutput};
 use super::pen::PenTrace;
 use super::{PointForce, SessionConfig, SessionError};
-use crate::algorithm::forward_kinematics;
+use crate::algorithm::{frames, link_constants};
 use crate::control::{Command, CommandKind, ControlInput, Controller};
 use crate::model::{Robot, Workspace};
 use crate::reference::{Reference, ReferenceSample};
@@ -32,6 +32,9 @@ pub struct Session {
     plant: Robot,
     model: Robot,
     plant_ws: Workspace,
+    /// The plant's joint-frame link constants (`crate::algorithm::link_constants`), kept with
+    /// the plant.
+    plant_constants: Vec<[f64; 13]>,
     model_ws: Workspace,
     reference_ws: Workspace,
     controller: Controller,
@@ -84,8 +87,11 @@ impl Session {
         let zeros = vec![0.0; n];
         let log = Log::new(n, config.log_capacity);
         let pen = PenTrace::new(config.trace_capacity);
+        let mut plant_constants = vec![[0.0; 13]; n];
+        link_constants(&plant, &mut plant_constants);
         let s = Session {
             plant_ws: Workspace::new(&plant),
+            plant_constants,
             model_ws: Workspace::new(&model),
             reference_ws: Workspace::new(&model),
             plant,
@@ -173,7 +179,7 @@ impl Session {
     fn log_sample(&mut self) {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
-        forward_kinematics(&self.plant, &mut self.plant_ws, &self.q);
+        frames(&self.plant, &mut self.plant_ws, &self.q);
         let pen = self.plant_ws.tool_position();
         let row_index = self.log.push_index();
         let log = &self.log;
