@@ -11,7 +11,7 @@
 
 use nalgebra::Vector3;
 
-use super::small::{cross, dot};
+use super::small::{cross, dot, with_len, Len};
 use crate::math::sin_cos;
 use crate::model::{JointKind, Robot, Workspace};
 
@@ -61,29 +61,10 @@ impl SpatialInertia {
     }
 }
 
-/// What the recursions need of link i, constant for a robot: the DH offsets to the next joint
-/// frame (a_i, sin and cos of alpha_i) and the link's inertia in its joint frame; stored as
-/// `[a, sa, ca, m, h, Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (`Workspace::link_constants`, or a
-/// session's copy for its plant).
-#[derive(Debug, Clone, Copy)]
-struct LinkConstants {
-    a: f64,
-    sa: f64,
-    ca: f64,
-    inertia: SpatialInertia,
-}
-
-impl LinkConstants {
-    #[inline(always)]
-    fn load(a: &[f64; 13]) -> LinkConstants {
-        LinkConstants {
-            a: a[0],
-            sa: a[1],
-            ca: a[2],
-            inertia: SpatialInertia::load(&a[3..]),
-        }
-    }
-}
+// What the recursions need of link i, constant for a robot, is stored as
+// `[a, sin alpha, cos alpha, m, h, Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (`Workspace::link_constants`,
+// or a session's copy for its plant): the DH offsets to the next joint frame and the link's
+// spatial inertia in its joint frame.
 
 /// A joint's theta, its sine and cosine, and d (`Workspace::joint_trig`).
 #[derive(Debug, Clone, Copy)]
@@ -207,11 +188,17 @@ pub(crate) fn link_constants(robot: &Robot, out: &mut [[f64; 13]]) {
 /// theta_i, d_i and one sine-cosine pair per joint for `q`, into `out` (`[theta, sin, cos,
 /// d]`); a joint whose theta is the one already there (a prismatic joint always, a revolute one
 /// at the same q) keeps its pair, so each q costs its sines and cosines once.
-#[inline]
 pub(crate) fn joint_trig(robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
-    let n = robot.dof();
+    with_len!(robot.dof(), len => joint_trig_len(len, robot, q, out))
+}
+
+/// [`joint_trig`] for n = `len` joints.
+#[inline(always)]
+pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
+    let n = len.get();
+    let links = &robot.links()[..n];
     let (q, out) = (&q[..n], &mut out[..n]);
-    for (i, link) in robot.links().iter().enumerate() {
+    for (i, link) in links.iter().enumerate() {
         let (theta, d) = match link.joint {
             JointKind::Revolute => (link.theta + q[i], link.d),
             JointKind::Prismatic => (link.theta, link.d + q[i]),
@@ -247,8 +234,9 @@ impl JointTransform {
     }
 
     #[inline(always)]
-    fn new(parent: Option<&LinkConstants>, joint: &JointTrig) -> JointTransform {
-        let (a, sa, ca) = parent.map_or((0.0, 0.0, 1.0), |l| (l.a, l.sa, l.ca));
+    fn new(parent: Option<&[f64; 13]>, joint: &JointTrig) -> JointTransform {
+        // The parent's [a, sin alpha, cos alpha]; the base is frame 0 itself.
+        let (a, sa, ca) = parent.map_or((0.0, 0.0, 1.0), |l| (l[0], l[1], l[2]));
         JointTransform {
             ct: joint.ct,
             st: joint.st,
@@ -324,7 +312,9 @@ impl JointTransform {
 /// the bias C qd + phi). Then, if `mass`, `ws.d` = D(q) by the composite rigid body algorithm.
 /// Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics) and the robot's `constants`
 /// ([`link_constants`]).
-pub(crate) fn inverse_dynamics_and_mass(
+#[inline(always)]
+pub(crate) fn inverse_dynamics_and_mass<L: Len>(
+    len: L,
     robot: &Robot,
     constants: &[[f64; 13]],
     ws: &mut Workspace,
@@ -333,8 +323,8 @@ pub(crate) fn inverse_dynamics_and_mass(
     g: &Vector3<f64>,
     mass: bool,
 ) {
-    let links = robot.links();
-    let n = links.len();
+    let n = len.get();
+    let links = &robot.links()[..n];
     let constants = &constants[..n];
     let joints = &ws.joint_trig[..n];
     let transforms = &mut ws.joint_transform[..n];
@@ -344,12 +334,14 @@ pub(crate) fn inverse_dynamics_and_mass(
     // joint frame sees (0, 0) and (0, Q^T (-g)).
     let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());
     let (mut wd, mut vd) = (Vector3::zeros(), -g);
-    let mut parent: Option<LinkConstants> = None;
     for k in 0..n {
-        let here = LinkConstants::load(&constants[k]);
         let j = &joints[k];
         let x = JointTransform::new(
-            parent.as_ref(),
+            if k == 0 {
+                None
+            } else {
+                Some(&constants[k - 1])
+            },
             &JointTrig {
                 st: j[1],
                 ct: j[2],
@@ -378,13 +370,12 @@ pub(crate) fn inverse_dynamics_and_mass(
             }
         }
         // f_i = I a_i + v_i x* I v_i.
-        let inertia = &here.inertia;
+        let inertia = &SpatialInertia::load(&constants[k][3..]);
         let (n1, f1) = inertia.apply(&w, &v);
         let (n2, f2) = inertia.apply(&wd, &vd);
         let nk = n2 + cross(&w, &n1) + cross(&v, &f1);
         let fk = f2 + cross(&w, &f1);
         force[k] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
-        parent = Some(here);
     }
     let axis = |k: usize, n: &Vector3<f64>, f: &Vector3<f64>| match links[k].joint {
         JointKind::Revolute => n[2],

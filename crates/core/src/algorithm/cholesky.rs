@@ -1,16 +1,18 @@
 //! Cholesky factorisation of the mass matrix, in place, for the forward dynamics solve.
 
 use super::error::DynamicsError;
+use super::small::{with_len, Len};
 use crate::math::sqrt;
 
 /// Smallest pivot accepted, relative to the largest diagonal entry.
 const PIVOT_RTOL: f64 = 1e-14;
 
-/// Overwrites the lower triangle of `a` with L, a = L L^T.
-pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), DynamicsError> {
-    let n = a.nrows();
+/// Overwrites the lower triangle of the column-major n x n `a` (n = `len`) with L, a = L L^T.
+#[inline(always)]
+pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = len.get();
     // Column-major: (i, j) at i + j n.
-    let a = &mut a.as_mut_slice()[..n * n];
+    let a = &mut a[..n * n];
     let scale = (0..n).map(|k| a[k + k * n].abs()).fold(0.0, f64::max);
     for j in 0..n {
         let (done, rest) = a.split_at_mut(j * n);
@@ -38,8 +40,14 @@ pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), Dy
 
 /// Solves L L^T x = b in place (b becomes x), L in the lower triangle.
 pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
-    let n = b.len();
-    let l = &l.as_slice()[..n * n];
+    with_len!(b.len(), len => cholesky_solve_len(len, l.as_slice(), b))
+}
+
+/// [`cholesky_solve`] with the column-major factor `l`, n = `len`.
+#[inline(always)]
+pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
+    let n = len.get();
+    let (l, b) = (&l[..n * n], &mut b[..n]);
     // Forward: L y = b, row i of L is l[i + k n], k < i.
     for i in 0..n {
         let mut s = b[i];

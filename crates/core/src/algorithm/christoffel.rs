@@ -1,6 +1,7 @@
 //! Christoffel symbols of the first kind and the Coriolis matrix (seed eq. 19-22; Spong 6.3).
 
-use nalgebra::{DVectorView, Matrix3, Vector3};
+use super::small::{with_len, Len};
+use nalgebra::{Matrix3, Vector3};
 
 use super::small::{cross, dot, mat_vec};
 use crate::model::Robot;
@@ -15,11 +16,16 @@ use crate::model::Workspace;
 /// RIR^T [Jw_k]x. Needs [`crate::algorithm::forward_kinematics`] and [`crate::algorithm::jacobians`]. Lands in
 /// `ws.dd` and `ws.christoffel`.
 pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
-    let n = robot.dof();
+    with_len!(robot.dof(), len => christoffel_len(len, robot, ws))
+}
+
+#[inline(always)]
+fn christoffel_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
+    let n = len.get();
     for m in ws.dd.iter_mut() {
         m.fill(0.0);
     }
-    for (i, link) in robot.links().iter().enumerate() {
+    for (i, link) in robot.links()[..n].iter().enumerate() {
         let base = i * n;
         let inertia: Matrix3<f64> = ws.inertia_world[i];
         let (jv, jw) = (&ws.jv[base..base + i + 1], &ws.jw[base..base + i + 1]);
@@ -96,14 +102,24 @@ fn column_derivative(
 pub fn coriolis_matrix(ws: &mut Workspace, qd: &[f64]) {
     let n = ws.dof();
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    let qd = DVectorView::from_slice(qd, n);
+    with_len!(n, len => coriolis_matrix_len(len, ws, qd))
+}
+
+#[inline(always)]
+fn coriolis_matrix_len<L: Len>(len: L, ws: &mut Workspace, qd: &[f64]) {
+    let n = len.get();
+    let qd = &qd[..n];
+    let (christoffel, c) = (
+        &ws.christoffel[..n * n * n],
+        &mut ws.c.as_mut_slice()[..n * n],
+    );
     for k in 0..n {
         for j in 0..n {
             let mut s = 0.0;
             for i in 0..n {
-                s += ws.christoffel[(i * n + j) * n + k] * qd[i];
+                s += christoffel[(i * n + j) * n + k] * qd[i];
             }
-            ws.c[(k, j)] = s;
+            c[k + j * n] = s;
         }
     }
 }

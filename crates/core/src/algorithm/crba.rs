@@ -1,5 +1,6 @@
 //! The inertia matrix by the composite rigid body algorithm (Featherstone ch. 6), in frame 0.
 
+use super::small::{with_len, Len};
 use nalgebra::{Matrix3, Vector3};
 
 use super::small::{cross, dot, mat_vec};
@@ -69,8 +70,13 @@ pub(crate) fn motion_axis(
 ///
 /// Needs [`crate::algorithm::forward_kinematics`]. Lands in `ws.d`.
 pub fn crba(robot: &Robot, ws: &mut Workspace) {
-    let links = robot.links();
-    let n = links.len();
+    with_len!(robot.dof(), len => crba_len(len, robot, ws))
+}
+
+#[inline(always)]
+fn crba_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
+    let n = len.get();
+    let links = &robot.links()[..n];
     for (j, link) in links.iter().enumerate() {
         let (w, v) = motion_axis(link.joint, ws, j);
         ws.axis_w[j] = w;

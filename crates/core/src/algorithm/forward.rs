@@ -1,10 +1,10 @@
 //! Forward dynamics: joint accelerations from joint forces (seed eq. 24 solved for qdd).
 
 use super::chain::{inverse_dynamics_and_mass, link_constants};
-use super::cholesky::{cholesky_in_place, cholesky_solve};
+use super::cholesky::{cholesky_in_place_len, cholesky_solve, cholesky_solve_len};
 use super::error::DynamicsError;
 use super::kinematics::forward_kinematics;
-use super::motor_terms::motor_terms;
+use super::small::{with_len, Len};
 use crate::model::{Robot, Workspace};
 
 /// Whether the motors' damping B qd is part of the solve.
@@ -98,20 +98,47 @@ pub(crate) fn solve_in_joint_frames(
     let n = robot.dof();
     assert_eq!(u.len(), n, "u has {} values for {} joints", u.len(), n);
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    inverse_dynamics_and_mass(robot, constants, ws, qd, None, &robot.gravity(), true);
-    motor_terms(robot, ws);
+    with_len!(n, len => solve_len(len, robot, constants, ws, qd, u, damping))
+}
+
+#[inline(always)]
+fn solve_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    constants: &[[f64; 13]],
+    ws: &mut Workspace,
+    qd: &[f64],
+    u: &[f64],
+    damping: MotorDamping,
+) -> Result<(), DynamicsError> {
+    let n = len.get();
+    inverse_dynamics_and_mass(len, robot, constants, ws, qd, None, &robot.gravity(), true);
+    let links = &robot.links()[..n];
+    let (d, m, b) = (
+        &ws.d.as_slice()[..n * n],
+        &mut ws.m.as_mut_slice()[..n * n],
+        &mut ws.b.as_mut_slice()[..n * n],
+    );
+    // M = D + J, B (motor_terms).
+    m.copy_from_slice(d);
+    b.fill(0.0);
+    for (k, link) in links.iter().enumerate() {
+        m[k + k * n] += link.motor.reflected_inertia();
+        b[k + k * n] = link.motor.damping();
+    }
     let (qdd, tau) = (&mut ws.qdd.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
     let (u, qd) = (&u[..n], &qd[..n]);
-    for (k, link) in robot.links().iter().enumerate() {
+    for (k, link) in links.iter().enumerate() {
         let b_qd = match damping {
             MotorDamping::Included => link.motor.damping() * qd[k],
             MotorDamping::Excluded => 0.0,
         };
         qdd[k] = u[k] - tau[k] - b_qd;
     }
-    ws.chol.copy_from(&ws.m);
-    cholesky_in_place(&mut ws.chol)?;
-    cholesky_solve(&ws.chol, ws.qdd.as_mut_slice());
+    let chol = &mut ws.chol.as_mut_slice()[..n * n];
+    chol.copy_from_slice(m);
+    cholesky_in_place_len(len, chol)?;
+    cholesky_solve_len(len, chol, qdd);
     Ok(())
 }
 

@@ -1,5 +1,7 @@
 //! The gravity vector phi(q) = dP/dq (seed eq. 18; Spong eq. 6.60).
 
+use super::small::{cross, dot};
+use super::small::{with_len, Len};
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
 
@@ -9,17 +11,29 @@ use crate::model::{JointKind, Robot};
 ///
 /// Needs [`crate::algorithm::forward_kinematics`]. Lands in `ws.phi`.
 pub fn gravity_torque(robot: &Robot, ws: &mut Workspace) {
+    with_len!(robot.dof(), len => gravity_torque_len(len, robot, ws))
+}
+
+#[inline(always)]
+fn gravity_torque_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
     let g = robot.gravity();
-    let links = robot.links();
+    let n = len.get();
+    let links = &robot.links()[..n];
+    let (com, rot, pos, phi) = (
+        &ws.com[..n],
+        &ws.rot[..n],
+        &ws.pos[..n],
+        &mut ws.phi.as_mut_slice()[..n],
+    );
     let mut mass = 0.0;
     let mut moment = nalgebra::Vector3::zeros();
-    for j in (0..links.len()).rev() {
+    for j in (0..n).rev() {
         mass += links[j].mass;
-        moment += links[j].mass * ws.com[j];
-        let z = ws.rot[j].column(2).into_owned();
-        ws.phi[j] = match links[j].joint {
-            JointKind::Revolute => -g.dot(&z.cross(&(moment - mass * ws.pos[j]))),
-            JointKind::Prismatic => -mass * g.dot(&z),
+        moment += links[j].mass * com[j];
+        let z = rot[j].column(2).into_owned();
+        phi[j] = match links[j].joint {
+            JointKind::Revolute => -dot(&g, &cross(&z, &(moment - mass * pos[j]))),
+            JointKind::Prismatic => -mass * dot(&g, &z),
         };
     }
 }

@@ -1,6 +1,7 @@
 //! Centre-of-mass Jacobians and the tool's geometric Jacobian (Spong ch. 4; seed eq. 12-13, 38,
 //! 42-44).
 
+use super::small::{with_len, Len};
 use nalgebra::Vector3;
 
 use crate::model::Workspace;
@@ -13,9 +14,14 @@ use crate::model::{JointKind, Robot};
 /// Jacobian uses the last frame's origin o_n. Needs [`crate::algorithm::forward_kinematics`] first. Lands in
 /// `ws.jv`, `ws.jw` and `ws.jacobian`.
 pub fn jacobians(robot: &Robot, ws: &mut Workspace) {
-    let n = robot.dof();
+    with_len!(robot.dof(), len => jacobians_len(len, robot, ws))
+}
+
+#[inline(always)]
+fn jacobians_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
+    let n = len.get();
     let tool = ws.pos[n];
-    for (j, link) in robot.links().iter().enumerate() {
+    for (j, link) in robot.links()[..n].iter().enumerate() {
         let z = ws.rot[j].column(2).into_owned();
         let o = ws.pos[j];
         for i in 0..n {

@@ -1,8 +1,9 @@
 //! Forward kinematics in standard DH (Spong ch. 3; seed eq. 30-33 and 39-41).
 
+use super::small::{with_len, Len};
 use nalgebra::{Matrix3, Vector3};
 
-use super::chain::joint_trig;
+use super::chain::joint_trig_len;
 use super::small::{mat_mul, mat_mul_transpose, mat_vec};
 use crate::model::Robot;
 use crate::model::Workspace;
@@ -20,8 +21,13 @@ use crate::model::Workspace;
 /// # Panics
 /// If `q.len()` differs from the robot's number of joints.
 pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
-    frames(robot, ws, q);
-    let n = robot.dof();
+    with_len!(robot.dof(), len => forward_kinematics_len(len, robot, ws, q))
+}
+
+#[inline(always)]
+fn forward_kinematics_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) {
+    frames_len(len, robot, ws, q);
+    let n = len.get();
     let links = &robot.links()[..n];
     let (rot, pos) = (&ws.rot[1..=n], &ws.pos[1..=n]);
     let com = &mut ws.com[..n];
@@ -40,10 +46,15 @@ pub fn forward_kinematics(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
 /// # Panics
 /// If `q.len()` differs from the robot's number of joints.
 pub(crate) fn frames(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
-    let n = robot.dof();
+    with_len!(robot.dof(), len => frames_len(len, robot, ws, q))
+}
+
+#[inline(always)]
+fn frames_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) {
+    let n = len.get();
     assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
     // All the sines and cosines first, so that no call interrupts the chain below.
-    joint_trig(robot, q, &mut ws.joint_trig);
+    joint_trig_len(len, robot, q, &mut ws.joint_trig);
     let links = &robot.links()[..n];
     let trig = &ws.joint_trig[..n];
     let rot = &mut ws.rot[..=n];

@@ -1,5 +1,6 @@
 //! Recursive Newton-Euler inverse dynamics (Spong 6.5; Featherstone ch. 5), in frame 0.
 
+use super::small::{with_len, Len};
 use nalgebra::Vector3;
 
 use super::small::{cross, dot, mat_vec};
@@ -29,7 +30,19 @@ pub(crate) fn rnea_with_gravity(
     qdd: &[f64],
     gravity: Vector3<f64>,
 ) {
-    let n = robot.dof();
+    with_len!(robot.dof(), len => rnea_len(len, robot, ws, qd, qdd, gravity))
+}
+
+#[inline(always)]
+fn rnea_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    ws: &mut Workspace,
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: Vector3<f64>,
+) {
+    let n = len.get();
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
     assert_eq!(
         qdd.len(),

@@ -57,3 +57,70 @@ pub(crate) fn mat_mul_transpose(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f
     );
     m
 }
+
+/// A chain's number of joints, known at compile time ([`Fixed`]) or not ([`Dynamic`]): the
+/// hot kernels are written once, generic over it, and [`with_len!`] instantiates them for small
+/// chains (fully unrolled, no bounds checks) and for any other length.
+pub(crate) trait Len: Copy {
+    fn get(self) -> usize;
+}
+
+/// A length known at compile time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fixed<const N: usize>;
+
+impl<const N: usize> Len for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+/// A length known at run time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dynamic(pub(crate) usize);
+
+impl Len for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+/// `with_len!(n, len => body)`: runs `body` with `len` a [`Fixed`] for n = 1..=6 and a
+/// [`Dynamic`] otherwise; one source, so one code path for every chain.
+macro_rules! with_len {
+    ($n:expr, $len:ident => $body:expr) => {
+        match $n {
+            1 => {
+                let $len = $crate::algorithm::small::Fixed::<1>;
+                $body
+            }
+            2 => {
+                let $len = $crate::algorithm::small::Fixed::<2>;
+                $body
+            }
+            3 => {
+                let $len = $crate::algorithm::small::Fixed::<3>;
+                $body
+            }
+            4 => {
+                let $len = $crate::algorithm::small::Fixed::<4>;
+                $body
+            }
+            5 => {
+                let $len = $crate::algorithm::small::Fixed::<5>;
+                $body
+            }
+            6 => {
+                let $len = $crate::algorithm::small::Fixed::<6>;
+                $body
+            }
+            n => {
+                let $len = $crate::algorithm::small::Dynamic(n);
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_len;
