@@ -313,6 +313,7 @@ impl JointTransform {
 /// Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics) and the robot's `constants`
 /// ([`link_constants`]).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     len: L,
     robot: &Robot,
