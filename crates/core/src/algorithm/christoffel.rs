@@ -22,8 +22,8 @@ pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
 #[inline(always)]
 fn christoffel_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
     let n = len.get();
-    for m in ws.dd.iter_mut() {
-        m.fill(0.0);
+    for m in ws.dd[..n].iter_mut() {
+        m.as_mut_slice()[..n * n].fill(0.0);
     }
     for (i, link) in robot.links()[..n].iter().enumerate() {
         let base = i * n;
@@ -42,7 +42,7 @@ fn christoffel_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
                 wk_iw[a] = cross(&wk, &iw[a]);
                 wk_w[a] = cross(&wk, &jw[a]);
             }
-            let ddk = &mut ws.dd[k];
+            let ddk = &mut ws.dd[k].as_mut_slice()[..n * n];
             for a in 0..=i {
                 let (va, wa, dva, dwa, iwa) = (jv[a], jw[a], dv[a], dw[a], iw[a]);
                 for b in a..=i {
@@ -53,19 +53,26 @@ fn christoffel_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
                         + dot(&dwa, &iwb)
                         + dot(&iwa, &dwb)
                         + d_inertia;
-                    ddk[(a, b)] += v;
+                    // Column-major: (a, b) at a + b n.
+                    ddk[a + b * n] += v;
                     if a != b {
-                        ddk[(b, a)] += v;
+                        ddk[b + a * n] += v;
                     }
                 }
             }
         }
     }
+    let dd = &ws.dd[..n];
+    let symbols = &mut ws.christoffel[..n * n * n];
     for i in 0..n {
+        let ddi = &dd[i].as_slice()[..n * n];
         for j in 0..n {
+            let ddj = &dd[j].as_slice()[..n * n];
             for k in 0..n {
-                ws.christoffel[(i * n + j) * n + k] =
-                    0.5 * (ws.dd[i][(k, j)] + ws.dd[j][(k, i)] - ws.dd[k][(i, j)]);
+                let ddk = &dd[k].as_slice()[..n * n];
+                // dd_kj/dq_i + dd_ki/dq_j - dd_ij/dq_k, (r, c) at r + c n.
+                symbols[(i * n + j) * n + k] =
+                    0.5 * (ddi[k + j * n] + ddj[k + i * n] - ddk[i + j * n]);
             }
         }
     }

@@ -97,14 +97,18 @@ impl Session {
                 3 => dt,
                 _ => dt / 2.0,
             };
-            for k in 0..n {
-                let (dq, dv) = if stage == 0 {
-                    (0.0, 0.0)
-                } else {
-                    (self.rk4.k_v[stage - 1][k], self.rk4.k_a[stage - 1][k])
-                };
-                self.rk4.stage_q[k] = self.q[k] + h * dq;
-                self.rk4.stage_v[k] = self.qd[k] + h * dv;
+            let r = &mut self.rk4;
+            if stage == 0 {
+                r.stage_q.copy_from_slice(&self.q);
+                r.stage_v.copy_from_slice(&self.qd);
+            } else {
+                let (kv, ka) = (&r.k_v[stage - 1][..n], &r.k_a[stage - 1][..n]);
+                let (sq, sv) = (&mut r.stage_q[..n], &mut r.stage_v[..n]);
+                let (q, qd) = (&self.q[..n], &self.qd[..n]);
+                for k in 0..n {
+                    sq[k] = q[k] + h * kv[k];
+                    sv[k] = qd[k] + h * ka[k];
+                }
             }
             self.acceleration(stage).map_err(wrap)?;
             if stage == 0 {
@@ -118,11 +122,13 @@ impl Session {
             }
         }
         let r = &self.rk4;
+        let (kv, ka) = (&r.k_v, &r.k_a);
+        let (q, qd) = (&mut self.q[..n], &mut self.qd[..n]);
+        let (v0, v1, v2, v3) = (&kv[0][..n], &kv[1][..n], &kv[2][..n], &kv[3][..n]);
+        let (a0, a1, a2, a3) = (&ka[0][..n], &ka[1][..n], &ka[2][..n], &ka[3][..n]);
         for k in 0..n {
-            self.q[k] +=
-                dt / 6.0 * (r.k_v[0][k] + 2.0 * r.k_v[1][k] + 2.0 * r.k_v[2][k] + r.k_v[3][k]);
-            self.qd[k] +=
-                dt / 6.0 * (r.k_a[0][k] + 2.0 * r.k_a[1][k] + 2.0 * r.k_a[2][k] + r.k_a[3][k]);
+            q[k] += dt / 6.0 * (v0[k] + 2.0 * v1[k] + 2.0 * v2[k] + v3[k]);
+            qd[k] += dt / 6.0 * (a0[k] + 2.0 * a1[k] + 2.0 * a2[k] + a3[k]);
         }
         self.friction.settle_stuck_joints(
             &self.plant,
