@@ -1,19 +1,26 @@
 //! Cholesky factorisation of the mass matrix, in place, for the forward dynamics solve.
 
 use super::error::DynamicsError;
+use super::small::{with_len, Len};
 use crate::math::sqrt;
 
 /// Smallest pivot accepted, relative to the largest diagonal entry.
 const PIVOT_RTOL: f64 = 1e-14;
 
-/// Overwrites the lower triangle of `a` with L, a = L L^T.
-pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), DynamicsError> {
-    let n = a.nrows();
-    let scale = (0..n).map(|k| a[(k, k)].abs()).fold(0.0, f64::max);
+/// Overwrites the lower triangle of the column-major n x n `a` (n = `len`) with L, a = L L^T.
+#[inline(always)]
+pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = len.get();
+    // Column-major: (i, j) at i + j n.
+    let a = &mut a[..n * n];
+    let scale = (0..n).map(|k| a[k + k * n].abs()).fold(0.0, f64::max);
     for j in 0..n {
-        let mut diag = a[(j, j)];
+        let (done, rest) = a.split_at_mut(j * n);
+        let col_j = &mut rest[..n];
+        let mut diag = col_j[j];
         for k in 0..j {
-            diag -= a[(j, k)] * a[(j, k)];
+            let l_jk = done[j + k * n];
+            diag -= l_jk * l_jk;
         }
         if !diag.is_finite() || !scale.is_finite() {
             return Err(DynamicsError::NonFinite { joint: j + 1 });
@@ -22,13 +29,13 @@ pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), Dy
             return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
         }
         let l = sqrt(diag);
-        a[(j, j)] = l;
+        col_j[j] = l;
         for i in (j + 1)..n {
-            let mut s = a[(i, j)];
+            let mut s = col_j[i];
             for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
+                s -= done[i + k * n] * done[j + k * n];
             }
-            a[(i, j)] = s / l;
+            col_j[i] = s / l;
         }
     }
     Ok(())
@@ -36,19 +43,30 @@ pub(super) fn cholesky_in_place(a: &mut nalgebra::DMatrix<f64>) -> Result<(), Dy
 
 /// Solves L L^T x = b in place (b becomes x), L in the lower triangle.
 pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
-    let n = b.len();
+    with_len!(b.len(), len => cholesky_solve_len(len, l.as_slice(), b))
+}
+
+/// [`cholesky_solve`] with the column-major factor `l`, n = `len`.
+#[inline(always)]
+pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
+    let n = len.get();
+    let (l, b) = (&l[..n * n], &mut b[..n]);
+    // Forward: L y = b, row i of L is l[i + k n], k < i.
     for i in 0..n {
         let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
+        for (k, bk) in b[..i].iter().enumerate() {
+            s -= l[i + k * n] * bk;
         }
-        b[i] = s / l[(i, i)];
+        b[i] = s / l[i + i * n];
     }
+    // Back: L^T x = y, column i of L below the diagonal is l[i n + k], k > i.
     for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..n {
-            s -= l[(k, i)] * b[k];
+        let col = &l[i * n..(i + 1) * n];
+        let (head, tail) = b.split_at_mut(i + 1);
+        let mut s = head[i];
+        for (lk, bk) in col[i + 1..].iter().zip(tail.iter()) {
+            s -= lk * bk;
         }
-        b[i] = s / l[(i, i)];
+        head[i] = s / col[i];
     }
 }

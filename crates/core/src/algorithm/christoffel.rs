@@ -1,7 +1,9 @@
 //! Christoffel symbols of the first kind and the Coriolis matrix (seed eq. 19-22; Spong 6.3).
 
-use nalgebra::{DVectorView, Matrix3, Vector3};
+use super::small::{with_len, Len};
+use nalgebra::{Matrix3, Vector3};
 
+use super::small::{cross, dot, mat_vec};
 use crate::model::Robot;
 use crate::model::Workspace;
 
@@ -14,82 +16,87 @@ use crate::model::Workspace;
 /// RIR^T [Jw_k]x. Needs [`crate::algorithm::forward_kinematics`] and [`crate::algorithm::jacobians`]. Lands in
 /// `ws.dd` and `ws.christoffel`.
 pub fn christoffel(robot: &Robot, ws: &mut Workspace) {
-    let n = robot.dof();
-    for m in ws.dd.iter_mut() {
-        m.fill(0.0);
+    with_len!(robot.dof(), len => christoffel_len(len, robot, ws))
+}
+
+#[inline(always)]
+fn christoffel_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
+    let n = len.get();
+    for m in ws.dd[..n].iter_mut() {
+        m.as_mut_slice()[..n * n].fill(0.0);
     }
-    for (i, link) in robot.links().iter().enumerate() {
+    for (i, link) in robot.links()[..n].iter().enumerate() {
         let base = i * n;
         let inertia: Matrix3<f64> = ws.inertia_world[i];
+        let (jv, jw) = (&ws.jv[base..base + i + 1], &ws.jw[base..base + i + 1]);
+        let iw = &mut ws.scratch_a[..=i];
         for b in 0..=i {
-            ws.scratch_a[b] = inertia * ws.jw[base + b];
+            iw[b] = mat_vec(&inertia, &jw[b]);
         }
         for k in 0..=i {
-            let wk = ws.jw[base + k];
+            let wk = jw[k];
+            let (dv, dw) = (&mut ws.scratch_dv[..=i], &mut ws.scratch_dw[..=i]);
+            let (wk_iw, wk_w) = (&mut ws.scratch_wk_iw[..=i], &mut ws.scratch_wk_w[..=i]);
             for a in 0..=i {
-                let (dv, dw) = column_derivative(ws, base, a, k);
-                ws.scratch_dv[a] = dv;
-                ws.scratch_dw[a] = dw;
+                (dv[a], dw[a]) = column_derivative(jv, jw, a, k);
+                wk_iw[a] = cross(&wk, &iw[a]);
+                wk_w[a] = cross(&wk, &jw[a]);
             }
+            let ddk = &mut ws.dd[k].as_mut_slice()[..n * n];
             for a in 0..=i {
-                let (va, wa, dva, dwa) = (
-                    ws.jv[base + a],
-                    ws.jw[base + a],
-                    ws.scratch_dv[a],
-                    ws.scratch_dw[a],
-                );
-                let iwa = ws.scratch_a[a];
+                let (va, wa, dva, dwa, iwa) = (jv[a], jw[a], dv[a], dw[a], iw[a]);
                 for b in a..=i {
-                    let (vb, wb, dvb, dwb) = (
-                        ws.jv[base + b],
-                        ws.jw[base + b],
-                        ws.scratch_dv[b],
-                        ws.scratch_dw[b],
-                    );
-                    let iwb = ws.scratch_a[b];
+                    let (vb, dvb, dwb, iwb) = (jv[b], dv[b], dw[b], iw[b]);
                     // wa . ([wk]x RIR^T - RIR^T [wk]x) wb, RIR^T symmetric.
-                    let d_inertia = wa.dot(&wk.cross(&iwb)) - iwa.dot(&wk.cross(&wb));
-                    let v = link.mass * (dva.dot(&vb) + va.dot(&dvb))
-                        + dwa.dot(&iwb)
-                        + iwa.dot(&dwb)
+                    let d_inertia = dot(&wa, &wk_iw[b]) - dot(&iwa, &wk_w[b]);
+                    let v = link.mass * (dot(&dva, &vb) + dot(&va, &dvb))
+                        + dot(&dwa, &iwb)
+                        + dot(&iwa, &dwb)
                         + d_inertia;
-                    ws.dd[k][(a, b)] += v;
+                    // Column-major: (a, b) at a + b n.
+                    ddk[a + b * n] += v;
                     if a != b {
-                        ws.dd[k][(b, a)] += v;
+                        ddk[b + a * n] += v;
                     }
                 }
             }
         }
     }
+    let dd = &ws.dd[..n];
+    let symbols = &mut ws.christoffel[..n * n * n];
     for i in 0..n {
+        let ddi = &dd[i].as_slice()[..n * n];
         for j in 0..n {
+            let ddj = &dd[j].as_slice()[..n * n];
             for k in 0..n {
-                ws.christoffel[(i * n + j) * n + k] =
-                    0.5 * (ws.dd[i][(k, j)] + ws.dd[j][(k, i)] - ws.dd[k][(i, j)]);
+                let ddk = &dd[k].as_slice()[..n * n];
+                // dd_kj/dq_i + dd_ki/dq_j - dd_ij/dq_k, (r, c) at r + c n.
+                symbols[(i * n + j) * n + k] =
+                    0.5 * (ddi[k + j * n] + ddj[k + i * n] - ddk[i + j * n]);
             }
         }
     }
 }
 
-/// d/dq_k of column a of link i's (Jv, Jw), `base` = i * n.
-#[inline]
+/// d/dq_k of column a of link i's (Jv, Jw) (the link's columns `jv`, `jw`).
+#[inline(always)]
 fn column_derivative(
-    ws: &Workspace,
-    base: usize,
+    jv: &[Vector3<f64>],
+    jw: &[Vector3<f64>],
     a: usize,
     k: usize,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let wk = ws.jw[base + k];
-    let wa = ws.jw[base + a];
+    let wk = jw[k];
+    let wa = jw[a];
     if k <= a {
         let dw = if k < a {
-            wk.cross(&wa)
+            cross(&wk, &wa)
         } else {
             Vector3::zeros()
         };
-        (wk.cross(&ws.jv[base + a]), dw)
+        (cross(&wk, &jv[a]), dw)
     } else {
-        (wa.cross(&ws.jv[base + k]), Vector3::zeros())
+        (cross(&wa, &jv[k]), Vector3::zeros())
     }
 }
 
@@ -102,14 +109,24 @@ fn column_derivative(
 pub fn coriolis_matrix(ws: &mut Workspace, qd: &[f64]) {
     let n = ws.dof();
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    let qd = DVectorView::from_slice(qd, n);
+    with_len!(n, len => coriolis_matrix_len(len, ws, qd))
+}
+
+#[inline(always)]
+fn coriolis_matrix_len<L: Len>(len: L, ws: &mut Workspace, qd: &[f64]) {
+    let n = len.get();
+    let qd = &qd[..n];
+    let (christoffel, c) = (
+        &ws.christoffel[..n * n * n],
+        &mut ws.c.as_mut_slice()[..n * n],
+    );
     for k in 0..n {
         for j in 0..n {
             let mut s = 0.0;
             for i in 0..n {
-                s += ws.christoffel[(i * n + j) * n + k] * qd[i];
+                s += christoffel[(i * n + j) * n + k] * qd[i];
             }
-            ws.c[(k, j)] = s;
+            c[k + j * n] = s;
         }
     }
 }

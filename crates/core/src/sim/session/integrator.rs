@@ -2,7 +2,9 @@
 //! stage, then stuck joints settled, limits applied, motors and pen updated.
 
 use super::Session;
-use crate::algorithm::{forward_kinematics, solve_after_kinematics, DynamicsError, MotorDamping};
+use crate::algorithm::{
+    forward_kinematics, frames, joint_trig, solve_in_joint_frames, DynamicsError, MotorDamping,
+};
 use crate::sim::external_force::add_point_force;
 use crate::sim::SessionError;
 
@@ -38,7 +40,18 @@ impl Session {
     fn acceleration(&mut self, stage: usize) -> Result<(), DynamicsError> {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
-        forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+        if self.force.is_some() {
+            // The force's point and Jacobian need the frame-0 kinematics.
+            forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+        } else {
+            // The joint-frame solve needs only the joints' sines and cosines (those of the
+            // step's start are still there from the pen or the last stage when q is the same).
+            joint_trig(
+                &self.plant,
+                &self.rk4.stage_q,
+                &mut self.plant_ws.joint_trig,
+            );
+        }
         for k in 0..n {
             self.rk4.tau[k] = self.drive(k, self.rk4.stage_v[k], dt).torque;
         }
@@ -56,8 +69,9 @@ impl Session {
                 self.rk4.tau[k] += self.friction.force[k];
             }
         }
-        solve_after_kinematics(
+        solve_in_joint_frames(
             &self.plant,
+            &self.plant_constants,
             &mut self.plant_ws,
             &self.rk4.stage_v,
             &self.rk4.tau,
@@ -83,14 +97,18 @@ impl Session {
                 3 => dt,
                 _ => dt / 2.0,
             };
-            for k in 0..n {
-                let (dq, dv) = if stage == 0 {
-                    (0.0, 0.0)
-                } else {
-                    (self.rk4.k_v[stage - 1][k], self.rk4.k_a[stage - 1][k])
-                };
-                self.rk4.stage_q[k] = self.q[k] + h * dq;
-                self.rk4.stage_v[k] = self.qd[k] + h * dv;
+            let r = &mut self.rk4;
+            if stage == 0 {
+                r.stage_q.copy_from_slice(&self.q);
+                r.stage_v.copy_from_slice(&self.qd);
+            } else {
+                let (kv, ka) = (&r.k_v[stage - 1][..n], &r.k_a[stage - 1][..n]);
+                let (sq, sv) = (&mut r.stage_q[..n], &mut r.stage_v[..n]);
+                let (q, qd) = (&self.q[..n], &self.qd[..n]);
+                for k in 0..n {
+                    sq[k] = q[k] + h * kv[k];
+                    sv[k] = qd[k] + h * ka[k];
+                }
             }
             self.acceleration(stage).map_err(wrap)?;
             if stage == 0 {
@@ -104,11 +122,13 @@ impl Session {
             }
         }
         let r = &self.rk4;
+        let (kv, ka) = (&r.k_v, &r.k_a);
+        let (q, qd) = (&mut self.q[..n], &mut self.qd[..n]);
+        let (v0, v1, v2, v3) = (&kv[0][..n], &kv[1][..n], &kv[2][..n], &kv[3][..n]);
+        let (a0, a1, a2, a3) = (&ka[0][..n], &ka[1][..n], &ka[2][..n], &ka[3][..n]);
         for k in 0..n {
-            self.q[k] +=
-                dt / 6.0 * (r.k_v[0][k] + 2.0 * r.k_v[1][k] + 2.0 * r.k_v[2][k] + r.k_v[3][k]);
-            self.qd[k] +=
-                dt / 6.0 * (r.k_a[0][k] + 2.0 * r.k_a[1][k] + 2.0 * r.k_a[2][k] + r.k_a[3][k]);
+            q[k] += dt / 6.0 * (v0[k] + 2.0 * v1[k] + 2.0 * v2[k] + v3[k]);
+            qd[k] += dt / 6.0 * (a0[k] + 2.0 * a1[k] + 2.0 * a2[k] + a3[k]);
         }
         self.friction.settle_stuck_joints(
             &self.plant,
@@ -138,7 +158,7 @@ impl Session {
             && self.q[n - 1] >= self.config.pen_contact_m;
         let (plant, ws, q) = (&self.plant, &mut self.plant_ws, &self.q);
         self.pen.update(touching, self.config.trace_spacing_m, || {
-            forward_kinematics(plant, ws, q);
+            frames(plant, ws, q);
             ws.tool_position()
         });
     }
