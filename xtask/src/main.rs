@@ -4,8 +4,9 @@
 //! - `test`: what CI runs: format, the layer check, clippy (native and wasm32), every native
 //!   test, the no_std and wasm builds, the browser tests, the release `dist/` and screenshots
 //!   of it served ([`ci`]).
-//! - `bench [--native|--page] [--no-build] [filter]`: the core's benchmarks (ns per call,
-//!   session steps per second), then the page's budgets (wasm size, first frame, frame time,
+//! - `bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
+//!   core's and the script engine's benchmarks (ns per call, session steps per second; with
+//!   `--peer` against Pinocchio in the same run), then the page's budgets (wasm size, first frame, frame time,
 //!   steps per second in the browser) ([`bench`]).
 //! - `setup-web`: installs the page's tools (wasm target, wasm-bindgen CLI, Trunk, wasm-opt,
 //!   wasm-pack, Chromium), each checked first ([`tools`]).
@@ -51,7 +52,7 @@ fn main() -> ExitCode {
         "csp" => csp::planted_inline_script_is_blocked(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
