@@ -6,8 +6,8 @@
 //!   of it served ([`ci`]).
 //! - `bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
 //!   core's and the script engine's benchmarks (ns per call, session steps per second; with
-//!   `--peer` against Pinocchio in the same run), then the page's budgets (wasm size, first frame, frame time,
-//!   steps per second in the browser) ([`bench`]).
+//!   `--peer` against Pinocchio in the same run), then the page's budgets (wasm size, first
+//!   frame, frame time, steps per second in the browser) ([`bench`]).
 //! - `setup-web`: installs the page's tools (wasm target, wasm-bindgen CLI, Trunk, wasm-opt,
 //!   wasm-pack, Chromium), each checked first ([`tools`]).
 //! - `build`: the page's release `dist/` (relative paths: works from any sub-path) ([`page`]).
