@@ -1,0 +1,226 @@
+//! The page's budgets: a release `dist/` in headless Chromium, its wasm size, first frame,
+//! frame time and steps per second.
+
+use crate::page::{build, dist, wasm_sizes};
+use crate::webdriver::{Browser, PageStart};
+
+/// One backend's page budgets, measured in headless Chromium.
+#[derive(Debug, Default, Clone)]
+pub struct PageBudgets {
+    /// ms from navigation start to the first rendered frame (fresh profile, cold cache).
+    pub first_frame_ms: f64,
+    /// Mean interval between the page's animation frames, ms.
+    pub frame_interval_ms: f64,
+    /// Main-thread ms of the page's animation-frame callback (step, sheet, charts, draw):
+    /// mean, 95th percentile and max over the measured frames.
+    pub frame_ms: [f64; 3],
+    /// Frames measured.
+    pub frames: usize,
+    /// `idlab.stepsPerSecond()` after `idlab.step(20)`.
+    pub steps_per_second: f64,
+    /// Simulated seconds per real second during `idlab.step(20)`.
+    pub step_speed: f64,
+}
+
+/// Frames the frame-time measurement waits for.
+const MEASURED_FRAMES: usize = 120;
+
+/// Measures the page on `backend`: first frame, the page's own animation-frame callback
+/// (timed by wrapping `window.requestAnimationFrame`, which the page calls every frame) over
+/// [`MEASURED_FRAMES`] frames, then `idlab.step(20)` and `idlab.stepsPerSecond()`.
+pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
+    let browser = Browser::start()?;
+    browser.open(&format!("?backend={backend}"))?;
+    let first_frame_ms = match browser.wait_for_start()? {
+        PageStart::Ready {
+            backend: shown,
+            first_frame_ms,
+        } => {
+            if !shown.eq_ignore_ascii_case(backend) {
+                eprintln!("xtask: bench: asked for {backend}, the page runs {shown}");
+                return Err(());
+            }
+            first_frame_ms
+        }
+        PageStart::Error(msg) => {
+            eprintln!("xtask: bench: the page shows its error banner: {msg}");
+            return Err(());
+        }
+    };
+    let frames_script = format!(
+        r#"const done = arguments[arguments.length - 1];
+const n = {MEASURED_FRAMES};
+const original = window.requestAnimationFrame;
+const busy = [], gaps = [];
+let last = null;
+window.requestAnimationFrame = function (cb) {{
+  return original.call(window, function (ts) {{
+    const t0 = performance.now();
+    try {{ cb(ts); }} finally {{
+      if (busy.length < n) {{
+        busy.push(performance.now() - t0);
+        if (last !== null) gaps.push(ts - last);
+        last = ts;
+      }}
+    }}
+  }});
+}};
+const started = performance.now();
+(function poll() {{
+  if (busy.length >= n || performance.now() - started > 20000) {{
+    window.requestAnimationFrame = original;
+    if (busy.length === 0) {{ done('none'); return; }}
+    const mean = a => a.reduce((s, x) => s + x, 0) / Math.max(a.length, 1);
+    const sorted = busy.slice().sort((a, b) => a - b);
+    const p95 = sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * 0.95))];
+    done([busy.length, mean(gaps), mean(busy), p95, sorted[sorted.length - 1]].join('|'));
+  }} else setTimeout(poll, 50);
+}})();"#
+    );
+    let frames = browser.run_async(&frames_script)?;
+    if frames == "none" {
+        eprintln!("xtask: bench: the page requested no animation frame in 20 s");
+        return Err(());
+    }
+    let f: Vec<f64> = frames.split('|').filter_map(|x| x.parse().ok()).collect();
+    if f.len() != 5 {
+        eprintln!("xtask: bench: unexpected frame measurement `{frames}`");
+        return Err(());
+    }
+    let steps = browser.run(
+        "const t0 = performance.now(); idlab.step(20); const ms = performance.now() - t0; \
+         return [idlab.stepsPerSecond(), 20000 / ms].join('|');",
+    )?;
+    let s: Vec<f64> = steps.split('|').filter_map(|x| x.parse().ok()).collect();
+    if s.len() != 2 {
+        eprintln!("xtask: bench: unexpected step measurement `{steps}`");
+        return Err(());
+    }
+    Ok(PageBudgets {
+        first_frame_ms,
+        frame_interval_ms: f[1],
+        frame_ms: [f[2], f[3], f[4]],
+        frames: f[0] as usize,
+        steps_per_second: s[0],
+        step_speed: s[1],
+    })
+}
+
+/// `cargo xtask bench --page [--no-build]`: builds `dist/`, measures it on WebGL2 and WebGPU
+/// and prints the page's budgets as a table.
+pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
+    if build_first {
+        build()?;
+    }
+    let sizes = wasm_sizes(&dist());
+    let Some(&(_, raw, gz)) = sizes.first() else {
+        eprintln!("xtask: bench: no .wasm in dist/; run `cargo xtask build`");
+        return Err(());
+    };
+    let backends = ["webgl2", "webgpu"];
+    let mut measured = Vec::new();
+    for b in backends {
+        eprintln!("xtask: bench: measuring the page on {b}");
+        measured.push(measure_page(b)?);
+    }
+    if json {
+        for (b, m) in backends.iter().zip(&measured) {
+            println!(
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2}}}",
+                gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
+                m.first_frame_ms,
+                m.frame_interval_ms,
+                m.frame_ms[0],
+                m.steps_per_second,
+                m.step_speed
+            );
+        }
+        return Ok(());
+    }
+    let mb = |b: u64| format!("{:.2} MB", b as f64 / 1_000_000.0);
+    let mut rows: Vec<(String, String, String, String)> = vec![
+        (
+            "release .wasm, raw".into(),
+            mb(raw),
+            "(the same file)".into(),
+            String::new(),
+        ),
+        (
+            "release .wasm, gzip -9".into(),
+            gz.map_or_else(|| "?".into(), mb),
+            "(the same file)".into(),
+            "< 1.5 MB".into(),
+        ),
+    ];
+    let per = |f: &dyn Fn(&PageBudgets) -> String| -> (String, String) {
+        (f(&measured[0]), f(&measured[1]))
+    };
+    let mut row = |name: &str, f: &dyn Fn(&PageBudgets) -> String, aim: &str| {
+        let (a, b) = per(f);
+        rows.push((name.to_string(), a, b, aim.to_string()));
+    };
+    row(
+        "navigation to first frame",
+        &|m| format!("{:.0} ms", m.first_frame_ms),
+        "",
+    );
+    row(
+        "frame interval (mean)",
+        &|m| {
+            format!(
+                "{:.1} ms = {:.0} fps",
+                m.frame_interval_ms,
+                1000.0 / m.frame_interval_ms
+            )
+        },
+        "16.7 ms = 60 fps",
+    );
+    row("frames measured", &|m| m.frames.to_string(), "");
+    row(
+        "main-thread ms/frame mean",
+        &|m| format!("{:.2} ms", m.frame_ms[0]),
+        "< 16.7 ms",
+    );
+    row(
+        "main-thread ms/frame p95, max",
+        &|m| format!("{:.1}, {:.1} ms", m.frame_ms[1], m.frame_ms[2]),
+        "",
+    );
+    row(
+        "sim steps/s (stepsPerSecond)",
+        &|m| format!("{:.0}", m.steps_per_second),
+        "1000 = 1x, 10000 = 10x",
+    );
+    row(
+        "idlab.step(20) speed",
+        &|m| format!("{:.1}x real time", m.step_speed),
+        "",
+    );
+    let widths = [30, 22, 22, 18];
+    let line = |c: [&str; 4]| {
+        println!(
+            "{:<w0$} {:>w1$} {:>w2$}   {:<w3$}",
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            w0 = widths[0],
+            w1 = widths[1],
+            w2 = widths[2],
+            w3 = widths[3]
+        );
+    };
+    println!();
+    println!("page budgets (headless Chromium, SwiftShader; {MEASURED_FRAMES} frames at the lab's start, running at 1x)");
+    line(["budget", "WebGL2", "WebGPU", "aim"]);
+    line([
+        "-".repeat(30).as_str(),
+        &"-".repeat(22),
+        &"-".repeat(22),
+        &"-".repeat(18),
+    ]);
+    for (name, a, b, aim) in &rows {
+        line([name, a, b, aim]);
+    }
+    Ok(())
+}
