@@ -23,8 +23,8 @@ use idlab_core::reference::{Reference, TaskPath};
 use idlab_core::scara_ik::Elbow;
 use idlab_core::{
     all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
-    gravity_torque, inertia_sum, jacobians, presets, rnea, Orientation, Robot, Session,
-    SessionConfig, Workspace,
+    gravity_torque, inertia_sum, inverse_dynamics, jacobians, mass_matrix, presets, rnea,
+    Orientation, Robot, Session, SessionConfig, Workspace,
 };
 
 const BATCHES: usize = 15;
@@ -158,7 +158,12 @@ fn bench_robot(robot: &Robot, mode: &Mode, filter: Option<&str>) {
         ),
         (
             "crba",
-            "D by CRBA",
+            "D by CRBA in joint frames",
+            Box::new(|s, ws| mass_matrix(robot, ws, black_box(at(q, s)))),
+        ),
+        (
+            "crba_frame0",
+            "D by CRBA after frame-0 FK",
             Box::new(|s, ws| {
                 forward_kinematics(robot, ws, black_box(at(q, s)));
                 crba(robot, ws)
@@ -184,7 +189,15 @@ fn bench_robot(robot: &Robot, mode: &Mode, filter: Option<&str>) {
         ),
         (
             "rnea",
-            "recursive Newton-Euler",
+            "Newton-Euler in joint frames",
+            Box::new(|s, ws| {
+                let (qd, qdd) = (black_box(at(qd, s)), black_box(at(qdd, s)));
+                inverse_dynamics(robot, ws, black_box(at(q, s)), qd, qdd)
+            }),
+        ),
+        (
+            "rnea_frame0",
+            "Newton-Euler after frame-0 FK",
             Box::new(|s, ws| {
                 forward_kinematics(robot, ws, black_box(at(q, s)));
                 rnea(robot, ws, black_box(at(qd, s)), black_box(at(qdd, s)))

@@ -43,9 +43,9 @@ pub mod sim;
 
 pub use algorithm::{
     all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_dynamics_undamped,
-    forward_kinematics, gravity_torque, inertia_sum, jacobians, kinetic_energy,
-    motor_inverse_dynamics, motor_terms, potential_energy, rnea, scara_ik, tool_acceleration,
-    DynamicsError, IkError,
+    forward_kinematics, gravity_torque, inertia_sum, inverse_dynamics, jacobians, kinetic_energy,
+    mass_matrix, motor_inverse_dynamics, motor_terms, potential_energy, rnea, scara_ik,
+    tool_acceleration, DynamicsError, IkError,
 };
 pub use model::bounds;
 #[cfg(feature = "serde")]

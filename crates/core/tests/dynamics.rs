@@ -168,6 +168,40 @@ fn mass_matrix_columns_are_rnea_differences() {
     }
 }
 
+/// The joint-frame CRBA from q alone against the frame-0 CRBA after the kinematics and against
+/// the textbook sum over the Jacobians: three ways to D, on the presets and random arms of 1 to
+/// 7 joints (7 takes the run-time-length path).
+#[test]
+fn joint_frame_mass_matrix_equals_frame_zero_crba_and_textbook_sum() {
+    let mut rng = Rng::new(31);
+    for robot in robots(32, RANDOM_ARMS) {
+        let n = robot.dof();
+        let mut ws = Workspace::new(&robot);
+        let mut fresh = Workspace::new(&robot);
+        for _ in 0..STATES {
+            let (q, _, _) = random_state(&mut rng, n);
+            let d_frame0 = mass_matrix(&robot, &mut ws, &q);
+            jacobians(&robot, &mut ws);
+            inertia_sum(&robot, &mut ws);
+            let d_sum = ws.d.clone();
+            idlab_core::mass_matrix(&robot, &mut fresh, &q);
+            let name = robot.name();
+            assert_close(
+                &format!("{name}: joint-frame D vs frame-0 CRBA D"),
+                fresh.d.as_slice(),
+                d_frame0.as_slice(),
+                ALGORITHM_RTOL,
+            );
+            assert_close(
+                &format!("{name}: joint-frame D vs textbook sum D"),
+                fresh.d.as_slice(),
+                d_sum.as_slice(),
+                ALGORITHM_RTOL,
+            );
+        }
+    }
+}
+
 #[test]
 fn textbook_sum_equals_crba_and_is_positive_definite() {
     let mut rng = Rng::new(3);
@@ -424,6 +458,40 @@ fn jacobians_match_finite_differences_of_kinematics() {
                     FD_RTOL,
                 );
             }
+        }
+    }
+}
+
+/// Joint-frame Newton-Euler from (q, qd, qdd) alone against the frame-0 one after the
+/// kinematics, and against D qdd + (C qd + phi) from the frame-0 CRBA and the forward dynamics'
+/// bias: on the presets and random arms of 1 to 7 joints.
+#[test]
+fn joint_frame_inverse_dynamics_equals_frame_zero_rnea() {
+    let mut rng = Rng::new(41);
+    for robot in robots(42, RANDOM_ARMS) {
+        let n = robot.dof();
+        let mut ws = Workspace::new(&robot);
+        let mut fresh = Workspace::new(&robot);
+        for _ in 0..STATES {
+            let (q, qd, qdd) = random_state(&mut rng, n);
+            let want = tau(&robot, &mut ws, &q, &qd, &qdd);
+            idlab_core::inverse_dynamics(&robot, &mut fresh, &q, &qd, &qdd);
+            assert_close(
+                &format!("{}: joint-frame tau vs frame-0 RNEA", robot.name()),
+                fresh.tau.as_slice(),
+                &want,
+                ALGORITHM_RTOL,
+            );
+            let d = mass_matrix(&robot, &mut ws, &q);
+            let bias = tau(&robot, &mut ws, &q, &qd, &vec![0.0; n]);
+            let d_qdd = &d * DVector::from_column_slice(&qdd);
+            let sum: Vec<f64> = (0..n).map(|k| d_qdd[k] + bias[k]).collect();
+            assert_close(
+                "joint-frame tau vs D qdd + bias",
+                fresh.tau.as_slice(),
+                &sum,
+                ALGORITHM_RTOL,
+            );
         }
     }
 }

@@ -7,8 +7,8 @@ use std::cell::Cell;
 
 use idlab_core::{
     all_terms, christoffel, coriolis_matrix, crba, forward_dynamics, forward_kinematics,
-    gravity_torque, inertia_sum, jacobians, kinetic_energy, motor_terms, potential_energy, presets,
-    rnea, Orientation, Workspace,
+    gravity_torque, inertia_sum, inverse_dynamics, jacobians, kinetic_energy, mass_matrix,
+    motor_terms, potential_energy, presets, rnea, Orientation, Workspace,
 };
 
 struct Counting;
@@ -73,6 +73,9 @@ fn algorithms_do_not_allocate() {
             rnea(&robot, &mut ws, &qd, &qdd);
             sink += kinetic_energy(&robot, &ws, &qd) + potential_energy(&robot, &ws);
             forward_dynamics(&robot, &mut ws, qk, &qd, &u).unwrap();
+            mass_matrix(&robot, &mut ws, qk);
+            inverse_dynamics(&robot, &mut ws, qk, &qd, &qdd);
+            sink += ws.d[0] + ws.tau[0];
             all_terms(&robot, &mut ws, qk, &qd);
             sink += ws.qdd[0] + ws.cqd[0];
         }

@@ -3,6 +3,7 @@
 use super::small::{with_len, Len};
 use nalgebra::{Matrix3, Vector3};
 
+use super::chain::{composite_inertia, joint_transforms, joint_trig_len};
 use super::small::{cross, dot, mat_vec};
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
@@ -98,4 +99,21 @@ fn crba_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
             d[j + i * n] = v;
         }
     }
+}
+
+/// D(q) from q alone: the composite rigid body algorithm in joint frames (`chain.rs`), whose
+/// kinematics are one sine-cosine pair and one plane-rotation transform per joint, with the
+/// links' inertias constant in their joint frames (computed once with the robot). The same D
+/// as [`forward_kinematics`](super::forward_kinematics) then [`crba`], up to rounding. Lands in
+/// `ws.d` (and leaves the joints' sines and cosines in `ws`, not the frame-0 kinematics).
+///
+/// # Panics
+/// If `q.len()` differs from the robot's number of joints.
+pub fn mass_matrix(robot: &Robot, ws: &mut Workspace, q: &[f64]) {
+    with_len!(robot.dof(), len => {
+        assert_eq!(q.len(), len.get(), "q has {} values for {} joints", q.len(), len.get());
+        joint_trig_len(len, robot, q, &mut ws.joint_trig);
+        joint_transforms(len, robot, ws);
+        composite_inertia(len, robot, ws);
+    })
 }

@@ -1,9 +1,9 @@
 //! Forward dynamics: joint accelerations from joint forces (seed eq. 24 solved for qdd).
 
-use super::chain::{inverse_dynamics_and_mass, link_constants};
+use super::chain::inverse_dynamics_and_mass;
+use super::chain::joint_trig;
 use super::cholesky::{cholesky_in_place_len, cholesky_solve, cholesky_solve_len};
 use super::error::DynamicsError;
-use super::kinematics::forward_kinematics;
 use super::small::{with_len, Len};
 use crate::model::{Robot, Workspace};
 
@@ -22,7 +22,9 @@ pub enum MotorDamping {
 /// rounding).
 ///
 /// `u` is the joint-side generalised force of the actuators (N m or N). Lands in `ws.qdd` (and
-/// leaves `ws.m`, `ws.b` and, in `ws.tau`, C qd + phi at this state).
+/// leaves `ws.m`, `ws.b` and, in `ws.tau`, C qd + phi at this state). Its kinematics are the
+/// joint frames' alone: the frame-0 ones in `ws` are not updated
+/// ([`super::forward_kinematics`] places them).
 ///
 /// # Panics
 /// If a slice has the wrong length.
@@ -60,8 +62,15 @@ fn solve(
     u: &[f64],
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
-    forward_kinematics(robot, ws, q);
-    solve_after_kinematics(robot, ws, qd, u, damping)
+    assert_eq!(
+        q.len(),
+        robot.dof(),
+        "q has {} values for {} joints",
+        q.len(),
+        robot.dof()
+    );
+    joint_trig(robot, q, &mut ws.joint_trig);
+    solve_in_joint_frames(robot, ws, qd, u, damping)
 }
 
 /// The solve of [`forward_dynamics`] ([`MotorDamping::Included`]) or
@@ -74,22 +83,17 @@ pub fn solve_after_kinematics(
     u: &[f64],
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
-    let mut constants = core::mem::take(&mut ws.link_constants);
-    link_constants(robot, &mut constants);
-    let result = solve_in_joint_frames(robot, &constants, ws, qd, u, damping);
-    ws.link_constants = constants;
-    result
+    solve_in_joint_frames(robot, ws, qd, u, damping)
 }
 
-/// [`solve_after_kinematics`] with the robot's joint-frame `constants` given (a session keeps
-/// its plant's): needs only `ws.joint_trig` at q ([`super::joint_trig`] or the kinematics).
+/// [`solve_after_kinematics`] needing only `ws.joint_trig` at q ([`super::joint_trig`] or the
+/// kinematics).
 ///
 /// D(q) by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0, both
 /// in joint frames (`chain.rs`), M = D + J, then Cholesky. Lands in `ws.qdd` (and leaves
 /// `ws.d`, `ws.m`, `ws.b`, `ws.chol` and, in `ws.tau`, C qd + phi).
 pub(crate) fn solve_in_joint_frames(
     robot: &Robot,
-    constants: &[[f64; 13]],
     ws: &mut Workspace,
     qd: &[f64],
     u: &[f64],
@@ -98,21 +102,20 @@ pub(crate) fn solve_in_joint_frames(
     let n = robot.dof();
     assert_eq!(u.len(), n, "u has {} values for {} joints", u.len(), n);
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    with_len!(n, len => solve_len(len, robot, constants, ws, qd, u, damping))
+    with_len!(n, len => solve_len(len, robot, ws, qd, u, damping))
 }
 
 #[inline(always)]
 fn solve_len<L: Len>(
     len: L,
     robot: &Robot,
-    constants: &[[f64; 13]],
     ws: &mut Workspace,
     qd: &[f64],
     u: &[f64],
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
-    inverse_dynamics_and_mass(len, robot, constants, ws, qd, None, &robot.gravity(), true);
+    inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), true);
     let links = &robot.links()[..n];
     let (d, m, b) = (
         &ws.d.as_slice()[..n * n],

@@ -9,9 +9,11 @@
 //! | centre-of-mass Jacobians (eq. 12-13), tool Jacobian | [`jacobians`] | kinematics | `ws.jv`, `ws.jw`, `ws.jacobian` |
 //! | D(q) by the textbook sum (eq. 14) | [`inertia_sum`] | Jacobians | `ws.d` |
 //! | D(q) by the composite rigid body algorithm | [`crba`] | kinematics | `ws.d` |
+//! | D(q) by the same, in joint frames | [`mass_matrix`] | q | `ws.d` |
 //! | Christoffel symbols (eq. 20), C(q, qd) (eq. 22) | [`christoffel`], [`coriolis_matrix`] | Jacobians | `ws.christoffel`, `ws.c` |
 //! | phi(q) (eq. 18) | [`gravity_torque`] | kinematics | `ws.phi` |
 //! | recursive Newton-Euler | [`rnea`] | kinematics | `ws.tau` |
+//! | the same, in joint frames | [`inverse_dynamics`] | q, qd, qdd | `ws.tau` |
 //! | u = M qdd + C qd + B qd + phi (eq. 24) | [`motor_inverse_dynamics`] | kinematics | `ws.tau` |
 //! | J qdd + Jdot qd of the tool | [`tool_acceleration`] | kinematics | returned |
 //! | M = D + J, B (eq. 23-24) | [`motor_terms`] | `ws.d` | `ws.m`, `ws.b` |
@@ -37,12 +39,13 @@ mod motor_terms;
 mod rnea;
 pub mod scara_ik;
 mod small;
+mod spatial;
 mod tool_acceleration;
 
 pub use all_terms::all_terms;
-pub(crate) use chain::{joint_trig, link_constants};
+pub(crate) use chain::joint_trig;
 pub use christoffel::{christoffel, coriolis_matrix};
-pub use crba::crba;
+pub use crba::{crba, mass_matrix};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, IkError};
 pub(crate) use forward::solve_in_joint_frames;
@@ -57,5 +60,5 @@ pub use kinematics::forward_kinematics;
 pub(crate) use kinematics::frames;
 pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
-pub use rnea::rnea;
+pub use rnea::{inverse_dynamics, rnea};
 pub use tool_acceleration::tool_acceleration;

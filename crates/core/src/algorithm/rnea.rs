@@ -3,6 +3,7 @@
 use super::small::{with_len, Len};
 use nalgebra::Vector3;
 
+use super::chain::{inverse_dynamics_and_mass, joint_trig_len};
 use super::small::{cross, dot, mat_vec};
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
@@ -115,4 +116,23 @@ fn rnea_len<L: Len>(
         f_next = f;
         n_next = moment;
     }
+}
+
+/// tau = D(q) qdd + C(q, qd) qd + phi(q) from (q, qd, qdd) alone: Newton-Euler in joint frames
+/// (`chain.rs`), where each link's inertia is constant and the kinematics are one sine-cosine
+/// pair and one plane-rotation transform per joint. The same tau as
+/// [`forward_kinematics`](super::forward_kinematics) then [`rnea`], up to rounding. Lands in
+/// `ws.tau` (and leaves the joints' sines and cosines in `ws`, not the frame-0 kinematics).
+///
+/// # Panics
+/// If `q`, `qd` or `qdd` has the wrong length.
+pub fn inverse_dynamics(robot: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    with_len!(robot.dof(), len => {
+        let n = len.get();
+        assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
+        assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
+        assert_eq!(qdd.len(), n, "qdd has {} values for {} joints", qdd.len(), n);
+        joint_trig_len(len, robot, q, &mut ws.joint_trig);
+        inverse_dynamics_and_mass(len, robot, ws, qd, Some(qdd), &robot.gravity(), false);
+    })
 }

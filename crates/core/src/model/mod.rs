@@ -3,6 +3,7 @@
 
 pub mod bounds;
 mod error;
+mod joint_frame;
 #[cfg(feature = "serde")]
 pub mod json;
 pub mod presets;

@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::math::sin_cos;
 use crate::model::bounds;
+use crate::model::joint_frame::joint_frame_constants;
 use crate::model::ModelError;
 
 /// How a joint moves: its variable adds to the DH `theta` (revolute) or `d` (prismatic).
@@ -132,6 +133,8 @@ pub struct Robot {
     links: Vec<Link>,
     /// (sin alpha_i, cos alpha_i), computed once.
     alpha_trig: Vec<(f64, f64)>,
+    /// Per link, the joint-frame constants of `joint_frame.rs`, computed once.
+    joint_frame: Vec<[f64; 13]>,
 }
 
 /// Relative tolerance of the inertia checks (symmetry, semi-definiteness, triangle inequality).
@@ -170,12 +173,18 @@ impl Robot {
         for (i, link) in links.iter().enumerate() {
             validate_link(i + 1, link)?;
         }
-        let alpha_trig = links.iter().map(|l| sin_cos(l.alpha)).collect();
+        let alpha_trig: Vec<(f64, f64)> = links.iter().map(|l| sin_cos(l.alpha)).collect();
+        let joint_frame = links
+            .iter()
+            .zip(&alpha_trig)
+            .map(|(link, &(sa, ca))| joint_frame_constants(link, sa, ca))
+            .collect();
         Ok(Robot {
             name: name.into(),
             gravity,
             links,
             alpha_trig,
+            joint_frame,
         })
     }
 
@@ -212,6 +221,12 @@ impl Robot {
     #[inline]
     pub(crate) fn alpha_trig(&self, i: usize) -> (f64, f64) {
         self.alpha_trig[i]
+    }
+
+    /// Per link, the constants of the joint-frame recursions (`model/joint_frame.rs`).
+    #[inline]
+    pub(crate) fn joint_frame(&self) -> &[[f64; 13]] {
+        &self.joint_frame
     }
 
     /// Number of joints.

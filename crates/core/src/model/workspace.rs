@@ -64,9 +64,6 @@ pub struct Workspace {
     /// Per joint, theta, sin theta, cos theta and d of the last kinematics (the joint-frame
     /// recursions of `algorithm/chain.rs` read them; a theta already there keeps its pair).
     pub(crate) joint_trig: Vec<[f64; 4]>,
-    /// Per link, the joint-frame constants of the last call that computed them (a, sin alpha,
-    /// cos alpha, mass, first moment, inertia about the joint frame's origin).
-    pub(crate) link_constants: Vec<[f64; 13]>,
     /// Per joint, the transform from the parent's joint frame (cos, sin theta, cos, sin alpha
     /// of the parent, offset).
     pub(crate) joint_transform: Vec<[f64; 7]>,
@@ -112,7 +109,6 @@ impl Workspace {
             scratch_wk_iw: vec![zero3; n],
             scratch_wk_w: vec![zero3; n],
             joint_trig: vec![[0.0, 0.0, 1.0, 0.0]; n],
-            link_constants: vec![[0.0; 13]; n],
             joint_transform: vec![[0.0; 7]; n],
             spatial_force: vec![[0.0; 6]; n],
         }

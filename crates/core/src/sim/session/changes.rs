@@ -56,7 +56,6 @@ impl Session {
                 got: plant.dof(),
             });
         }
-        crate::algorithm::link_constants(&plant, &mut self.plant_constants);
         self.plant = plant;
         Ok(())
     }

@@ -71,7 +71,6 @@ impl Session {
         }
         solve_in_joint_frames(
             &self.plant,
-            &self.plant_constants,
             &mut self.plant_ws,
             &self.rk4.stage_v,
             &self.rk4.tau,

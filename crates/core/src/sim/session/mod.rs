@@ -20,7 +20,7 @@ use super::log::{Log, LogColumn};
 use super::motor_drive::{torque_drive, voltage_drive, MotorOutput};
 use super::pen::PenTrace;
 use super::{PointForce, SessionConfig, SessionError};
-use crate::algorithm::{frames, link_constants};
+use crate::algorithm::frames;
 use crate::control::{Command, CommandKind, ControlInput, Controller};
 use crate::model::bounds;
 use crate::model::{Robot, Workspace};
@@ -34,8 +34,6 @@ pub struct Session {
     model: Robot,
     plant_ws: Workspace,
     /// The plant's joint-frame link constants (`crate::algorithm::link_constants`), kept with
-    /// the plant.
-    plant_constants: Vec<[f64; 13]>,
     model_ws: Workspace,
     reference_ws: Workspace,
     controller: Controller,
@@ -88,11 +86,8 @@ impl Session {
         let zeros = vec![0.0; n];
         let log = Log::new(n, config.log_capacity);
         let pen = PenTrace::new(config.trace_capacity);
-        let mut plant_constants = vec![[0.0; 13]; n];
-        link_constants(&plant, &mut plant_constants);
         let s = Session {
             plant_ws: Workspace::new(&plant),
-            plant_constants,
             model_ws: Workspace::new(&model),
             reference_ws: Workspace::new(&model),
             plant,
