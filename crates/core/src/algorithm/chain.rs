@@ -54,19 +54,24 @@ pub(crate) fn joint_transforms<L: Len>(len: L, robot: &Robot, ws: &mut Workspace
     let joints = &ws.joint_trig[..n];
     let transforms = &mut ws.joint_transform[..n];
     for k in 0..n {
-        let j = &joints[k];
-        let parent = if k == 0 {
-            None
-        } else {
-            Some(&constants[k - 1])
-        };
-        let joint = JointTrig {
-            st: j[1],
-            ct: j[2],
-            d: j[3],
-        };
-        JointTransform::new(parent, &joint).store(&mut transforms[k]);
+        joint_transform(k, constants, &joints[k]).store(&mut transforms[k]);
     }
+}
+
+/// Joint k's transform from its parent's joint frame, for its `[theta, sin, cos, d]`.
+#[inline(always)]
+fn joint_transform(k: usize, constants: &[[f64; 13]], joint: &[f64; 4]) -> JointTransform {
+    let parent = if k == 0 {
+        None
+    } else {
+        Some(&constants[k - 1])
+    };
+    let joint = JointTrig {
+        st: joint[1],
+        ct: joint[2],
+        d: joint[3],
+    };
+    JointTransform::new(parent, &joint)
 }
 
 /// Newton-Euler in joint frames: `ws.tau` = D qdd + C qd + phi for gravity `g` (qdd = None:
@@ -82,7 +87,6 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     g: &Vector3<f64>,
     mass: bool,
 ) {
-    joint_transforms(len, robot, ws);
     newton_euler(len, robot, ws, qd, qdd, g);
     if mass {
         composite_inertia(len, robot, ws);
@@ -98,8 +102,8 @@ fn along_axis(kind: JointKind, n: &Vector3<f64>, f: &Vector3<f64>) -> f64 {
     }
 }
 
-/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]); needs
-/// [`joint_transforms`].
+/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]), placing the joint
+/// transforms of [`joint_transforms`] on its way out.
 #[inline(always)]
 fn newton_euler<L: Len>(
     len: L,
@@ -112,7 +116,8 @@ fn newton_euler<L: Len>(
     let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
-    let transforms = &ws.joint_transform[..n];
+    let joints = &ws.joint_trig[..n];
+    let transforms = &mut ws.joint_transform[..n];
     let force = &mut ws.spatial_force[..n];
     let (qd, tau) = (&qd[..n], &mut ws.tau.as_mut_slice()[..n]);
     // The base accelerates at -g so that gravity is included; it does not move, so the first
@@ -120,7 +125,8 @@ fn newton_euler<L: Len>(
     let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());
     let (mut wd, mut vd) = (Vector3::zeros(), -g);
     for k in 0..n {
-        let x = JointTransform::load(&transforms[k]);
+        let x = joint_transform(k, constants, &joints[k]);
+        x.store(&mut transforms[k]);
         if k == 0 {
             vd = x.in_child(&vd);
         } else {
@@ -194,6 +200,10 @@ pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspac
             d[j + k * n] = v;
             d[k + j * n] = v;
         }
-        child = (k > 0).then(|| JointTransform::load(&transforms[k]).inertia(&c));
+        child = if k > 0 {
+            Some(JointTransform::load(&transforms[k]).inertia(&c))
+        } else {
+            None
+        };
     }
 }
