@@ -1,13 +1,18 @@
-//! `cargo xtask fuzz [--minutes N]`: the property tests of hostile input
-//! (`crates/core/tests/properties.rs`, `crates/cli/tests/hostile_input.rs`'s random argument
-//! vectors) with many more cases than `cargo xtask test` runs, round after round with fresh
-//! seeds until the time is up. A failing case is shrunk and kept by proptest in the test's
-//! `.proptest-regressions` file, which `cargo xtask test` replays from then on.
+//! `cargo xtask fuzz [--minutes N]`: the property tests of hostile input with many more cases
+//! than `cargo xtask test` runs, round after round with fresh seeds until the time is up: robot
+//! files, scenarios and sheet edits (`crates/core/tests/properties.rs`), students' scripts
+//! (`crates/script/tests/fuzz.rs`) and the command line's argument vectors
+//! (`crates/cli/tests/argument_vectors.rs`). A failing case is shrunk and kept by proptest in
+//! the test's `proptest-regressions/` file, which `cargo xtask test` replays from then on.
 
 use std::time::{Duration, Instant};
 
-/// Cases per property per round.
-const CASES_PER_ROUND: &str = "20000";
+/// Each target: package, test, and cases per property per round (a CLI case is a process).
+const TARGETS: [(&str, &str, &str); 3] = [
+    ("idlab-core", "properties", "20000"),
+    ("idlab-script", "fuzz", "4000"),
+    ("idlab-cli", "argument_vectors", "400"),
+];
 
 /// Runs rounds of the property tests in release mode until `--minutes` (default 30) pass.
 pub fn fuzz(args: &[String]) -> Result<(), ()> {
@@ -25,28 +30,25 @@ pub fn fuzz(args: &[String]) -> Result<(), ()> {
     let mut round = 0u64;
     while Instant::now() < until || round == 0 {
         round += 1;
-        eprintln!("xtask: fuzz round {round} ({CASES_PER_ROUND} cases per property)");
-        let status = std::process::Command::new("cargo")
-            .args([
-                "test",
-                "--release",
-                "-p",
-                "idlab-core",
-                "--test",
-                "properties",
-            ])
-            .env("PROPTEST_CASES", CASES_PER_ROUND)
-            .env("PROPTEST_RNG_SEED", round.to_string())
-            .status();
-        match status {
-            Ok(s) if s.success() => {}
-            Ok(s) => {
-                eprintln!("xtask: fuzz round {round} found a failure ({s}); see the test output");
-                return Err(());
-            }
-            Err(e) => {
-                eprintln!("xtask: cannot run cargo: {e}");
-                return Err(());
+        for (package, test, cases) in TARGETS {
+            eprintln!("xtask: fuzz round {round}: {package} {test} ({cases} cases per property)");
+            let status = std::process::Command::new("cargo")
+                .args(["test", "--release", "-p", package, "--test", test])
+                .env("PROPTEST_CASES", cases)
+                .env("PROPTEST_RNG_SEED", round.to_string())
+                .status();
+            match status {
+                Ok(s) if s.success() => {}
+                Ok(s) => {
+                    eprintln!(
+                        "xtask: fuzz round {round} found a failure in {package} {test} ({s}); see the test output"
+                    );
+                    return Err(());
+                }
+                Err(e) => {
+                    eprintln!("xtask: cannot run cargo: {e}");
+                    return Err(());
+                }
             }
         }
     }
