@@ -84,21 +84,56 @@ fn all_flags() -> &'static Vec<Vec<Flag>> {
     FLAGS.get_or_init(|| SUBCOMMANDS.iter().map(|s| flags_of(s)).collect())
 }
 
-/// Files a flag's value may name: kept for the whole test run.
+/// Files a flag's value may name, all in the temp directory: an output flag (`--csv`) may
+/// write over any of them, so each case starts from fresh contents ([`Files::reset`]) and no
+/// file of the repository is ever named.
 struct Files {
     garbage: TempFile,
     empty: TempFile,
     json_array: TempFile,
     endless_script: TempFile,
+    script: TempFile,
+    robot: TempFile,
+}
+
+impl Files {
+    fn all(&self) -> [(&TempFile, &str); 6] {
+        [
+            (&self.garbage, "\u{feff}{\"links\": [1, 2,\u{0}\n\u{1b}[31m"),
+            (&self.empty, ""),
+            (&self.json_array, "[[0.6, 0.2], [0.5, 0.1, 0.0], []]"),
+            (&self.endless_script, "fn control(s) { loop {} }"),
+            (
+                &self.script,
+                include_str!("../../../assets/scripts/computed_torque.rhai"),
+            ),
+            (
+                &self.robot,
+                include_str!("../../../assets/robots/scara-horizontal.json"),
+            ),
+        ]
+    }
+
+    fn reset(&self) {
+        for (file, contents) in self.all() {
+            std::fs::write(&file.0, contents).unwrap();
+        }
+    }
 }
 
 fn files() -> &'static Files {
     static FILES: OnceLock<Files> = OnceLock::new();
-    FILES.get_or_init(|| Files {
-        garbage: TempFile::new("garbage", "\u{feff}{\"links\": [1, 2,\u{0}\n\u{1b}[31m"),
-        empty: TempFile::new("empty", ""),
-        json_array: TempFile::new("array.json", "[[0.6, 0.2], [0.5, 0.1, 0.0], []]"),
-        endless_script: TempFile::new("endless.rhai", "fn control(s) { loop {} }"),
+    FILES.get_or_init(|| {
+        let f = Files {
+            garbage: TempFile::empty("garbage"),
+            empty: TempFile::empty("empty"),
+            json_array: TempFile::empty("array.json"),
+            endless_script: TempFile::empty("endless.rhai"),
+            script: TempFile::empty("computed_torque.rhai"),
+            robot: TempFile::empty("robot.json"),
+        };
+        f.reset();
+        f
     })
 }
 
@@ -118,18 +153,10 @@ fn number() -> impl Strategy<Value = String> {
 /// A value for a flag whose `--help` placeholder is `placeholder`.
 fn value_for(placeholder: Option<&str>) -> BoxedStrategy<String> {
     let files = || {
-        prop::sample::select(vec![0usize, 1, 2, 3, 4, 5, 6, 7]).prop_map(|k| {
-            let f = files();
-            match k {
-                0 => f.garbage.path().to_string(),
-                1 => f.empty.path().to_string(),
-                2 => f.json_array.path().to_string(),
-                3 => f.endless_script.path().to_string(),
-                4 => "/".to_string(),
-                5 => "/nonexistent/idlab".to_string(),
-                6 => shipped("assets/scripts/computed_torque.rhai"),
-                _ => shipped("assets/robots/scara-horizontal.json"),
-            }
+        prop::sample::select(vec![0usize, 1, 2, 3, 4, 5, 6, 7]).prop_map(|k| match k {
+            0..=5 => files().all()[k].0.path().to_string(),
+            6 => "/".to_string(),
+            _ => "/nonexistent/idlab".to_string(),
         })
     };
     match placeholder {
@@ -198,11 +225,6 @@ fn value_for(placeholder: Option<&str>) -> BoxedStrategy<String> {
         .prop_map(String::from)
         .boxed(),
     }
-}
-
-/// A file of the repository (the shipped scripts and robots).
-fn shipped(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A whole argument vector: a subcommand (or a stray word), then flags and values, most of
@@ -316,6 +338,7 @@ proptest! {
 
     #[test]
     fn any_argument_vector_ends_with_a_status_and_a_clear_message(args in vector()) {
+        files().reset();
         let (code, stdout, stderr) = run(&args);
         prop_assert!(code.is_some(), "{args:?}: killed by a signal; stderr {stderr:?}");
         let code = code.unwrap_or(-1);

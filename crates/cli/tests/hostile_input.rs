@@ -214,3 +214,52 @@ fn l5_endless_files_are_refused_at_the_bound() {
     ]);
     assert_names(&line, &["--robot", "larger than"]);
 }
+
+/// L4: a JSON array where a file has an object is refused with its path (serde's derived
+/// structs would take it by position), and a byte-order mark in front of a file is dropped.
+#[test]
+fn l4_positional_arrays_are_refused_and_a_byte_order_mark_is_not_an_error() {
+    let scara = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/robots/scara-vertical.json"
+    ))
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&scara).unwrap();
+    // The whole robot as an array of its fields, in their order.
+    let positional = serde_json::json!([v["name"], v["gravity"], v["links"]]);
+    let file = TempFile::new("positional.json", &positional.to_string());
+    let dynamics =
+        |path: &str| bad(&["dynamics", "--robot", path, "--q", "0,0,0", "--qd", "0,0,0"]);
+    assert_names(&dynamics(file.path()), &["--robot", "JSON array", "object"]);
+    let file = scara_file_with(|v| {
+        let motor = v["links"][1]["motor"].as_object().unwrap().clone();
+        v["links"][1]["motor"] = motor.values().cloned().collect();
+    });
+    assert_names(&dynamics(file.path()), &["links[1].motor", "object"]);
+    let file = TempFile::new("scenario.json", r#"[null, "scara-horizontal"]"#);
+    assert_names(
+        &bad(&["simulate", "--scenario", file.path()]),
+        &["--scenario", "JSON array"],
+    );
+    let file = TempFile::new(
+        "scenario.json",
+        r#"{"reference": {"circle": [[0.6, 0.0], 0.0, 0.1, 4.0]}}"#,
+    );
+    let line = bad(&["simulate", "--scenario", file.path()]);
+    assert_names(&line, &["reference.circle", "object"]);
+    // A byte-order mark (as some editors save UTF-8) is not part of the JSON.
+    let file = TempFile::new("bom.json", &format!("\u{feff}{scara}"));
+    let out = idlab(&[
+        "dynamics",
+        "--robot",
+        file.path(),
+        "--q",
+        "0,0,0",
+        "--qd",
+        "0,0,0",
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let file = TempFile::new("bom-scenario.json", "\u{feff}{\"duration_s\": 0.05}");
+    let out = idlab(&["simulate", "--scenario", file.path()]);
+    assert!(out.status.success(), "{out:?}");
+}

@@ -6,6 +6,8 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::json_shape::{objects_where_expected, without_bom};
+
 use crate::model::ModelError;
 use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
 
@@ -68,6 +70,9 @@ struct LimitsFile {
     max: f64,
 }
 
+/// Where a robot file has objects (`json_shape`): serde would take arrays there by position.
+const ROBOT_OBJECTS: &[&str] = &["", "links[]", "links[].motor", "links[].limits"];
+
 /// Reads and validates a robot file. Unknown keys, wrong types and every check of
 /// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field.
 pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
@@ -77,6 +82,7 @@ pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
             max: crate::model::bounds::MAX_INPUT_BYTES,
         });
     }
+    let text = without_bom(text);
     let file: RobotFile = serde_json::from_str(text).map_err(|e| {
         let place = locate(text, e.line(), e.column());
         ModelError::Json {
@@ -87,6 +93,7 @@ pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
             },
         }
     })?;
+    objects_where_expected(text, ROBOT_OBJECTS).map_err(|message| ModelError::Json { message })?;
     let mut links = Vec::with_capacity(file.links.len());
     for (i, l) in file.links.into_iter().enumerate() {
         let n = i + 1;

@@ -6,6 +6,8 @@ mod error;
 mod joint_frame;
 #[cfg(feature = "serde")]
 pub mod json;
+#[cfg(feature = "serde")]
+pub(crate) mod json_shape;
 pub mod presets;
 mod robot;
 mod workspace;

@@ -31,6 +31,7 @@ pub use spec::{
     CircleSpec, ControllerKind, ControllerSpec, GainSet, PathSpec, ReferenceSpec, RobotPreset,
 };
 
+use crate::model::json_shape::{objects_where_expected, without_bom};
 use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec;
@@ -98,8 +99,16 @@ impl Default for Scenario {
     }
 }
 
+/// Where a scenario file has objects (`json_shape`): serde would take arrays there by position.
+const SCENARIO_OBJECTS: &[&str] = &[
+    "",
+    "plant",
+    "controller",
+    "reference.circle",
+    "reference.path",
+];
+
 impl Scenario {
-    /// A scenario from its JSON text.
     /// A scenario from its JSON text. An error names the field where the text goes wrong
     /// (`duration_s: invalid type: string "3", expected f64 at line 1 column 18`). Text past
     /// [`crate::model::bounds::MAX_INPUT_BYTES`] is refused unread.
@@ -113,7 +122,8 @@ impl Scenario {
                 ),
             });
         }
-        serde_json::from_str(text).map_err(|e| {
+        let text = without_bom(text);
+        let scenario = serde_json::from_str(text).map_err(|e| {
             let path = crate::model::json::json_path(text, e.line(), e.column());
             ScenarioError::Json {
                 message: if path.is_empty() {
@@ -122,7 +132,10 @@ impl Scenario {
                     format!("{path}: {e}")
                 },
             }
-        })
+        })?;
+        objects_where_expected(text, SCENARIO_OBJECTS)
+            .map_err(|message| ScenarioError::Json { message })?;
+        Ok(scenario)
     }
 
     /// The scenario as JSON text. Fails only for a non-finite number, which JSON cannot hold.
