@@ -136,7 +136,7 @@ impl ScriptApi {
         page.lab
             .load_scenario(&parsed)
             .map_err(|e| JsError::new(&e.to_string()))?;
-        page.stopped = None;
+        page.clear_stop();
         sheet::show_cells(&document, &page.lab)
             .map_err(|e| JsError::new(&format!("loadScenario: {e}")))?;
         outputs::show_kinematics(&document, &page.lab);

@@ -103,13 +103,22 @@ impl Page {
         }
     }
 
-    /// Back to rest, the error cleared.
+    /// Back to rest, the error cleared. A run that had stopped on an error starts again (as its
+    /// banner says); a run the student paused stays paused.
     pub fn reset(&mut self) {
         self.lab.reset();
-        self.stopped = None;
+        self.clear_stop();
         self.notice = None;
         self.pending_s = 0.0;
         self.invalidate();
+    }
+
+    /// Forgets a stopped run's error (Reset, a new scenario) and lets the clock run again if
+    /// the error had stopped it.
+    pub fn clear_stop(&mut self) {
+        if self.stopped.take().is_some() {
+            self.running = true;
+        }
     }
 
     /// The sheet must be redrawn at the next refresh (something changed besides time).
@@ -194,6 +203,14 @@ mod tests {
         s.reset();
         assert!(s.stopped.is_none());
         assert_eq!(s.lab.session().t_s(), 0.0);
+        // The banner says "Press Reset to start again" (the reliability review's L7: Reset
+        // used to leave the clock paused).
+        assert!(s.running, "Reset starts a stopped run again");
+        assert!(s.tick(0.1, clock), "time moves after Reset");
+        // Paused by the student, Reset keeps the pause.
+        s.toggle_running();
+        s.reset();
+        assert!(!s.running, "a pause is the student's choice");
     }
 
     #[test]

@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 use core::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+use crate::model::{box_inertia, JointKind, Limits, Link, ModelError, Motor, Robot};
 
 /// Gravity in the lab script's model, m/s^2 (the SimTwo engine itself uses 9.81).
 pub const G_SCRIPT: f64 = 9.8;
@@ -69,7 +69,16 @@ pub fn scara(orientation: Orientation) -> Robot {
 }
 
 /// [`scara`] with gravity of magnitude `g` (9.81 for the SimTwo engine's plant).
+///
+/// # Panics
+/// If `g` is not a finite number within [`crate::model::bounds::G_MAX`] ([`scara_plant`]
+/// returns that as an error instead).
 pub fn scara_with_gravity(orientation: Orientation, g: f64) -> Robot {
+    try_scara_with_gravity(orientation, g).expect("the SCARA preset is valid for a finite g")
+}
+
+/// [`scara_with_gravity`], refusing a bad `g` with the error [`Robot::new`] gives.
+fn try_scara_with_gravity(orientation: Orientation, g: f64) -> Result<Robot, ModelError> {
     let link = |joint, a: f64, alpha, mass: f64, com: Vector3<f64>, size| Link {
         joint,
         theta: 0.0,
@@ -115,7 +124,7 @@ pub fn scara_with_gravity(orientation: Orientation, g: f64) -> Robot {
         Orientation::Horizontal => "scara-horizontal",
         Orientation::Vertical => "scara-vertical",
     };
-    Robot::new(name, orientation.gravity(g), links).expect("the SCARA preset is valid")
+    Robot::new(name, orientation.gravity(g), links)
 }
 
 /// A planar two-link arm moving in a vertical plane (gravity along -y0): two 1 m, 1 kg rods
@@ -326,7 +335,7 @@ pub fn scara_plant(
     orientation: Orientation,
     options: PlantOptions,
 ) -> Result<Robot, crate::model::ModelError> {
-    let base = scara_with_gravity(orientation, options.g);
+    let base = try_scara_with_gravity(orientation, options.g)?;
     let mut links: Vec<Link> = base.links().to_vec();
     for link in links.iter_mut() {
         if !options.coulomb {

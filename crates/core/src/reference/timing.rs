@@ -56,12 +56,17 @@ pub(super) fn task_motion(path: &TaskPath, t: f64) -> Motion {
             )
         }
         TaskPath::Polyline { points, times, .. } => {
-            let last = points.len() - 1;
-            let seg = times
+            // `Reference::task` builds n >= 2 points with n times; a hand-built path that is
+            // shorter holds its first point (or the origin) instead of indexing past its end.
+            let n = points.len().min(times.len());
+            if n < 2 {
+                return (points.first().copied().unwrap_or([0.0; 3]), [0.0; 3], [0.0; 3]);
+            }
+            let seg = times[..n]
                 .iter()
                 .rposition(|&start| t >= start)
                 .unwrap_or(0)
-                .min(last - 1);
+                .min(n - 2);
             let (t0, t1) = (times[seg], times[seg + 1]);
             line(points[seg], points[seg + 1], quintic(t, t0, t1 - t0))
         }

@@ -21,11 +21,13 @@ pub struct MotorOutput {
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
     let r = motor.gear_ratio;
-    let voltage = v_ref.clamp(-motor.v_max, motor.v_max);
+    // min/max rather than clamp: a NaN (or a negative step) passes through to the session's
+    // state check, which names it, instead of panicking here.
+    let voltage = v_ref.max(-motor.v_max).min(motor.v_max);
     let free = (voltage - motor.kb * r * w) / motor.resistance;
-    let mut current = free.clamp(-motor.i_max, motor.i_max);
+    let mut current = free.max(-motor.i_max).min(motor.i_max);
     let step = motor.current_rate_max * dt_s;
-    current = current.clamp(i_prev_a - step, i_prev_a + step);
+    current = current.max(i_prev_a - step).min(i_prev_a + step);
     let saturated = v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max;
     MotorOutput {
         voltage,
