@@ -85,5 +85,8 @@ fn a_hand_built_polyline_too_short_for_its_segments_holds_its_first_point() {
     };
     let reference = Reference::task(&model, path, Elbow::Positive).unwrap();
     let end = reference.task_point(reference.end_s() + 1.0).unwrap();
-    assert!((end[0] - 0.5).abs() < 1e-12 && (end[1] - 0.3).abs() < 1e-12, "{end:?}");
+    assert!(
+        (end[0] - 0.5).abs() < 1e-12 && (end[1] - 0.3).abs() < 1e-12,
+        "{end:?}"
+    );
 }

@@ -18,6 +18,7 @@ use idlab_core::lab::{Button, Cell, Cells, Readouts};
 use wasm_bindgen::prelude::*;
 
 use crate::dom;
+use crate::format::without_position;
 use crate::outputs;
 use crate::page::Page;
 use crate::sheet;
@@ -128,8 +129,18 @@ impl ScriptApi {
     pub fn load_scenario(&self, scenario: JsValue) -> Result<(), JsError> {
         let parsed = match scenario.as_string() {
             Some(text) => Scenario::from_json(&text).map_err(|e| JsError::new(&e.to_string()))?,
-            None => serde_wasm_bindgen::from_value::<Scenario>(scenario)
-                .map_err(|e| JsError::new(&format!("scenario: {e}")))?,
+            None => {
+                // An object: read as its JSON text, so that an error names the field as the
+                // file's do (`plant.g: ...`), without the position in a text nobody wrote.
+                let text = js_sys::JSON::stringify(&scenario)
+                    .ok()
+                    .and_then(|t| t.as_string())
+                    .ok_or_else(|| {
+                        JsError::new("scenario: neither JSON text nor an object JSON can hold")
+                    })?;
+                Scenario::from_json(&text)
+                    .map_err(|e| JsError::new(without_position(&e.to_string())))?
+            }
         };
         let document = document()?;
         let mut page = self.page.borrow_mut();

@@ -59,9 +59,42 @@ pub fn speed_text(speed: f64) -> String {
     format!("{speed:.1}x")
 }
 
+/// A JSON error message without its trailing ` at line L column C`: for text the page made
+/// itself (a script's object turned into JSON), where the position means nothing to the
+/// caller and the field path at the front says where.
+pub fn without_position(message: &str) -> &str {
+    let Some(at) = message.rfind(" at line ") else {
+        return message;
+    };
+    let rest = &message[at + " at line ".len()..];
+    let mut parts = rest.splitn(2, " column ");
+    let numbers =
+        |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
+    if numbers(parts.next()) && numbers(parts.next()) {
+        &message[..at]
+    } else {
+        message
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_position_is_dropped_only_when_it_is_one() {
+        let m = "duration_s: invalid type: string \"3\", expected f64 at line 1 column 18";
+        assert_eq!(
+            without_position(m),
+            "duration_s: invalid type: string \"3\", expected f64"
+        );
+        assert_eq!(without_position("no position here"), "no position here");
+        assert_eq!(without_position("at line 3 column x"), "at line 3 column x");
+        assert_eq!(
+            without_position("x at line  column 2"),
+            "x at line  column 2"
+        );
+    }
 
     #[test]
     fn fixed_rounds_and_drops_the_sign_of_zero() {

@@ -393,6 +393,16 @@ fn the_page_survives_a_student_at_its_worst() {
         );
         assert_eq!(page.borrow().lab.session().t_s(), t, "{bad}: the run stays");
     }
+    // The same as objects: the error names the field, and no line of a text nobody wrote.
+    for (bad, field) in [
+        (r#"{"duration_s": "3"}"#, "duration_s"),
+        (r#"{"plant": {"g": "x"}}"#, "plant.g"),
+        (r#"[null, "scara-horizontal"]"#, "JSON array"),
+    ] {
+        let object = js_sys::JSON::parse(bad).expect("test JSON");
+        let e = api("loadScenario", &[object]).expect_err(bad);
+        assert!(e.contains(field) && !e.contains(" line "), "{bad}: {e}");
+    }
     // Still answering: Reset, a good scenario and a short run behave as on a fresh page.
     click(Control::SimReset);
     assert!(page.borrow().stopped.is_none(), "Reset clears a stop");

@@ -60,7 +60,11 @@ pub(super) fn task_motion(path: &TaskPath, t: f64) -> Motion {
             // shorter holds its first point (or the origin) instead of indexing past its end.
             let n = points.len().min(times.len());
             if n < 2 {
-                return (points.first().copied().unwrap_or([0.0; 3]), [0.0; 3], [0.0; 3]);
+                return (
+                    points.first().copied().unwrap_or([0.0; 3]),
+                    [0.0; 3],
+                    [0.0; 3],
+                );
             }
             let seg = times[..n]
                 .iter()
