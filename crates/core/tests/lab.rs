@@ -3,6 +3,8 @@
 
 use idlab_core::control::CommandKind;
 use idlab_core::lab::{Button, Cell, Lab, Mode, Switch};
+use idlab_core::presets::{Orientation, PlantOptions};
+use idlab_core::SessionConfig;
 
 /// Page ids parse at the boundary; the lab takes the typed controls.
 fn cell(id: &str) -> Cell {
@@ -15,10 +17,14 @@ fn button(id: &str) -> Button {
 
 const TENTH_DEGREE: f64 = 0.1;
 
+/// The vertical SCARA: RotUp at 90 deg and the Vertical cell on, at rest at q = 0.
 fn vertical_lab(friction: bool) -> Lab {
-    let mut lab = Lab::new();
-    lab.set_vertical(true).unwrap();
-    lab.set_friction(friction).unwrap();
+    let options = PlantOptions {
+        coulomb: friction,
+        ..PlantOptions::default()
+    };
+    let lab = Lab::configured(Orientation::Vertical, options, SessionConfig::default()).unwrap();
+    assert_eq!(lab.rot_up_rad(), std::f64::consts::FRAC_PI_2);
     lab
 }
 
@@ -45,19 +51,29 @@ fn id_on_brings_the_errors_below_a_tenth_of_a_degree_in_vertical_orientation() {
 }
 
 #[test]
-fn pid_alone_droops_under_gravity_and_vertical_switches_it() {
+fn pid_alone_droops_under_gravity_and_rot_up_turns_it_away() {
+    // Was: Change Ref with ID off sent the set point to the PIDs, and Vertical turned the
+    // robot. In the seed's Control procedure Change Ref does nothing while ID is off and IK
+    // is what drives the PIDs to a point; RotUp turns the robot, Vertical only picks phi.
     let mut lab = vertical_lab(true);
-    lab.press(button("change-ref")).unwrap();
+    for (id, v) in [("ik-x", "0.6"), ("ik-y", "0.4"), ("ik-z", "0")] {
+        lab.set_cell(cell(id), v).unwrap();
+    }
+    lab.press(button("ik-go")).unwrap();
     assert_eq!(lab.mode(), Mode::Pid);
     lab.advance(10.0).unwrap();
-    let droop = -lab.readouts().error[0];
+    let target = lab.pid_target();
+    let q = lab.session().q();
+    let droop = (target[0] - q[0]).to_degrees();
     assert!((7.0..8.5).contains(&droop), "joint 1 droops {droop} deg");
-    // Horizontal: no gravity on the revolute joints, the PID gets there (within friction).
-    lab.set_vertical(false).unwrap();
+    // Horizontal (RotUp 0): no gravity on the revolute joints, the PID gets there (within
+    // friction).
+    lab.set_cell(cell("rotup"), "0").unwrap();
+    lab.press(button("rotup-set")).unwrap();
     lab.advance(10.0).unwrap();
-    let e = lab.readouts().error;
+    let q = lab.session().q();
+    let e = [target[0] - q[0], target[1] - q[1]].map(f64::to_degrees);
     assert!(e[0].abs() < 0.5 && e[1].abs() < 0.5, "{e:?}");
-    assert_eq!(lab.readouts().phi[0], 0.0);
 }
 
 #[test]
@@ -84,9 +100,16 @@ fn bad_cells_are_refused_and_the_old_value_stays() {
     assert!(unknown.to_string().contains("no cell"), "{unknown}");
     lab.set_cell(cell("wn-2"), " 7.5 ").unwrap();
     assert_eq!(lab.cells().wn[1], 7.5);
-    // wn only takes effect at ID on or Change Ref.
+    // wn only takes effect at ID on or at Change Ref while ID is on (the seed's
+    // `if InvDynON AND RCButtonPressed(10, 9)`).
     assert_eq!(lab.active().wn[1], 5.0);
     lab.press(button("change-ref")).unwrap();
+    assert_eq!(
+        lab.active().wn[1],
+        5.0,
+        "Change Ref does nothing while ID is off"
+    );
+    lab.press(button("id-toggle")).unwrap();
     assert_eq!(lab.active().wn[1], 7.5);
     assert!("no-such-button".parse::<Button>().is_err());
 }

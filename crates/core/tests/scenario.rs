@@ -36,9 +36,9 @@ fn an_empty_object_is_the_default_and_json_round_trips() {
         exact_model: true,
         controller: ControllerSpec {
             kind: ControllerKind::Pid,
-            gains: GainSet::Simtwo,
+            gains: GainSet::CriticallyDamped,
             kd: Some(vec![1.0, 2.0, 0.5]),
-            derivative: Derivative::Simtwo,
+            derivative: Some(Derivative::PhysicsStep),
             ..ControllerSpec::default()
         },
         reference: ReferenceSpec::Circle(CircleSpec {
@@ -284,11 +284,11 @@ fn pid_gains_and_options() {
         },
         ..Scenario::default()
     };
+    // The default PID is the scene's as the lab ran it: Kd (25, 50, 1) per sample.
     let session = s.build().unwrap();
     let model = presets::scara_model(Orientation::Vertical);
-    let expected = PidGains::critically_damped(&model, &[3.0, 4.0, 5.0], &[0.0; 3]);
     assert!(
-        matches!(session.controller(), Controller::Pid(p) if p.gains == expected && p.derivative == Derivative::Textbook)
+        matches!(session.controller(), Controller::Pid(p) if p.gains == PidGains::simtwo() && p.derivative == Derivative::PerSample)
     );
     // The PID samples (and the log records) every 10 ms, and the log keeps the whole run.
     let run = s.run().unwrap();
@@ -302,7 +302,7 @@ fn pid_gains_and_options() {
             kind: ControllerKind::Pid,
             gains: GainSet::Simtwo,
             ki: Some(vec![0.5, 0.5, 0.5]),
-            derivative: Derivative::Simtwo,
+            derivative: Some(Derivative::PhysicsStep),
             ..ControllerSpec::default()
         },
         ..Scenario::default()
@@ -312,21 +312,25 @@ fn pid_gains_and_options() {
         Controller::Pid(p) => {
             assert_eq!(p.gains.kd, [25.0, 50.0, 1.0]);
             assert_eq!(p.gains.ki, [0.5; 3]);
-            assert_eq!(p.derivative, Derivative::Simtwo);
+            assert_eq!(p.derivative, Derivative::PhysicsStep);
         }
         other => panic!("{other:?}"),
     }
-    // Explicit Kp with the default set: Kd follows it.
+    // Explicit Kp with the critically damped set: Kd follows it, and the set's derivative is
+    // the textbook one unless the file names another.
     let s = Scenario {
         controller: ControllerSpec {
             kind: ControllerKind::Pid,
+            gains: GainSet::CriticallyDamped,
             kp: Some(vec![6.0, 8.0, 10.0]),
             ..ControllerSpec::default()
         },
         ..Scenario::default()
     };
     let expected = PidGains::critically_damped(&model, &[6.0, 8.0, 10.0], &[0.0; 3]);
-    assert!(matches!(s.build().unwrap().controller(), Controller::Pid(p) if p.gains == expected));
+    assert!(
+        matches!(s.build().unwrap().controller(), Controller::Pid(p) if p.gains == expected && p.derivative == Derivative::Textbook)
+    );
 }
 
 #[test]

@@ -5,6 +5,7 @@
 
 use idlab_core::control::{
     CommandKind, ComputedTorque, Controller, GravityCompensation, Manual, Pid, PidGains, TaskSpace,
+    PID_PERIOD_S, SIMTWO_KD, SIMTWO_KP,
 };
 use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::{Reference, TaskPath};
@@ -48,6 +49,13 @@ fn error(s: &Session) -> Vec<f64> {
         .collect()
 }
 
+/// A PID with the textbook derivative (for idlab's critically damped Kd, in V s/rad).
+fn textbook_pid(gains: PidGains) -> Pid {
+    let mut pid = Pid::new(gains);
+    pid.derivative = idlab_core::control::Derivative::Textbook;
+    pid
+}
+
 fn ct(wn: f64) -> Controller {
     Controller::ComputedTorque(ComputedTorque::new(&[wn; 3]))
 }
@@ -59,58 +67,70 @@ fn volt_gain(robot: &Robot, k: usize) -> f64 {
 }
 
 #[test]
-fn pid_droops_by_the_fixed_point_its_gains_predict_under_gravity() {
+fn pid_droops_by_the_fixed_point_its_gains_predict_under_gravity_with_either_derivative() {
+    use idlab_core::control::Derivative;
     let v = Orientation::Vertical;
     let plant = presets::scara_plant(v, PlantOptions::default()).unwrap();
     let model = presets::scara_model(v);
-    let reference = set_point(&model);
-    let gains = PidGains::critically_damped(&model, &[3.0, 4.0, 5.0], &START);
-    let mut s = session(
-        plant.clone(),
-        model.clone(),
-        Controller::Pid(Pid::new(gains.clone())),
-        reference,
-        0.04,
-    );
-    s.run_for(10.0).unwrap();
-    let q_d = s.reference_sample().q.clone();
-    // The fixed point e = phi(q_d - e) / (Kp K) with the plant's gravity (e = q_d - q).
-    let mut ws = Workspace::new(&plant);
-    let e = idlab_core::control::pid_droop(&plant, &q_d, &gains.kp);
-    let got = error(&s);
-    // At rest each joint's friction makes up the difference between gravity and the motor,
-    // and that takes no more than Fc ...
-    forward_kinematics(&plant, &mut ws, s.q());
-    gravity_torque(&plant, &mut ws);
-    assert!(
-        s.qd().iter().all(|v| v.abs() < 1e-6),
-        "not at rest: {:?}",
-        s.qd()
-    );
-    for k in 0..2 {
-        let friction = ws.phi[k] - s.motors()[k].torque;
-        let fc = plant.links()[k].motor.coulomb;
-        assert!(
-            friction.abs() <= fc * 1.02,
-            "joint {}: friction {friction} > Fc {fc}",
-            k + 1
+    // The lab's PID (the scene's gains, per-sample derivative) and idlab's option (critically
+    // damped Kd, textbook derivative): the droop depends on Kp only.
+    let scene = Pid::new(PidGains::simtwo());
+    let mut textbook = Pid::new(PidGains::critically_damped(
+        &model,
+        &[3.0, 4.0, 5.0],
+        &START,
+    ));
+    textbook.derivative = Derivative::Textbook;
+    assert_eq!(scene.derivative, Derivative::PerSample, "the default");
+    for pid in [scene, textbook] {
+        let gains = pid.gains.clone();
+        let mut s = session(
+            plant.clone(),
+            model.clone(),
+            Controller::Pid(pid),
+            set_point(&model),
+            0.04,
         );
-    }
-    // ... so the droop is the fixed point, give or take Fc / (Kp K) and the slope of phi.
-    for k in 0..2 {
-        let band = plant.links()[k].motor.coulomb / (gains.kp[k] * volt_gain(&plant, k));
-        let droop = -got[k];
+        s.run_for(10.0).unwrap();
+        let q_d = s.reference_sample().q.clone();
+        // The fixed point e = phi(q_d - e) / (Kp K) with the plant's gravity (e = q_d - q).
+        let mut ws = Workspace::new(&plant);
+        let e = idlab_core::control::pid_droop(&plant, &q_d, &gains.kp);
+        let got = error(&s);
+        // At rest each joint's friction makes up the difference between gravity and the
+        // motor, and that takes no more than Fc ...
+        forward_kinematics(&plant, &mut ws, s.q());
+        gravity_torque(&plant, &mut ws);
         assert!(
-            (droop - e[k]).abs() <= 1.5 * band,
-            "joint {}: droop {:.3} deg, fixed point {:.3} deg, band {:.3} deg",
-            k + 1,
-            droop.to_degrees(),
-            e[k].to_degrees(),
-            band.to_degrees()
+            s.qd().iter().all(|v| v.abs() < 1e-6),
+            "not at rest: {:?}",
+            s.qd()
         );
+        for k in 0..2 {
+            let friction = ws.phi[k] - s.motors()[k].torque;
+            let fc = plant.links()[k].motor.coulomb;
+            assert!(
+                friction.abs() <= fc * 1.02,
+                "joint {}: friction {friction} > Fc {fc}",
+                k + 1
+            );
+        }
+        // ... so the droop is the fixed point, give or take Fc / (Kp K) and the slope of phi.
+        for k in 0..2 {
+            let band = plant.links()[k].motor.coulomb / (gains.kp[k] * volt_gain(&plant, k));
+            let droop = -got[k];
+            assert!(
+                (droop - e[k]).abs() <= 1.5 * band,
+                "joint {}: droop {:.3} deg, fixed point {:.3} deg, band {:.3} deg",
+                k + 1,
+                droop.to_degrees(),
+                e[k].to_degrees(),
+                band.to_degrees()
+            );
+        }
+        // About 7.6 and 2.0 degrees here.
+        assert!((6.5..8.5).contains(&e[0].to_degrees()) && (1.5..2.5).contains(&e[1].to_degrees()));
     }
-    // About 7.6 and 2.0 degrees here.
-    assert!((6.5..8.5).contains(&e[0].to_degrees()) && (1.5..2.5).contains(&e[1].to_degrees()));
 }
 
 /// Largest departure of the logged error from e0 (1 + wn t) exp(-wn t), relative to e0.
@@ -254,12 +274,15 @@ fn friction_leaves_computed_torque_inside_its_dead_band_and_a_larger_wn_shrinks_
         }
         e
     };
+    // wn 8, not 15 (as before the motor's braking current in torque mode was slewed and
+    // clamped, as in SimTwo): past |qd| = Imax R / Kb = 4.29 rad/s the plant brakes less than
+    // the model's B qd assumes, and from wn of about 8.5 on this step that feeds the run.
     let small = final_state(WN);
-    let large = final_state(3.0 * WN);
+    let large = final_state(1.6 * WN);
     let norm = |e: &[f64]| e.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(
-        norm(&large) < norm(&small) / 4.0,
-        "wn 15: {large:?} vs wn 5: {small:?}"
+        norm(&large) < norm(&small) / 2.0,
+        "wn 8: {large:?} vs wn 5: {small:?}"
     );
     // The size is about Fc / (M_kk wn^2): joint 2's band at wn = 5 is about 2.6 degrees.
     let model = presets::scara_model(v);
@@ -354,7 +377,7 @@ fn circle_error(controller: Controller, coulomb: bool, payload_kg: f64) -> f64 {
 fn computed_torque_tracks_a_circle_ten_times_better_than_pid_and_a_payload_narrows_the_gap() {
     let model = presets::scara_model(Orientation::Vertical);
     let pid = || {
-        Controller::Pid(Pid::new(PidGains::critically_damped(
+        Controller::Pid(textbook_pid(PidGains::critically_damped(
             &model,
             &[3.0, 4.0, 5.0],
             &START,
@@ -534,28 +557,92 @@ fn a_diverging_run_stops_with_the_joint_and_the_time_and_reset_recovers() {
     assert!(s.q().iter().all(|q| q.is_finite()));
 }
 
-#[test]
-fn the_scenes_derivative_gains_chatter_instead_of_settling() {
+/// The scene's PID from q = 0 towards the set point, with the scene's Kd read as `form`.
+fn scene_pid_run(form: idlab_core::control::Derivative, seconds: f64) -> Session {
     let v = Orientation::Vertical;
     let model = presets::scara_model(v);
     let plant = presets::scara_plant(v, PlantOptions::default()).unwrap();
+    let mut pid = Pid::new(PidGains::simtwo());
+    pid.derivative = form;
     let mut s = session(
         plant,
         model.clone(),
-        Controller::Pid(Pid::new(PidGains::simtwo())),
+        Controller::Pid(pid),
         set_point(&model),
         0.04,
     );
-    s.run_for(5.0).unwrap();
-    // Over the last second joint 1's voltage keeps hitting both limits.
-    let log = s.log();
-    let cv = log.column(LogColumn::Voltage);
-    let late: Vec<f64> = log.rows().filter(|r| r[0] > 4.0).map(|r| r[cv]).collect();
-    let highs = late.iter().filter(|v| **v >= 23.9).count();
-    let lows = late.iter().filter(|v| **v <= -23.9).count();
+    s.run_for(seconds).unwrap();
+    s
+}
+
+#[test]
+fn the_scenes_kd_per_sample_settles_and_read_per_second_chatters() {
+    // Was: "the scene's derivative gains chatter instead of settling", which read Kd (25, 50,
+    // 1) as textbook V s/rad gains. SimTwo's CalcPID of the lab's build differences two 10 ms
+    // samples without dividing by time (seed's scene, `kd='25'`...): per sample, it settles.
+    use idlab_core::control::Derivative;
+    let late_limits = |s: &Session| {
+        let log = s.log();
+        let cv = log.column(LogColumn::Voltage);
+        let late: Vec<f64> = log.rows().filter(|r| r[0] > 4.0).map(|r| r[cv]).collect();
+        let highs = late.iter().filter(|v| **v >= 23.9).count();
+        let lows = late.iter().filter(|v| **v <= -23.9).count();
+        (highs, lows)
+    };
+    let per_second = scene_pid_run(Derivative::Textbook, 5.0);
+    let (highs, lows) = late_limits(&per_second);
     assert!(
         highs > 5 && lows > 5,
-        "{highs} samples at +24 V, {lows} at -24 V"
+        "read per second: {highs} samples at +24 V, {lows} at -24 V"
+    );
+    let per_sample = scene_pid_run(Derivative::PerSample, 5.0);
+    assert_eq!(
+        late_limits(&per_sample),
+        (0, 0),
+        "per sample: no saturation"
+    );
+    assert!(per_sample.qd().iter().all(|v| v.abs() < 1e-3));
+    // Per sample is the textbook derivative with Kd T: the same run to round-off.
+    let v = Orientation::Vertical;
+    let model = presets::scara_model(v);
+    let plant = presets::scara_plant(v, PlantOptions::default()).unwrap();
+    let mut pid = Pid::new(PidGains {
+        kd: SIMTWO_KD.iter().map(|kd| kd * PID_PERIOD_S).collect(),
+        ..PidGains::simtwo()
+    });
+    pid.derivative = Derivative::Textbook;
+    let mut textbook = session(
+        plant,
+        model.clone(),
+        Controller::Pid(pid),
+        set_point(&model),
+        0.04,
+    );
+    textbook.run_for(5.0).unwrap();
+    for k in 0..3 {
+        assert!((textbook.q()[k] - per_sample.q()[k]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn the_first_pid_sample_after_a_set_point_step_kicks_joint_2_to_the_24_v_limit() {
+    // SimTwo keeps ek_1 across a new reference: the first sample's derivative is Kd times the
+    // whole step of the error, Kd2 (e - 0) = 50 * 1.9 V for joint 2 (step from q = 0 to the
+    // IK of the set point), far past Vmax, so the first voltage is the 24 V limit.
+    use idlab_core::control::Derivative;
+    let s = scene_pid_run(Derivative::PerSample, 0.005);
+    let log = s.log();
+    let (cv, cqd) = (
+        log.column(LogColumn::Voltage),
+        log.column(LogColumn::QDesired),
+    );
+    let first = log.row(0);
+    let kick = SIMTWO_KP[1] * first[cqd + 1] + SIMTWO_KD[1] * first[cqd + 1];
+    assert!(kick.abs() > 24.0, "the unclamped kick {kick} V");
+    assert_eq!(
+        first[cv + 1],
+        24.0_f64.copysign(kick),
+        "joint 2's first voltage"
     );
 }
 
@@ -726,8 +813,9 @@ fn the_table_stops_the_pen_at_the_end_of_its_travel() {
 }
 
 #[test]
-fn simtwos_derivative_quirk_is_a_tenfold_kd() {
-    // Dividing by the 1 ms physics step at a 10 ms PID period: the same run as ten times Kd.
+fn the_physics_step_derivative_is_a_tenfold_textbook_kd() {
+    // SimTwo's 2022 form, dividing by the 1 ms physics step at a 10 ms PID period: the same
+    // run as ten times the textbook Kd.
     use idlab_core::control::Derivative;
     let v = Orientation::Vertical;
     let model = presets::scara_model(v);
@@ -750,7 +838,7 @@ fn simtwos_derivative_quirk_is_a_tenfold_kd() {
         s.run_for(2.0).unwrap();
         s.q().to_vec()
     };
-    let quirk = run([0.02, 0.01, 0.005], Derivative::Simtwo);
+    let quirk = run([0.02, 0.01, 0.005], Derivative::PhysicsStep);
     let tenfold = run([0.2, 0.1, 0.05], Derivative::Textbook);
     let nominal = run([0.02, 0.01, 0.005], Derivative::Textbook);
     for k in 0..3 {

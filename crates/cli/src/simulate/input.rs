@@ -161,10 +161,10 @@ pub(super) fn scenario(a: &SimulateArgs) -> Result<(Scenario, Provenance), Input
         }
     }
     if let Some(d) = &a.derivative {
-        s.controller.derivative = match d.as_str() {
-            "simtwo" => idlab_core::control::Derivative::Simtwo,
-            _ => idlab_core::control::Derivative::Textbook,
-        };
+        // The parser took only the names the core knows.
+        if let Some(form) = idlab_core::control::Derivative::from_name(d) {
+            s.controller.derivative = Some(form);
+        }
     }
     if let Some(e) = &a.elbow {
         s.elbow = if e == "positive" {

@@ -50,22 +50,25 @@ pub struct SimulateArgs {
     /// x,y,z (task space) [default: 5,5,5].
     #[arg(long, allow_hyphen_values = true, value_name = "W1,W2,W3")]
     wn: Option<String>,
-    /// The PID's gain set: the scene's Kp with critically damped Kd, or the scene's own
-    /// Kd (25, 50, 1), unstable at 10 ms [default: default].
-    #[arg(long, value_parser = PossibleValuesParser::new(["default", "simtwo"]))]
+    /// The PID's gain set: the scene's own, Kp (3, 4, 5) and Kd (25, 50, 1), the PID the lab
+    /// ran; or idlab's critically damped Kd (V s/rad, meant for --derivative textbook)
+    /// [default: simtwo].
+    #[arg(long, value_parser = PossibleValuesParser::new(["simtwo", "critically-damped"]))]
     gains: Option<String>,
-    /// PID proportional gains, V/rad or V/m (with the default set, Kd follows them).
+    /// PID proportional gains, V/rad or V/m (with critically-damped, Kd follows them).
     #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
     kp: Option<String>,
-    /// PID integral gains, V/(rad s) [default: 0,0,0].
+    /// PID integral gains, per sample (V/(rad s) with the textbook derivative) [default: 0,0,0].
     #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
     ki: Option<String>,
-    /// PID derivative gains, V s/rad.
+    /// PID derivative gains: per sample, V per rad of error change over one 10 ms sample (V s/rad
+    /// with the textbook derivative).
     #[arg(long, allow_hyphen_values = true, value_name = "K1,K2,K3")]
     kd: Option<String>,
-    /// The PID's derivative: over its 10 ms period, or over the 1 ms physics step (SimTwo's
-    /// quirk) [default: textbook].
-    #[arg(long, value_parser = PossibleValuesParser::new(["textbook", "simtwo"]))]
+    /// The PID's derivative: per-sample, Kd (e_k - e_k-1) as SimTwo's CalcPID in the lab's
+    /// 2021 build; textbook, over the 10 ms period; physics-step, over the 1 ms physics step
+    /// (SimTwo's 2022 change) [default: per-sample].
+    #[arg(long, value_parser = PossibleValuesParser::new(["per-sample", "textbook", "physics-step"]))]
     derivative: Option<String>,
     /// Set point of the pen tip, m [default: 0.6,0.4,0].
     #[arg(

@@ -7,20 +7,52 @@ use super::{Command, CommandKind, ControlInput};
 use crate::math::sqrt;
 use crate::model::Robot;
 
-/// How the derivative term is formed.
+/// How the derivative term is formed from two PID samples e_k, e_{k-1}, T = the PID period.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Derivative {
-    /// (e_k - e_{k-1}) / T, T the PID period.
+    /// Kd (e_k - e_{k-1}) with no division by any time: SimTwo's `CalcPID` as the lab ran it
+    /// (the April 2021 build; `dek := ek - PID.ek_1`), so Kd is a per-sample gain (the scene's
+    /// 25 V per rad of change over one 10 ms sample = 0.25 V s/rad as a textbook gain).
     #[default]
+    #[cfg_attr(feature = "serde", serde(rename = "per-sample"))]
+    PerSample,
+    /// Kd (e_k - e_{k-1}) / T, a textbook discrete derivative (Kd in V s/rad).
+    #[cfg_attr(feature = "serde", serde(rename = "textbook"))]
     Textbook,
-    /// SimTwo's quirk: the difference divided by the 1 ms physics step although the PID runs
-    /// every 10 ms, which makes the effective Kd ten times the nominal one.
-    Simtwo,
+    /// Kd (e_k - e_{k-1}) / dt with dt the 1 ms physics step, although the PID runs every
+    /// 10 ms: SimTwo's March 2022 change, which the lab never ran (100 times its per-sample Kd).
+    #[cfg_attr(feature = "serde", serde(rename = "physics-step"))]
+    PhysicsStep,
 }
 
-/// Per-joint gains: V/rad (V/m), V/(rad s), V s/rad.
+impl Derivative {
+    /// Every form, in the order of [`Derivative::NAMES`].
+    pub const ALL: [Derivative; 3] = [
+        Derivative::PerSample,
+        Derivative::Textbook,
+        Derivative::PhysicsStep,
+    ];
+    /// The names the scenario file and the command line take.
+    pub const NAMES: &'static str = "per-sample, textbook, physics-step";
+
+    /// The name as the scenario file and the command line write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Derivative::PerSample => "per-sample",
+            Derivative::Textbook => "textbook",
+            Derivative::PhysicsStep => "physics-step",
+        }
+    }
+
+    /// The form with this name, if any.
+    pub fn from_name(name: &str) -> Option<Derivative> {
+        Derivative::ALL.into_iter().find(|d| d.name() == name)
+    }
+}
+
+/// Per-joint gains: Kp in V/rad (V/m), Ki in V per (rad sample) or V/(rad s), Kd in V per rad
+/// of change per sample or V s/rad, as the [`Derivative`] form reads them.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PidGains {
@@ -36,15 +68,14 @@ pub struct PidGains {
 pub const PID_PERIOD_S: f64 = 0.01;
 /// The scene's proportional gains (Joint1, Joint2, SlideZ), V/rad and V/m.
 pub const SIMTWO_KP: [f64; 3] = [3.0, 4.0, 5.0];
-/// The scene's derivative gains, V s/rad (past the discrete stability limit of joints 1 and 2
-/// at 10 ms in a faithful motor model; see [`PidGains::simtwo`]).
+/// The scene's derivative gains (Joint1, Joint2, SlideZ): per-sample gains, V per rad (V per
+/// m) of error change over one 10 ms sample ([`Derivative::PerSample`]); as textbook gains
+/// over 10 ms they are 0.25, 0.5 and 0.01 V s/rad, and the loop is stable.
 pub const SIMTWO_KD: [f64; 3] = [25.0, 50.0, 1.0];
 
 impl PidGains {
-    /// The scene's gain set: Kp (3, 4, 5), Ki 0, Kd (25, 50, 1). Sampled every 10 ms, joints
-    /// 1 and 2 with these Kd are unstable: the derivative feedback per sample,
-    /// r Km Kd T / (R M_kk), is far above the limit of 2 a one-sample loop allows, so the
-    /// voltage chatters between its limits instead of settling.
+    /// The scene's gain set: Kp (3, 4, 5), Ki 0, Kd (25, 50, 1), the lab's PID when read with
+    /// the per-sample derivative ([`Derivative::PerSample`], the default).
     pub fn simtwo() -> PidGains {
         PidGains {
             kp: SIMTWO_KP.to_vec(),
@@ -53,9 +84,10 @@ impl PidGains {
         }
     }
 
-    /// Kp as given, Ki = 0, and the Kd that makes each joint's nominal single-joint model
-    /// J s^2 + (B + K Kd) s + K Kp (K = r Km / R volts to torque, J = M_kk(q0),
-    /// B = r^2 (Bm + Kb Km / R)) critically damped: Kd = max(0, (2 sqrt(J K Kp) - B) / K).
+    /// Kp as given, Ki = 0, and the textbook Kd (V s/rad, for [`Derivative::Textbook`]) that
+    /// makes each joint's nominal single-joint model J s^2 + (B + K Kd) s + K Kp
+    /// (K = r Km / R volts to torque, J = M_kk(q0), B = r^2 (Bm + Kb Km / R)) critically damped:
+    /// Kd = max(0, (2 sqrt(J K Kp) - B) / K). An option of idlab's own, not the lab's.
     pub fn critically_damped(model: &Robot, kp: &[f64], q0: &[f64]) -> PidGains {
         let mass = super::mass_diagonal_at(model, q0);
         let kd = model
@@ -77,8 +109,11 @@ impl PidGains {
     }
 }
 
-/// Independent joint PID: V = Kp e + Ki integral(e) + Kd de/dt, e = q_d - q, clamped to
-/// +-Vmax, with conditional integration (the integral stops while the output saturates).
+/// Independent joint PID, SimTwo's `CalcPID`: e_k = q_d - q, S_k = S_{k-1} + e_k (times T for
+/// the textbook form), m = Kp e_k + Ki S_k + Kd de_k, and SimTwo's anti-windup: when
+/// |m| >= Vmax the sample's integral step is undone and m is clamped to +-Vmax. The previous
+/// error starts at 0 and is kept across reference changes (SimTwo keeps `ek_1`), so a step of
+/// the set point gives one derivative kick.
 #[derive(Debug, Clone)]
 pub struct Pid {
     /// Gains per joint.
@@ -87,60 +122,67 @@ pub struct Pid {
     pub period_s: f64,
     /// Derivative form.
     pub derivative: Derivative,
-    /// The physics step the SimTwo quirk divides by, s.
+    /// The physics step [`Derivative::PhysicsStep`] divides by, s.
     pub physics_dt_s: f64,
     integral: Vec<f64>,
     previous_error: Vec<f64>,
-    started: bool,
 }
 
 impl Pid {
-    /// A PID with these gains at SimTwo's 10 ms period.
+    /// A PID with these gains at SimTwo's 10 ms period and its per-sample derivative.
     pub fn new(gains: PidGains) -> Pid {
         let n = gains.kp.len();
         Pid {
             gains,
             period_s: PID_PERIOD_S,
-            derivative: Derivative::Textbook,
+            derivative: Derivative::PerSample,
             physics_dt_s: 0.001,
             integral: vec![0.0; n],
             previous_error: vec![0.0; n],
-            started: false,
         }
     }
 
-    /// Forgets the integral and the previous error (on a switch back to PID).
+    /// Forgets the integral and the previous error (a reset of the whole run).
     pub fn reset(&mut self) {
         self.integral.fill(0.0);
         self.previous_error.fill(0.0);
-        self.started = false;
+    }
+
+    /// The error of the last sample, e_{k-1} of the next one.
+    pub fn previous_error(&self) -> &[f64] {
+        &self.previous_error
     }
 
     pub(crate) fn update(&mut self, model: &Robot, input: &ControlInput, out: &mut Command) {
         out.kind = CommandKind::Voltage;
-        let divisor = match self.derivative {
-            Derivative::Textbook => self.period_s,
-            Derivative::Simtwo => self.physics_dt_s,
-        };
+        self.voltages(model, &input.reference.q, input.q, &mut out.values);
+    }
+
+    /// One PID sample towards the joint references `q_ref` from the measured `q`: the motor
+    /// voltages land in `volts`.
+    pub fn voltages(&mut self, model: &Robot, q_ref: &[f64], q: &[f64], volts: &mut [f64]) {
         for (k, link) in model.links().iter().enumerate() {
-            let e = input.reference.q[k] - input.q[k];
-            let de = if self.started {
-                (e - self.previous_error[k]) / divisor
-            } else {
-                0.0
-            };
-            self.previous_error[k] = e;
-            let g = &self.gains;
-            let unclamped = g.kp[k] * e + g.ki[k] * self.integral[k] + g.kd[k] * de;
-            let v_max = link.motor.v_max;
-            let v = unclamped.clamp(-v_max, v_max);
-            // Integrate only while the output is not pushing further into its limit.
-            if unclamped == v || (unclamped > v_max) != (e > 0.0) {
-                self.integral[k] += e * self.period_s;
-            }
-            out.values[k] = v;
+            volts[k] = self.sample_joint(k, q_ref[k] - q[k], link.motor.v_max);
         }
-        self.started = true;
+    }
+
+    /// One sample of joint k's PID for the error e = q_d - q, clamped to +-`v_max`.
+    pub fn sample_joint(&mut self, k: usize, e: f64, v_max: f64) -> f64 {
+        let (divisor, integral_step) = match self.derivative {
+            Derivative::PerSample => (1.0, 1.0),
+            Derivative::Textbook => (self.period_s, self.period_s),
+            Derivative::PhysicsStep => (self.physics_dt_s, self.physics_dt_s),
+        };
+        let de = (e - self.previous_error[k]) / divisor;
+        self.previous_error[k] = e;
+        self.integral[k] += e * integral_step;
+        let g = &self.gains;
+        let mut m = g.kp[k] * e + g.ki[k] * self.integral[k] + g.kd[k] * de;
+        if m.abs() >= v_max {
+            self.integral[k] -= e * integral_step;
+            m = m.clamp(-v_max, v_max);
+        }
+        m
     }
 }
 

@@ -1,6 +1,14 @@
-//! The sheet's buttons, with SimTwo's meaning: ID on switches the joint PIDs off; Change Ref
-//! re-reads wn and the set point; Zero, Up, Down and DK put the PIDs back on towards a joint
-//! target; the manual [Set] buttons switch the PIDs off and give a one-period pulse.
+//! The sheet's buttons, each as the seed's Control procedure (Appendix D.2, Listing 12) has it:
+//!
+//! - ID (10, 7): on: `SetJointsControllerState(false)`, wn and the set point read, Q_desir =
+//!   IK3(set point); off: only `SetJointsControllerState(true)`, so the PIDs take back their
+//!   old references (q = 0 at the start, or the last Zero, DK, IK, Up or Down).
+//! - Change Ref (10, 9): `if InvDynON AND RCButtonPressed(10, 9)`: nothing while ID is off.
+//! - Zero, DK, IK: PIDs on and SetValuesJoints (all three references); Up, Down: PIDs on and
+//!   only the pen axis's reference. None of them touches InvDynON: pressed while ID is on, the
+//!   PIDs' voltage and ID's torque act together.
+//! - Voltage [Set]: PIDs off, one pulse on that joint; torque [Set]: PIDs off, one torque pulse
+//!   (while ID is on, ID's `SetTorque` later in the same cycle overwrites it). [Stop]: PIDs off.
 
 use alloc::format;
 use core::f64::consts::PI;
@@ -8,43 +16,45 @@ use core::f64::consts::PI;
 use super::cells::CellError;
 use super::ids::Button;
 use super::readouts::DkResult;
-use super::{Lab, Mode};
+use super::Lab;
 use crate::algorithm::forward_kinematics;
 use crate::algorithm::scara_ik::Elbow;
 use crate::control::{CommandKind, Controller, Manual};
 
 impl Lab {
-    /// Presses a button. Only IK can be refused (an unreachable point); the error names it.
+    /// Presses a button. Only IK can be refused (an unreachable point, where SimTwo gave NaN
+    /// references); the error names it and nothing changes.
     pub fn press(&mut self, button: Button) -> Result<(), CellError> {
         match button {
             Button::IdToggle => {
-                if self.mode == Mode::InverseDynamics {
-                    self.pid_towards(self.setpoint_joints());
+                if self.id_on {
+                    self.keep_id_cells();
+                    self.id_on = false;
+                    self.set_pids(true);
+                    self.stop_inverse_dynamics();
                 } else {
+                    self.id_on = true;
+                    self.set_pids(false);
                     self.read_reference();
-                    self.inverse_dynamics_on();
+                    self.start_inverse_dynamics();
                 }
             }
             Button::ChangeRef => {
-                self.read_reference();
-                match self.mode {
-                    Mode::InverseDynamics => self.inverse_dynamics_on(),
-                    _ => self.pid_towards(self.setpoint_joints()),
+                if self.id_on {
+                    self.read_reference();
+                    self.start_inverse_dynamics();
                 }
             }
             Button::Zero => self.pid_towards([0.0; 3]),
             Button::PenUp | Button::PenDown => {
-                let mut target = self.pid_target;
-                if self.mode != Mode::Pid {
-                    let q = self.session.q();
-                    target = [q[0], q[1], q[2]];
-                }
-                target[2] = if button == Button::PenUp {
+                let value = if button == Button::PenUp {
                     self.cells.pen_up
                 } else {
                     self.cells.pen_down
                 };
-                self.pid_towards(target);
+                self.session.set_axis_reference(2, value);
+                self.set_pids(true);
+                self.follow_pid_references();
             }
             Button::DkGo => {
                 let d = self.cells.dk;
@@ -65,7 +75,10 @@ impl Lab {
             Button::IkGo => {
                 let p = self.cells.ik;
                 match self.scara.inverse(p[0], p[1], p[2], Elbow::Negative) {
-                    Ok(q) => self.ik = Some(q),
+                    Ok(q) => {
+                        self.ik = Some(q);
+                        self.pid_towards(q);
+                    }
                     Err(e) => {
                         self.ik = None;
                         return Err(CellError::new(
@@ -75,29 +88,33 @@ impl Lab {
                     }
                 }
             }
-            Button::VoltStop | Button::TorqueStop => {
-                let kind = if button == Button::VoltStop {
-                    CommandKind::Voltage
-                } else {
-                    CommandKind::Torque
-                };
-                self.mode = Mode::Manual;
-                self.session
-                    .set_controller(Controller::Manual(Manual::hold(kind, &[0.0; 3])));
+            Button::VoltStop => self.set_pids(false),
+            Button::TorqueStop => {
+                self.set_pids(false);
+                if !self.id_on {
+                    self.stop_inverse_dynamics();
+                }
             }
-            Button::VoltSet(j) | Button::TorqueSet(j) => {
-                let (kind, values) = if matches!(button, Button::VoltSet(_)) {
-                    (CommandKind::Voltage, self.cells.volt)
-                } else {
-                    (CommandKind::Torque, self.cells.torque)
-                };
+            Button::VoltSet(j) => {
+                self.set_pids(false);
                 let mut pulse = [0.0; 3];
-                pulse[j.index()] = values[j.index()];
-                self.mode = Mode::Manual;
-                self.session
-                    .set_controller(Controller::Manual(Manual::pulse(kind, &pulse)));
+                pulse[j.index()] = self.cells.volt[j.index()];
+                self.session.axis_voltage_pulse(&pulse);
+            }
+            Button::TorqueSet(j) => {
+                self.set_pids(false);
+                if !self.id_on {
+                    let mut pulse = [0.0; 3];
+                    pulse[j.index()] = self.cells.torque[j.index()];
+                    self.session
+                        .set_controller(Controller::Manual(Manual::pulse(
+                            CommandKind::Torque,
+                            &pulse,
+                        )));
+                }
             }
             Button::TraceClear => self.session.clear_trace(),
+            Button::RotUpSet => self.set_rot_up(),
         }
         Ok(())
     }

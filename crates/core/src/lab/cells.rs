@@ -65,6 +65,8 @@ pub struct Cells {
     pub payload_kg: f64,
     /// Control period, ms.
     pub control_period_ms: f64,
+    /// RotUp's angle for its SetRef, deg (0: horizontal, 90: vertical).
+    pub rot_up_deg: f64,
 }
 
 impl Default for Cells {
@@ -82,6 +84,7 @@ impl Default for Cells {
             pen_down: presets::PEN_DOWN_M,
             payload_kg: 0.0,
             control_period_ms: 40.0,
+            rot_up_deg: 0.0,
         }
     }
 }
@@ -100,6 +103,7 @@ impl Cells {
             Cell::PenDown => self.pen_down,
             Cell::Payload => self.payload_kg,
             Cell::ControlPeriod => self.control_period_ms,
+            Cell::RotUp => self.rot_up_deg,
         }
     }
 }
@@ -195,6 +199,14 @@ impl Lab {
                 self.apply_plant(options)
                     .map_err(|e| CellError::new(id, e.to_string()))?;
                 self.cells.payload_kg = v;
+            }
+            Cell::RotUp => {
+                if !(0.0..=90.0).contains(&v) {
+                    return bad(format!(
+                        "RotUp must be within its travel [0, 90] deg, got {v}"
+                    ));
+                }
+                self.cells.rot_up_deg = v;
             }
             Cell::ControlPeriod => {
                 let (lo, hi) = CONTROL_PERIOD_MS;

@@ -66,6 +66,8 @@ pub enum Cell {
     Payload,
     /// The control period, ms.
     ControlPeriod,
+    /// RotUp's angle for its SetRef, deg.
+    RotUp,
 }
 
 /// A button of the sheet.
@@ -95,17 +97,23 @@ pub enum Button {
     TorqueStop,
     /// Erase the pen's trace.
     TraceClear,
+    /// RotUp's SetRef: the hinge under the table turns to the RotUp cell's angle.
+    RotUpSet,
 }
 
 /// An on/off switch of the sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Switch {
-    /// The vertical SCARA (RotUp 90 deg).
+    /// The sheet's Vertical cell (10, 2): the controller's phi is the vertical SCARA's. Only
+    /// the phi: the robot turns with RotUp.
     Vertical,
     /// The inner loop u = phi(q) only.
     GravityOnly,
     /// The plant's Coulomb friction.
     Friction,
+    /// idlab's PID option: the textbook derivative with critically damped Kd, in place of
+    /// SimTwo's per-sample derivative with the scene's Kd.
+    PidCriticallyDamped,
 }
 
 /// An id that names no control of the sheet.
@@ -167,7 +175,7 @@ use Joint::{J1, J2, J3};
 id_table!(
     Cell,
     "cell",
-    22,
+    23,
     [
         (Cell::SetPoint(X), "setpoint-x"),
         (Cell::SetPoint(Y), "setpoint-y"),
@@ -191,13 +199,14 @@ id_table!(
         (Cell::PenDown, "pen-down-value"),
         (Cell::Payload, "payload"),
         (Cell::ControlPeriod, "control-period"),
+        (Cell::RotUp, "rotup"),
     ]
 );
 
 id_table!(
     Button,
     "button",
-    16,
+    17,
     [
         (Button::IdToggle, "id-toggle"),
         (Button::ChangeRef, "change-ref"),
@@ -215,17 +224,19 @@ id_table!(
         (Button::TorqueSet(J3), "torque-set-3"),
         (Button::TorqueStop, "torque-stop"),
         (Button::TraceClear, "trace-clear"),
+        (Button::RotUpSet, "rotup-set"),
     ]
 );
 
 id_table!(
     Switch,
     "switch",
-    3,
+    4,
     [
         (Switch::Vertical, "vertical"),
         (Switch::GravityOnly, "gravity-only"),
         (Switch::Friction, "friction"),
+        (Switch::PidCriticallyDamped, "pid-critically-damped"),
     ]
 );
 

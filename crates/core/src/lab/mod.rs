@@ -12,6 +12,7 @@ mod buttons;
 mod cells;
 pub mod ids;
 mod readouts;
+mod rot_up;
 #[cfg(feature = "serde")]
 pub mod scenario;
 
@@ -21,12 +22,16 @@ pub use cells::{
 };
 pub use ids::{Axis, Button, Cell, Joint, Switch, UnknownId};
 pub use readouts::{DkResult, Readouts};
+pub use rot_up::{rot_up_angle, rot_up_hinge, ROT_UP_KD, ROT_UP_KP};
 
 use crate::algorithm::scara_ik::{Elbow, Scara};
-use crate::control::{ComputedTorque, Controller, GravityCompensation, Pid, PidGains, SIMTWO_KP};
+use crate::control::{
+    CommandKind, ComputedTorque, Controller, Derivative, GravityCompensation, Manual, Pid,
+    PidGains, SIMTWO_KP,
+};
 use crate::model::presets::{self, Orientation, PlantOptions};
 use crate::model::{ModelError, Workspace};
-use crate::reference::{Reference, ReferenceSample, TaskPath};
+use crate::reference::{Reference, ReferenceSample};
 use crate::sim::{Session, SessionConfig, SessionError};
 
 /// Control samples the lab's log keeps (at 40 ms, over 13 minutes).
@@ -35,11 +40,12 @@ pub const LOG_CAPACITY: usize = 20_000;
 /// Who drives the joints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
-    /// Independent joint PIDs towards a joint target.
+    /// Independent joint PIDs towards their references (ID off).
     Pid,
-    /// Inverse dynamics (computed torque, or gravity only).
+    /// Inverse dynamics on (computed torque, or gravity only); the PIDs may be on as well
+    /// (after Zero, Up, Down, DK or IK while ID is on, as in SimTwo).
     InverseDynamics,
-    /// PIDs off after a manual pulse: the motors sit at 0 V.
+    /// PIDs off after a manual [Set] or [Stop], ID off: the motors sit at 0 V.
     Manual,
 }
 
@@ -64,18 +70,46 @@ pub struct ActiveReference {
     pub setpoint: [f64; 3],
 }
 
-/// The lab: a session of the SCARA and the sheet that drives it.
+/// The joint PIDs of the lab: the scene's as the lab ran them, or idlab's option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PidSetting {
+    /// The scene's Kp (3, 4, 5) and Kd (25, 50, 1) with SimTwo's per-sample derivative.
+    #[default]
+    Simtwo,
+    /// The scene's Kp, the textbook derivative and idlab's critically damped Kd.
+    CriticallyDamped,
+}
+
+impl PidSetting {
+    /// The gains and derivative form of this setting for `model` at q = 0.
+    pub fn pid(self, model: &crate::model::Robot) -> Pid {
+        match self {
+            PidSetting::Simtwo => Pid::new(PidGains::simtwo()),
+            PidSetting::CriticallyDamped => {
+                let mut pid = Pid::new(PidGains::critically_damped(model, &SIMTWO_KP, &[0.0; 3]));
+                pid.derivative = Derivative::Textbook;
+                pid
+            }
+        }
+    }
+}
+
+/// The lab: a session of the SCARA and the sheet that drives it, as the seed's Control
+/// procedure (Appendix D.2) does: the joint PIDs are SimTwo's axis controllers
+/// ([`crate::sim::AxisControllers`]), inverse dynamics is the script's torque on top.
 #[derive(Debug, Clone)]
 pub struct Lab {
     session: Session,
     orientation: Orientation,
     plant_options: PlantOptions,
-    mode: Mode,
+    id_on: bool,
     gravity_only: bool,
+    pid_setting: PidSetting,
     cells: Cells,
     active_wn: [f64; 3],
     active_setpoint: [f64; 3],
-    pid_target: [f64; 3],
+    q_desired: [f64; 3],
+    written: Option<readouts::IdCells>,
     dk: Option<DkResult>,
     ik: Option<[f64; 3]>,
     scara: Scara,
@@ -83,8 +117,8 @@ pub struct Lab {
 }
 
 impl Lab {
-    /// The lab as SimTwo opens it: horizontal SCARA at q = 0, joint PIDs on, SimTwo's plant
-    /// (Coulomb friction on), 40 ms control period.
+    /// The lab as SimTwo opens it: horizontal SCARA at q = 0, joint PIDs on towards q = 0 (the
+    /// scene's gains, SimTwo's derivative), SimTwo's plant (Coulomb friction on), 40 ms.
     pub fn new() -> Lab {
         Lab::configured(
             Orientation::Horizontal,
@@ -105,41 +139,46 @@ impl Lab {
         let plant = presets::scara_plant(orientation, plant_options)?;
         let scara = Scara::from_robot(&model).expect("the lab's robot is a SCARA");
         let q0 = [0.0; 3];
-        let pid = Controller::Pid(Pid::new(PidGains::critically_damped(
-            &model, &SIMTWO_KP, &q0,
-        )));
         let reference = Reference::JointSetPoint(q0.to_vec());
         let config = SessionConfig {
             log_capacity: LOG_CAPACITY,
             ..config
         };
         let sheet_ws = Workspace::new(&model);
-        let session = Session::new(plant, model, pid, reference, config, &q0)?;
+        let pid = PidSetting::default().pid(&model);
+        let mut session = Session::new(plant, model, script_idle(), reference, config, &q0)?;
+        session.set_axis_controllers(Some(pid));
         let cells = Cells {
             payload_kg: plant_options.payload_kg,
             control_period_ms: session.config().control_period_s * 1000.0,
             ..Cells::default()
         };
-        Ok(Lab {
+        let mut lab = Lab {
             session,
             orientation,
             plant_options,
-            mode: Mode::Pid,
+            id_on: false,
             gravity_only: false,
+            pid_setting: PidSetting::default(),
             active_wn: cells.wn,
             active_setpoint: cells.setpoint,
+            q_desired: q0,
+            written: None,
             cells,
-            pid_target: q0,
             dk: None,
             ik: None,
             scara,
             sheet_ws,
-        })
+        };
+        lab.cells.rot_up_deg = rot_up_angle(orientation).to_degrees();
+        lab.mount_on_rot_up(orientation);
+        Ok(lab)
     }
 
     fn read_reference(&mut self) {
         self.active_wn = self.cells.wn;
         self.active_setpoint = self.cells.setpoint;
+        self.q_desired = self.setpoint_joints();
     }
 
     /// The joints of the set point in force (checked reachable when it was typed).
@@ -150,32 +189,44 @@ impl Lab {
             .expect("the set point in force was checked reachable when it was typed")
     }
 
-    fn inverse_dynamics_on(&mut self) {
-        // The set point was checked reachable when typed (or loaded), so this cannot fail.
-        let reference = Reference::task(
-            self.session.model(),
-            TaskPath::SetPoint(self.active_setpoint),
-            Elbow::Negative,
-        )
-        .expect("the set point in force is reachable");
-        self.session.set_reference(reference);
+    /// The script's part while ID is on: computed torque (or phi only) towards Q_desir.
+    fn start_inverse_dynamics(&mut self) {
+        self.session
+            .set_reference(Reference::JointSetPoint(self.q_desired.to_vec()));
         let controller = if self.gravity_only {
             Controller::Gravity(GravityCompensation)
         } else {
             Controller::ComputedTorque(ComputedTorque::new(&self.active_wn))
         };
-        self.mode = Mode::InverseDynamics;
         self.session.set_controller(controller);
     }
 
+    /// The script applies no torque (ID off); the log's q_d follows the PIDs' references.
+    fn stop_inverse_dynamics(&mut self) {
+        self.session.set_controller(script_idle());
+        self.follow_pid_references();
+    }
+
+    /// SetJointsControllerState(true/false).
+    fn set_pids(&mut self, on: bool) {
+        self.session.set_axis_pid_active(on);
+    }
+
+    /// SetAxisPosRef of every joint (SetValuesJoints), the PIDs on.
     fn pid_towards(&mut self, target: [f64; 3]) {
-        self.pid_target = target;
-        self.session
-            .set_reference(Reference::JointSetPoint(target.to_vec()));
-        let gains = PidGains::critically_damped(self.session.model(), &SIMTWO_KP, &[0.0; 3]);
-        self.mode = Mode::Pid;
-        self.session
-            .set_controller(Controller::Pid(Pid::new(gains)));
+        for (k, v) in target.iter().enumerate() {
+            self.session.set_axis_reference(k, *v);
+        }
+        self.set_pids(true);
+        self.follow_pid_references();
+    }
+
+    fn follow_pid_references(&mut self) {
+        if !self.id_on {
+            let target = self.pid_target();
+            self.session
+                .set_reference(Reference::JointSetPoint(target.to_vec()));
+        }
     }
 
     // ----- switches -----
@@ -189,6 +240,14 @@ impl Lab {
                 Ok(())
             }
             Switch::Friction => self.set_friction(on),
+            Switch::PidCriticallyDamped => {
+                self.set_pid_setting(if on {
+                    PidSetting::CriticallyDamped
+                } else {
+                    PidSetting::Simtwo
+                });
+                Ok(())
+            }
         }
     }
 
@@ -198,36 +257,48 @@ impl Lab {
             Switch::Vertical => self.orientation == Orientation::Vertical,
             Switch::GravityOnly => self.gravity_only,
             Switch::Friction => self.plant_options.coulomb,
+            Switch::PidCriticallyDamped => self.pid_setting == PidSetting::CriticallyDamped,
         }
     }
 
-    /// The Vertical switch: the robot and table turn about the base x axis (RotUp 90 deg) and
-    /// the controller's phi(q) follows. On error nothing changes.
+    /// The sheet's Vertical cell (10, 2): which phi(q) the controller's model uses, and only
+    /// that (the seed's `if GetRCValue(10, 2) = 0`); the robot turns with RotUp. A vertical
+    /// robot with the horizontal phi (or the reverse) is allowed: [`Lab::phi_mismatch`].
     pub fn set_vertical(&mut self, vertical: bool) -> Result<(), LabError> {
         let orientation = if vertical {
             Orientation::Vertical
         } else {
             Orientation::Horizontal
         };
-        let plant = presets::scara_plant(orientation, self.plant_options)?;
-        let model = presets::scara_model(orientation);
-        self.session.set_plant(plant)?;
-        self.session.set_model(model)?;
+        self.session.set_model(presets::scara_model(orientation))?;
         self.orientation = orientation;
-        // The current controller keeps running with the new model.
-        match self.mode {
-            Mode::InverseDynamics => self.inverse_dynamics_on(),
-            Mode::Pid => self.pid_towards(self.pid_target),
-            Mode::Manual => {}
+        if self.id_on {
+            self.start_inverse_dynamics();
         }
         Ok(())
+    }
+
+    /// The joint PIDs' gains and derivative; the PIDs keep their references and previous
+    /// errors.
+    pub fn set_pid_setting(&mut self, setting: PidSetting) {
+        let fresh = setting.pid(self.session.model());
+        if let Some(pid) = self.session.axis_pid_mut() {
+            pid.gains = fresh.gains;
+            pid.derivative = fresh.derivative;
+        }
+        self.pid_setting = setting;
+    }
+
+    /// The joint PIDs' setting.
+    pub fn pid_setting(&self) -> PidSetting {
+        self.pid_setting
     }
 
     /// Gravity compensation only (u = phi(q)) while inverse dynamics is on.
     pub fn set_gravity_only(&mut self, on: bool) {
         self.gravity_only = on;
-        if self.mode == Mode::InverseDynamics {
-            self.inverse_dynamics_on();
+        if self.id_on {
+            self.start_inverse_dynamics();
         }
     }
 
@@ -241,7 +312,7 @@ impl Lab {
     }
 
     fn apply_plant(&mut self, options: PlantOptions) -> Result<(), LabError> {
-        let plant = presets::scara_plant(self.orientation, options)?;
+        let plant = presets::scara_plant(self.plant_orientation(), options)?;
         self.session.set_plant(plant)?;
         self.plant_options = options;
         Ok(())
@@ -252,12 +323,16 @@ impl Lab {
         self.session.set_pen_color(rgb);
     }
 
-    /// Back to rest at q = 0 with the PIDs on; the cells and switches stay.
+    /// Back to rest at q = 0 with the PIDs on towards q = 0 and ID off; the cells and
+    /// switches stay.
     pub fn reset(&mut self) {
         self.session
             .reset(&[0.0; 3])
             .expect("q = 0 has the lab's three joints and is finite");
         self.session.set_force(None);
+        self.id_on = false;
+        self.written = None;
+        self.stop_inverse_dynamics();
         self.pid_towards([0.0; 3]);
     }
 
@@ -278,14 +353,12 @@ impl Lab {
         scenario: &scenario::Scenario,
     ) -> Result<(), scenario::ScenarioError> {
         use scenario::ControllerKind;
-        let session = scenario.build_with_log(LOG_CAPACITY)?;
+        let mut session = scenario.build_with_log(LOG_CAPACITY)?;
         self.orientation = scenario.robot.orientation();
         self.plant_options = scenario.plant_options();
-        self.mode = match scenario.controller.kind {
-            ControllerKind::Pid => Mode::Pid,
-            _ => Mode::InverseDynamics,
-        };
+        self.id_on = scenario.controller.kind != ControllerKind::Pid;
         self.gravity_only = scenario.controller.kind == ControllerKind::Gravity;
+        self.written = None;
         if let Some(wn) = scenario.controller.wn.as_deref().filter(|w| w.len() == 3) {
             self.active_wn = [wn[0], wn[1], wn[2]];
             self.cells.wn = self.active_wn;
@@ -296,16 +369,23 @@ impl Lab {
         }
         self.cells.payload_kg = self.plant_options.payload_kg;
         self.cells.control_period_ms = session.config().control_period_s * 1000.0;
-        // The joint target the PIDs hold after Vertical or Up/Down: the reference at t = 0
-        // (the session has not sampled it yet).
+        // The scenario's controller drives; the axis PIDs wait, off, with the reference at
+        // t = 0 (the session has not sampled it yet) as their references.
         let mut start = ReferenceSample::new(3);
         let mut ws = Workspace::new(session.model());
         session
             .reference()
             .sample(session.model(), &mut ws, 0.0, &mut start);
-        self.pid_target = readouts::to3(&start.q);
+        self.q_desired = readouts::to3(&start.q);
+        session.set_axis_controllers(Some(self.pid_setting.pid(session.model())));
+        session.set_axis_pid_active(false);
+        for (k, v) in self.q_desired.iter().enumerate() {
+            session.set_axis_reference(k, *v);
+        }
         self.sheet_ws = ws;
         self.session = session;
+        self.cells.rot_up_deg = rot_up_angle(self.orientation).to_degrees();
+        self.mount_on_rot_up(self.orientation);
         Ok(())
     }
 
@@ -328,10 +408,28 @@ impl Lab {
 
     /// Who drives the joints.
     pub fn mode(&self) -> Mode {
-        self.mode
+        let pids = self.session.axis_controllers().is_some_and(|a| a.active())
+            || matches!(self.session.controller(), Controller::Pid(_));
+        if self.id_on {
+            Mode::InverseDynamics
+        } else if pids {
+            Mode::Pid
+        } else {
+            Mode::Manual
+        }
     }
 
-    /// The orientation.
+    /// True while inverse dynamics is on (InvDynON).
+    pub fn id_on(&self) -> bool {
+        self.id_on
+    }
+
+    /// True while the joint PIDs drive the motors (SimTwo's controller state).
+    pub fn pids_on(&self) -> bool {
+        self.session.axis_controllers().is_some_and(|a| a.active())
+    }
+
+    /// The Vertical cell: which phi the controller's model uses.
     pub fn orientation(&self) -> Orientation {
         self.orientation
     }
@@ -364,10 +462,22 @@ impl Lab {
         }
     }
 
-    /// The joint target of the PIDs (the last Zero, DK, Up, Down or set point they took).
+    /// The PIDs' references: q = 0 at the start, or the last Zero, DK, IK, Up or Down.
     pub fn pid_target(&self) -> [f64; 3] {
-        self.pid_target
+        self.session
+            .axis_controllers()
+            .map_or([0.0; 3], |a| readouts::to3(a.reference()))
     }
+
+    /// Q_desir of inverse dynamics: the IK of the set point read at ID on or Change Ref.
+    pub fn q_desired(&self) -> [f64; 3] {
+        self.q_desired
+    }
+}
+
+/// The script's torque while ID is off: none (the motors are the PIDs' or at 0 V).
+fn script_idle() -> Controller {
+    Controller::Manual(Manual::hold(CommandKind::Torque, &[0.0; 3]))
 }
 
 impl Default for Lab {

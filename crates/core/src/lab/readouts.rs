@@ -1,11 +1,13 @@
-//! What the sheet shows, refreshed every control period: the state, the errors, inverse
-//! dynamics' r, aq and u, and the controller model's M, C, B and phi.
+//! What the sheet shows, refreshed every control period: the state and the pen always; inverse
+//! dynamics' r, aq, u, the error q - Q_desir and the controller model's M, C, B and phi only
+//! while ID is on, as the seed's Control procedure writes them (`if InvDynON then ...
+//! MatrixToRangeF`): while ID is off they keep what ID wrote last (zeros before the first ID).
 
 use core::f64::consts::PI;
 
-use super::{Lab, Mode};
+use super::Lab;
 use crate::algorithm::all_terms;
-use crate::control::{inner_loop_torque, outer_loop, Controller};
+use crate::control::{outer_loop, Controller};
 
 /// What the sheet shows, refreshed every control period.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -17,13 +19,13 @@ pub struct Readouts {
     pub q: [f64; 3],
     /// Measured pen point (frame 3's origin, the pen's centre), m.
     pub pen: [f64; 3],
-    /// q - q_d: deg, deg, m.
+    /// q - Q_desir: deg, deg, m (written while ID is on).
     pub error: [f64; 3],
-    /// r = qdd_d + K0 q_d + K1 qd_d of inverse dynamics (towards the set point in force).
+    /// r = qdd_d + K0 q_d + K1 qd_d of inverse dynamics (written while ID is on).
     pub r: [f64; 3],
-    /// aq of inverse dynamics.
+    /// aq of inverse dynamics (written while ID is on).
     pub aq: [f64; 3],
-    /// u of inverse dynamics (what ID applies, or would apply while it is off).
+    /// u of inverse dynamics (written while ID is on).
     pub u: [f64; 3],
     /// M(q), rows.
     pub m: [[f64; 3]; 3],
@@ -39,6 +41,11 @@ pub struct Readouts {
     pub current: [f64; 3],
     /// True while inverse dynamics is on.
     pub id_on: bool,
+    /// True while the joint PIDs drive the motors.
+    pub pids_on: bool,
+    /// True when the robot stands one way (RotUp) and the controller's phi is the other's
+    /// (the Vertical cell): allowed, and worth a warning.
+    pub phi_mismatch: bool,
     /// True while the pen touches the table.
     pub pen_touching: bool,
 }
@@ -65,59 +72,101 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> [[f64; 3]; 3] {
     ]
 }
 
+/// The cells ID writes: r, aq, u, the error (deg, deg, m) and M, C, B, phi.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct IdCells {
+    r: [f64; 3],
+    aq: [f64; 3],
+    u: [f64; 3],
+    error: [f64; 3],
+    m: [[f64; 3]; 3],
+    c: [[f64; 3]; 3],
+    b: [[f64; 3]; 3],
+    phi: [f64; 3],
+}
+
 impl Lab {
-    /// The live values of the sheet at the current state (no allocation).
-    pub fn readouts(&mut self) -> Readouts {
-        let setpoint_joints = self.setpoint_joints();
+    /// What ID writes at the current state: the controller's r, aq, u of its last sample,
+    /// the model's terms at the measured state and the error q - Q_desir.
+    fn id_cells_now(&mut self) -> IdCells {
         let session = &self.session;
         let (q, qd) = (session.q(), session.qd());
-        let q_d = &session.reference_sample().q;
-        // The plant and the model share their kinematics, so the pen is the model's frame 3.
         all_terms(session.model(), &mut self.sheet_ws, q, qd);
         let ws = &self.sheet_ws;
         let phi = [ws.phi[0], ws.phi[1], ws.phi[2]];
-        // Inverse dynamics' r, aq, u towards the set point in force, live or shadowed.
-        let (r, aq, u) = match (self.mode, session.controller()) {
-            (Mode::InverseDynamics, Controller::ComputedTorque(ct)) => {
-                (to3(&ct.r), to3(&ct.aq), to3(&ct.u))
-            }
+        let (r, aq, u) = match session.controller() {
+            Controller::ComputedTorque(ct) => (to3(&ct.r), to3(&ct.aq), to3(&ct.u)),
             _ => {
-                let (mut r, mut aq, mut u) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+                // Gravity only: u = phi, the outer loop as the script still computes it.
+                let (mut r, mut aq) = ([0.0; 3], [0.0; 3]);
                 outer_loop(
                     &self.active_wn,
-                    [&setpoint_joints, &[0.0; 3], &[0.0; 3]],
+                    [&self.q_desired, &[0.0; 3], &[0.0; 3]],
                     q,
                     qd,
                     &mut r,
                     &mut aq,
                 );
-                if self.gravity_only {
-                    u = phi;
-                } else {
-                    inner_loop_torque(ws, qd, &aq, &mut u);
-                }
-                (r, aq, u)
+                (r, aq, phi)
             }
         };
-        let pen = ws.tool_position();
-        let motors = session.motors();
-        Readouts {
-            t_s: session.t_s(),
-            q: [deg(q[0]), deg(q[1]), q[2]],
-            pen: [pen.x, pen.y, pen.z],
-            error: [deg(q[0] - q_d[0]), deg(q[1] - q_d[1]), q[2] - q_d[2]],
+        let d = &self.q_desired;
+        IdCells {
             r,
             aq,
             u,
+            error: [deg(q[0] - d[0]), deg(q[1] - d[1]), q[2] - d[2]],
             m: rows(&ws.m),
             c: rows(&ws.c),
             b: rows(&ws.b),
             phi,
+        }
+    }
+
+    /// Keeps what ID wrote last (called as ID goes off).
+    pub(super) fn keep_id_cells(&mut self) {
+        if self.id_on {
+            self.written = Some(self.id_cells_now());
+        }
+    }
+
+    /// The live values of the sheet at the current state (no allocation).
+    pub fn readouts(&mut self) -> Readouts {
+        let id = if self.id_on {
+            let now = self.id_cells_now();
+            self.written = Some(now);
+            now
+        } else {
+            self.written.unwrap_or_default()
+        };
+        let session = &mut self.session;
+        let pen = session.pen_position();
+        let (q, motors) = (session.q(), session.motors());
+        Readouts {
+            t_s: session.t_s(),
+            q: [deg(q[0]), deg(q[1]), q[2]],
+            pen: [pen.x, pen.y, pen.z],
+            error: id.error,
+            r: id.r,
+            aq: id.aq,
+            u: id.u,
+            m: id.m,
+            c: id.c,
+            b: id.b,
+            phi: id.phi,
             voltage: [motors[0].voltage, motors[1].voltage, motors[2].voltage],
             current: [motors[0].current, motors[1].current, motors[2].current],
-            id_on: self.mode == Mode::InverseDynamics,
-            pen_touching: session.pen_touching(),
+            id_on: self.id_on,
+            pids_on: self.pids_on(),
+            phi_mismatch: self.phi_mismatch(),
+            pen_touching: self.session.pen_touching(),
         }
+    }
+
+    /// True when the robot's orientation (RotUp) and the controller's phi (the Vertical cell)
+    /// disagree.
+    pub fn phi_mismatch(&self) -> bool {
+        self.plant_orientation() != self.orientation()
     }
 }
 

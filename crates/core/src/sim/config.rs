@@ -89,6 +89,12 @@ pub enum SessionError {
         /// The value given.
         value: f64,
     },
+    /// The plant on its turning base is not a valid robot.
+    #[error("the plant on its turning base: {source}")]
+    Plant {
+        /// Why.
+        source: crate::model::ModelError,
+    },
     /// Plant, model, controller or initial state disagree on the number of joints.
     #[error("{what} has {got} joints, the plant {expected}")]
     JointCount {

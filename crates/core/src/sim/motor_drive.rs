@@ -35,19 +35,58 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
     }
 }
 
-/// A torque reference is applied directly, bypassing the supply and current limits (SimTwo's
-/// SetAxisTorqueRef). The motor itself sits at 0 V and still brakes through its back-EMF,
-/// I = -Kb r w / R, and its viscous friction: the B = r^2 (Bm + Kb Km / R) of the controller's
-/// model (seed eq. 23). The drive's limits belong to the voltage path, so they do not cap this
-/// braking current.
+/// A torque reference (SimTwo's SetAxisTorqueRef) is an extra torque added on top of the
+/// motor's own, and the motor model keeps running under the voltage it has: 0 V when its PID is
+/// off (SimTwo zeroes the voltage reference before every script cycle), so it brakes by its
+/// back-EMF, I = -Kb r w / R, through the same 0.5 A/ms slew and +-Imax clamp as any current
+/// ([`voltage_drive`]), and by its viscous friction. While |I| stays within both limits this is
+/// the B = r^2 (Bm + Kb Km / R) of the controller's model (seed eq. 23); past them (|qd| > Imax R /
+/// (Kb r), 4.29 rad/s on the SCARA, or a fast change of speed) the plant brakes less.
+///
+/// SimTwo's `AxisTorqueModel` and the physics loop that calls it (`Viewer.pas`): the motor
+/// current is computed, slewed and clamped from `ref.volts`, the axis gets that motor's torque,
+/// then `AddTorque(ref.Torque)` adds the reference.
 #[inline]
-pub fn torque_drive(motor: &Motor, torque_ref: f64, w: f64) -> MotorOutput {
-    let r = motor.gear_ratio;
-    let current = -motor.kb * r * w / motor.resistance;
-    MotorOutput {
-        voltage: 0.0,
-        current,
-        torque: torque_ref + r * motor.km * current - r * r * motor.bm * w,
-        saturated: false,
+pub fn torque_drive(
+    motor: &Motor,
+    torque_ref: f64,
+    v_ref: f64,
+    w: f64,
+    i_prev_a: f64,
+    dt_s: f64,
+) -> MotorOutput {
+    let mut out = voltage_drive(motor, v_ref, w, i_prev_a, dt_s);
+    out.torque += torque_ref;
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_torque_reference_leaves_the_braking_current_slewed_and_clamped() {
+        let m = Motor::SIMTWO;
+        let dt = 0.001;
+        // At a steady speed, the braking current sits at -Kb w / R while that is within Imax:
+        // the model's B exactly.
+        let w = 2.0;
+        let free = -m.kb * m.gear_ratio * w / m.resistance;
+        let out = torque_drive(&m, 1.5, 0.0, w, free, dt);
+        assert_eq!(out.current, free);
+        let b = m.gear_ratio * m.gear_ratio * (m.bm + m.kb * m.km / m.resistance);
+        assert!((out.torque - (1.5 - b * w)).abs() < 1e-12);
+        // Past Imax R / (Kb r) the current stays at -Imax: the plant brakes less than B w.
+        let w = 2.0 * m.i_max * m.resistance / (m.kb * m.gear_ratio);
+        let out = torque_drive(&m, 0.0, 0.0, w, -m.i_max, dt);
+        assert_eq!(out.current, -m.i_max);
+        assert!(out.torque > -b * w + 1.0, "{} vs {}", out.torque, -b * w);
+        // From rest, a sudden speed moves the current by one slew step only.
+        let out = torque_drive(&m, 0.0, 0.0, 1.0, 0.0, dt);
+        assert_eq!(out.current, -m.current_rate_max * dt);
+        // With a voltage under it (the PIDs on while ID is on) the two add.
+        let both = torque_drive(&m, 2.0, 6.0, 0.0, 0.0, dt);
+        let volts = voltage_drive(&m, 6.0, 0.0, 0.0, dt);
+        assert_eq!(both.torque, volts.torque + 2.0);
     }
 }

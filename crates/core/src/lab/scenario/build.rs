@@ -225,10 +225,10 @@ impl Scenario {
         Ok(match c.kind {
             ControllerKind::Pid => {
                 let mut gains = match (c.gains, &c.kp) {
-                    (GainSet::Default, Some(kp)) => {
+                    (GainSet::CriticallyDamped, Some(kp)) => {
                         PidGains::critically_damped(model, kp, &self.q0)
                     }
-                    (GainSet::Default, None) => {
+                    (GainSet::CriticallyDamped, None) => {
                         PidGains::critically_damped(model, &PidGains::simtwo().kp, &self.q0)
                     }
                     (GainSet::Simtwo, kp) => {
@@ -246,7 +246,7 @@ impl Scenario {
                     gains.kd.clone_from(kd);
                 }
                 let mut pid = Pid::new(gains);
-                pid.derivative = c.derivative;
+                pid.derivative = c.derivative.unwrap_or(c.gains.derivative());
                 pid.physics_dt_s = self.dt_s;
                 Controller::Pid(pid)
             }

@@ -100,16 +100,27 @@ names!(
 
 names!(
     /// The PID's gain set.
-    GainSet, field "controller.gains", default Default,
+    GainSet, field "controller.gains", default Simtwo,
     {
-        /// The scene's Kp (3, 4, 5), Ki = 0 and the Kd that damps each joint's nominal model
-        /// critically at q0 ([`crate::control::PidGains::critically_damped`]).
-        Default = "default",
-        /// The scene's own gains, Kd = (25, 50, 1) ([`crate::control::PidGains::simtwo`]):
-        /// unstable on joints 1 and 2 at 10 ms in the faithful motor model.
+        /// The scene's gains as the lab ran them: Kp (3, 4, 5), Ki = 0, Kd (25, 50, 1), per
+        /// sample with the default derivative ([`crate::control::PidGains::simtwo`]).
         Simtwo = "simtwo",
+        /// The scene's Kp, Ki = 0 and a textbook Kd (V s/rad) that damps each joint's nominal
+        /// model critically at q0 ([`crate::control::PidGains::critically_damped`]): idlab's
+        /// option, meant for the `textbook` derivative.
+        CriticallyDamped = "critically-damped",
     }
 );
+
+impl GainSet {
+    /// The derivative form the set's Kd is meant for.
+    pub fn derivative(self) -> Derivative {
+        match self {
+            GainSet::Simtwo => Derivative::PerSample,
+            GainSet::CriticallyDamped => Derivative::Textbook,
+        }
+    }
+}
 
 /// The controller and its gains.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -121,21 +132,25 @@ pub struct ControllerSpec {
     /// axis (x, y, z) for task space; default 5 each. Not used by the PID and gravity-only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wn: Option<Vec<f64>>,
-    /// The PID's gain set (default: the scene's Kp with critically damped Kd).
+    /// The PID's gain set (default: the scene's, `simtwo`).
     pub gains: GainSet,
-    /// PID proportional gains, V/rad or V/m, replacing the set's; with the default set, Kd is
-    /// then the critically damped one for these Kp unless `kd` is given too.
+    /// PID proportional gains, V/rad or V/m, replacing the set's; with `critically-damped`, Kd
+    /// is then the critically damped one for these Kp unless `kd` is given too.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kp: Option<Vec<f64>>,
-    /// PID integral gains, V/(rad s) (default 0).
+    /// PID integral gains (default 0): per sample, or V/(rad s) with the textbook derivative.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ki: Option<Vec<f64>>,
-    /// PID derivative gains, V s/rad.
+    /// PID derivative gains: per sample (V per rad of change over one 10 ms sample), or
+    /// V s/rad with the textbook derivative.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kd: Option<Vec<f64>>,
-    /// The PID's derivative: `textbook` (difference over the 10 ms period, default) or
-    /// `simtwo` (over the 1 ms physics step, SimTwo's quirk: ten times the nominal Kd).
-    pub derivative: Derivative,
+    /// The PID's derivative: `per-sample` (SimTwo's as the lab ran it, Kd (e_k - e_k-1)),
+    /// `textbook` (the difference over the 10 ms period) or `physics-step` (over the 1 ms
+    /// physics step, SimTwo's 2022 change). Default: the gain set's own, `per-sample` for
+    /// `simtwo`, `textbook` for `critically-damped`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub derivative: Option<Derivative>,
 }
 
 /// A circle in a plane of constant z.

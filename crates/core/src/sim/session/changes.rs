@@ -1,7 +1,7 @@
 //! Changes to a running session: reset, controller, reference, plant, model, timing, forces,
 //! pen and log.
 
-use super::Session;
+use super::{Session, TurningBase};
 use crate::control::{Command, Controller};
 use crate::model::Robot;
 use crate::reference::{Reference, ReferenceSample};
@@ -33,6 +33,10 @@ impl Session {
         if let Controller::Pid(p) = &mut self.controller {
             p.reset();
         }
+        self.reset_axes();
+        if let Some(b) = &mut self.base {
+            b.stop();
+        }
         self.check_state()
     }
 
@@ -56,9 +60,25 @@ impl Session {
                 got: plant.dof(),
             });
         }
+        if let Some(b) = &self.base {
+            let rebuilt = b
+                .with_arm(&plant)
+                .map_err(|source| SessionError::Plant { source })?;
+            self.base = Some(rebuilt);
+        }
         crate::algorithm::link_constants(&plant, &mut self.plant_constants);
         self.plant = plant;
         Ok(())
+    }
+
+    /// Puts the plant's robot on a turning base (or takes it off), keeping the arm's state.
+    pub fn set_turning_base(&mut self, base: Option<TurningBase>) {
+        self.base = base;
+    }
+
+    /// The turning base, to move its reference.
+    pub fn turning_base_mut(&mut self) -> Option<&mut TurningBase> {
+        self.base.as_mut()
     }
 
     /// Replaces the controller's model (e.g. the Vertical flag), keeping the state.

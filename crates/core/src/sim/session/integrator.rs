@@ -69,15 +69,22 @@ impl Session {
                 self.rk4.tau[k] += self.friction.force[k];
             }
         }
-        solve_in_joint_frames(
-            &self.plant,
-            &self.plant_constants,
-            &mut self.plant_ws,
-            &self.rk4.stage_v,
-            &self.rk4.tau,
-            MotorDamping::Excluded,
-        )?;
-        self.rk4.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
+        // The arm's own solve also leaves the mass matrix factor the friction solve needs.
+        if self.base.is_none() || stage == 0 {
+            solve_in_joint_frames(
+                &self.plant,
+                &self.plant_constants,
+                &mut self.plant_ws,
+                &self.rk4.stage_v,
+                &self.rk4.tau,
+                MotorDamping::Excluded,
+            )?;
+            self.rk4.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
+        }
+        if let Some(base) = &mut self.base {
+            let r = &mut self.rk4;
+            base.accelerate(stage, &r.stage_q, &r.stage_v, &r.tau, &mut r.k_a[stage], dt)?;
+        }
         self.rk4.k_v[stage].copy_from_slice(&self.rk4.stage_v);
         Ok(())
     }
@@ -110,6 +117,9 @@ impl Session {
                     sv[k] = qd[k] + h * ka[k];
                 }
             }
+            if let Some(base) = &mut self.base {
+                base.begin_stage(stage, h);
+            }
             self.acceleration(stage).map_err(wrap)?;
             if stage == 0 {
                 self.friction.solve(
@@ -138,6 +148,9 @@ impl Session {
             &mut self.qd,
         );
         self.stop_at_limits();
+        if let Some(base) = &mut self.base {
+            base.finish_step(dt);
+        }
         for k in 0..n {
             let out = self.drive(k, self.qd[k], dt);
             if out.saturated {

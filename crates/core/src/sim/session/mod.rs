@@ -7,6 +7,8 @@
 //! every 10 ms) the controller reads the sampled state and reference and writes the command,
 //! held until the next sample.
 
+mod axes;
+mod base;
 mod changes;
 mod integrator;
 mod limits;
@@ -25,6 +27,8 @@ use crate::control::{Command, CommandKind, ControlInput, Controller};
 use crate::model::bounds;
 use crate::model::{Robot, Workspace};
 use crate::reference::{Reference, ReferenceSample};
+pub use axes::AxisControllers;
+pub use base::{BaseHinge, TurningBase};
 use integrator::Rk4;
 
 /// A running simulation of one robot under one controller.
@@ -56,6 +60,8 @@ pub struct Session {
     pen: PenTrace,
     log: Log,
     error: Option<SessionError>,
+    axes: Option<AxisControllers>,
+    base: Option<TurningBase>,
 }
 
 impl Session {
@@ -115,6 +121,8 @@ impl Session {
             friction: CoulombFriction::new(n),
             log,
             error: None,
+            axes: None,
+            base: None,
         };
         s.check_state()?;
         Ok(s)
@@ -125,6 +133,10 @@ impl Session {
     pub fn step(&mut self) -> Result<(), SessionError> {
         if let Some(e) = &self.error {
             return Err(e.clone());
+        }
+        self.axis_sample();
+        if let Some(b) = &mut self.base {
+            b.sample(self.t_s);
         }
         let sampled = if self.t_s + 1e-9 >= self.next_sample_s {
             self.control_sample()
@@ -231,14 +243,23 @@ impl Session {
         row[p..p + 3].copy_from_slice(pen.as_slice());
     }
 
-    /// The motor of joint k under the held command at joint speed w.
+    /// The motor of joint k under the held command at joint speed w: a voltage command goes
+    /// through the motor; a torque command is added to the motor's torque, the motor then at
+    /// 0 V or at the axis PID's voltage ([`torque_drive`]).
     #[inline]
     fn drive(&self, k: usize, w: f64, dt: f64) -> MotorOutput {
         let motor = &self.plant.links()[k].motor;
         let i_prev = self.motor[k].current;
-        match self.command.kind {
-            CommandKind::Voltage => voltage_drive(motor, self.command.values[k], w, i_prev, dt),
-            CommandKind::Torque => torque_drive(motor, self.command.values[k], w),
+        let value = self.command.values[k];
+        let (v, torque) = match self.command.kind {
+            CommandKind::Voltage => (value, 0.0),
+            CommandKind::Torque => (0.0, value),
+        };
+        let v = self.axis_voltage(k).unwrap_or(v);
+        if torque == 0.0 {
+            voltage_drive(motor, v, w, i_prev, dt)
+        } else {
+            torque_drive(motor, torque, v, w, i_prev, dt)
         }
     }
 }

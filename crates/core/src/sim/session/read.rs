@@ -105,6 +105,10 @@ impl Session {
         forward_kinematics(&self.plant, &mut self.plant_ws, &self.q);
         self.plant_ws.tool_position()
     }
+    /// The turning base under the plant, if any.
+    pub fn turning_base(&self) -> Option<&super::TurningBase> {
+        self.base.as_ref()
+    }
     /// True while the pen touches the table.
     pub fn pen_touching(&self) -> bool {
         self.pen.down

@@ -1,0 +1,255 @@
+//! A turning base: the plant's robot on a hinge of its own (SimTwo's RotUp under the lab's
+//! table), a joint like the arm's. The session then integrates the chain hinge + arm with the
+//! hinge's motor and PID, so the base's motion and the gravity turning with it act on the arm
+//! (and the arm's reaction on the base). The arm's own plant robot stays, in the table's frame,
+//! for kinematics, the pen, the trace and forces on the arm.
+//!
+//! Approximations, named: the external (drag) force acts on the arm's joints only, and the
+//! Coulomb friction impulse of the arm's joints is found with the arm's own mass matrix; the
+//! hinge has no Coulomb friction (its PID holds it).
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use crate::control::Pid;
+use crate::model::{Limits, Link, ModelError, Robot, Workspace};
+use crate::sim::{voltage_drive, MotorOutput};
+
+/// What the hinge is: its link (the table as its body; DH, motor, limits), how the arm sits on
+/// it, and its PID.
+#[derive(Debug, Clone)]
+pub struct BaseHinge {
+    /// The hinge's link in the chain: its joint, the table's mass and inertia, its motor and
+    /// its travel (the hinge's axis is z of the chain's fixed base frame).
+    pub link: Link,
+    /// Added to the arm's first link's DH theta and d in the chain, so that the chain's frames
+    /// after the hinge are the arm's.
+    pub arm_theta: f64,
+    /// See `arm_theta`, m.
+    pub arm_d: f64,
+    /// Gravity in the chain's fixed base frame, m/s^2.
+    pub gravity: nalgebra::Vector3<f64>,
+    /// The hinge's position PID (one joint).
+    pub pid: Pid,
+}
+
+/// The hinge's state and its chain with the arm.
+#[derive(Debug, Clone)]
+pub struct TurningBase {
+    hinge: BaseHinge,
+    chain: Robot,
+    ws: Workspace,
+    angle: f64,
+    rate: f64,
+    reference: f64,
+    volts: f64,
+    next_s: f64,
+    motor: MotorOutput,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    tau: Vec<f64>,
+    stage: (f64, f64),
+    k_v: [f64; 4],
+    k_a: [f64; 4],
+}
+
+impl TurningBase {
+    /// The hinge at rest at `angle` (rad, also its PID's reference) under `arm`.
+    pub fn new(hinge: BaseHinge, arm: &Robot, angle: f64) -> Result<TurningBase, ModelError> {
+        let chain = chain(&hinge, arm)?;
+        let n = chain.dof();
+        Ok(TurningBase {
+            ws: Workspace::new(&chain),
+            chain,
+            hinge,
+            angle,
+            rate: 0.0,
+            reference: angle,
+            volts: 0.0,
+            next_s: 0.0,
+            motor: MotorOutput::default(),
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            tau: vec![0.0; n],
+            stage: (angle, 0.0),
+            k_v: [0.0; 4],
+            k_a: [0.0; 4],
+        })
+    }
+
+    /// The same hinge and state under another arm (friction, payload).
+    pub fn with_arm(&self, arm: &Robot) -> Result<TurningBase, ModelError> {
+        let mut b = self.clone();
+        b.chain = chain(&self.hinge, arm)?;
+        b.ws = Workspace::new(&b.chain);
+        Ok(b)
+    }
+
+    /// The hinge's angle, rad.
+    pub fn angle(&self) -> f64 {
+        self.angle
+    }
+    /// The hinge's speed, rad/s.
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+    /// The hinge PID's reference, rad.
+    pub fn reference(&self) -> f64 {
+        self.reference
+    }
+    /// The hinge's motor over the last step.
+    pub fn motor(&self) -> MotorOutput {
+        self.motor
+    }
+    /// The chain hinge + arm.
+    pub fn chain(&self) -> &Robot {
+        &self.chain
+    }
+    /// The hinge's travel.
+    pub fn limits(&self) -> Option<Limits> {
+        self.hinge.link.limits
+    }
+
+    /// SetAxisPosRef of the hinge (kept within its travel).
+    pub fn set_reference(&mut self, angle: f64) {
+        self.reference = match self.hinge.link.limits {
+            Some(l) => angle.clamp(l.min, l.max),
+            None => angle,
+        };
+    }
+
+    /// At rest where it is (a reset of the run).
+    pub(super) fn stop(&mut self) {
+        self.rate = 0.0;
+        self.volts = 0.0;
+        self.next_s = 0.0;
+        self.motor = MotorOutput::default();
+        self.hinge.pid.reset();
+    }
+
+    /// The PID sample when due.
+    pub(super) fn sample(&mut self, t_s: f64) {
+        if t_s + 1e-9 >= self.next_s {
+            let v_max = self.hinge.link.motor.v_max;
+            self.volts = self
+                .hinge
+                .pid
+                .sample_joint(0, self.reference - self.angle, v_max);
+            self.next_s += self.hinge.pid.period_s;
+            if self.next_s <= t_s {
+                self.next_s = t_s + self.hinge.pid.period_s;
+            }
+        }
+    }
+
+    /// RK4 stage `stage` of the hinge at step size `h` from the last stage's rates.
+    pub(super) fn begin_stage(&mut self, stage: usize, h: f64) {
+        self.stage = if stage == 0 {
+            (self.angle, self.rate)
+        } else {
+            (
+                self.angle + h * self.k_v[stage - 1],
+                self.rate + h * self.k_a[stage - 1],
+            )
+        };
+    }
+
+    /// The chain's accelerations at this stage with the arm's joint forces `arm_tau`: the
+    /// arm's land in `arm_qdd`, the hinge's is kept for the step.
+    pub(super) fn accelerate(
+        &mut self,
+        stage: usize,
+        arm_q: &[f64],
+        arm_v: &[f64],
+        arm_tau: &[f64],
+        arm_qdd: &mut [f64],
+        dt: f64,
+    ) -> Result<(), crate::algorithm::DynamicsError> {
+        let (angle, rate) = self.stage;
+        let motor = &self.hinge.link.motor;
+        let drive = voltage_drive(motor, self.volts, rate, self.motor.current, dt);
+        self.q[0] = angle;
+        self.v[0] = rate;
+        self.tau[0] = drive.torque;
+        self.q[1..].copy_from_slice(arm_q);
+        self.v[1..].copy_from_slice(arm_v);
+        self.tau[1..].copy_from_slice(arm_tau);
+        crate::algorithm::forward_dynamics_undamped(
+            &self.chain,
+            &mut self.ws,
+            &self.q,
+            &self.v,
+            &self.tau,
+        )?;
+        self.k_v[stage] = rate;
+        self.k_a[stage] = self.ws.qdd[0];
+        arm_qdd.copy_from_slice(&self.ws.qdd.as_slice()[1..]);
+        if self.held_at_stop(angle, rate) {
+            // The stop holds the hinge (qdd_h = 0): the arm's rows of M qdd = tau - (C qd +
+            // phi) with the hinge's acceleration taken out.
+            self.k_a[stage] = 0.0;
+            self.solve_arm_on_locked_hinge(arm_tau, arm_qdd);
+        }
+        Ok(())
+    }
+
+    /// True when the hinge sits on a stop and the free solve would push it further in.
+    fn held_at_stop(&self, angle: f64, rate: f64) -> bool {
+        let Some(l) = self.hinge.link.limits else {
+            return false;
+        };
+        let qdd = self.ws.qdd[0];
+        let eps = 1e-12;
+        (angle >= l.max - eps && rate >= 0.0 && qdd > 0.0)
+            || (angle <= l.min + eps && rate <= 0.0 && qdd < 0.0)
+    }
+
+    /// M_aa qdd_a = tau_a - (C qd + phi)_a from the chain's last solve (`ws.m`, and C qd + phi
+    /// in `ws.tau`), for a three-joint arm (a longer arm keeps the free solve).
+    fn solve_arm_on_locked_hinge(&self, arm_tau: &[f64], arm_qdd: &mut [f64]) {
+        if arm_tau.len() != 3 {
+            return;
+        }
+        let m = &self.ws.m;
+        let h = &self.ws.tau;
+        let m_aa = nalgebra::Matrix3::from_fn(|i, j| m[(i + 1, j + 1)]);
+        let rhs = nalgebra::Vector3::from_fn(|i, _| arm_tau[i] - h[i + 1]);
+        if let Some(qdd) = m_aa.cholesky().map(|c| c.solve(&rhs)) {
+            arm_qdd.copy_from_slice(qdd.as_slice());
+        }
+    }
+
+    /// Ends the step: the RK4 combination of the hinge's stages, its travel as hard stops, its
+    /// motor's current.
+    pub(super) fn finish_step(&mut self, dt: f64) {
+        let (v, a) = (&self.k_v, &self.k_a);
+        self.angle += dt / 6.0 * (v[0] + 2.0 * v[1] + 2.0 * v[2] + v[3]);
+        self.rate += dt / 6.0 * (a[0] + 2.0 * a[1] + 2.0 * a[2] + a[3]);
+        if let Some(l) = self.hinge.link.limits {
+            if self.angle > l.max {
+                self.angle = l.max;
+                self.rate = self.rate.min(0.0);
+            } else if self.angle < l.min {
+                self.angle = l.min;
+                self.rate = self.rate.max(0.0);
+            }
+        }
+        let motor = &self.hinge.link.motor;
+        self.motor = voltage_drive(motor, self.volts, self.rate, self.motor.current, dt);
+    }
+}
+
+/// The chain: the hinge's link, then the arm's links with the first one set on the hinge.
+fn chain(hinge: &BaseHinge, arm: &Robot) -> Result<Robot, ModelError> {
+    let mut links = Vec::with_capacity(arm.dof() + 1);
+    links.push(hinge.link.clone());
+    for (i, link) in arm.links().iter().enumerate() {
+        let mut link = link.clone();
+        if i == 0 {
+            link.theta += hinge.arm_theta;
+            link.d += hinge.arm_d;
+        }
+        links.push(link);
+    }
+    Robot::new("turning base", hinge.gravity, links)
+}
