@@ -347,6 +347,9 @@ fn a_diverging_run_prints_its_json_and_exits_1() {
 
 #[test]
 fn pid_options_are_accepted() {
+    // The scene's Kd read per second (the physics-step form is 100 times the lab's) chatters
+    // between the voltage limits; the lab's own per-sample PID (the default) does not saturate
+    // after its first kick.
     let v = ok_json(&[
         "simulate",
         "--controller",
@@ -354,12 +357,33 @@ fn pid_options_are_accepted() {
         "--gains",
         "simtwo",
         "--derivative",
-        "simtwo",
+        "physics-step",
         "--duration",
         "1",
     ]);
-    // The scene's Kd at 10 ms chatters between the voltage limits.
     assert!(vector(&v, "saturated_s")[0] > 0.5, "{v}");
+    let v = ok_json(&[
+        "simulate",
+        "--controller",
+        "pid",
+        "--derivative",
+        "per-sample",
+        "--duration",
+        "1",
+    ]);
+    assert!(vector(&v, "saturated_s")[0] < 0.5, "{v}");
+    let v = ok_json(&[
+        "simulate",
+        "--controller",
+        "pid",
+        "--gains",
+        "critically-damped",
+        "--derivative",
+        "textbook",
+        "--duration",
+        "1",
+    ]);
+    assert_eq!(vector(&v, "saturated_s").len(), 3);
     let v = ok_json(&[
         "simulate",
         "--controller",
@@ -617,6 +641,18 @@ fn compare_prints_the_lab_report() {
             let names: Vec<&str> = mine.iter().map(|r| r[2].as_str()).collect();
             assert_eq!(names, controllers, "{robot} {experiment}");
             for r in mine {
+                // PD + gravity feeds the model's B qd forward (2.71 N m s, ten times joint 2's
+                // Kd): with the motor's braking current slewed at 0.5 A/ms in torque mode, as
+                // SimTwo's motor has it, joint 2's fast start brakes less than that and the
+                // set-point run at 10 ms feeds itself. The report says so; every other row is
+                // a finished run.
+                if r[2].starts_with("PD + gravity") && experiment == "set point" {
+                    assert!(
+                        r[4].contains("diverged") && r[4].contains("joint 2"),
+                        "{r:?}"
+                    );
+                    continue;
+                }
                 // Errors in three units, none of them a stopped run.
                 assert_eq!(r[4].split(", ").count(), 3, "{r:?}");
                 assert!(!r[4].contains("stopped"), "{r:?}");

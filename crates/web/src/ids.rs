@@ -171,6 +171,9 @@ pub enum Output {
     Backend,
     /// The error banner.
     ErrorBanner,
+    /// The warning that the robot's orientation (RotUp) and the controller's phi (Vertical)
+    /// disagree.
+    PhiWarning,
 }
 
 /// A structural element of the page.
@@ -233,7 +236,7 @@ page_ids!(
 page_ids!(
     Output,
     "output",
-    36,
+    37,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -271,6 +274,7 @@ page_ids!(
         (Output::SimStatus, "sim-status"),
         (Output::Backend, "backend"),
         (Output::ErrorBanner, "error-banner"),
+        (Output::PhiWarning, "phi-warning"),
     ]
 );
 

@@ -94,6 +94,12 @@ pub fn show_readouts(document: &Document, r: &Readouts) {
         dom::set_class(&el, "on", r.id_on);
     }
     dom::set_text(document, Output::SimTime, &fixed(r.t_s, TIME_DECIMALS));
+    let warning = if r.phi_mismatch {
+        "The robot stands one way (RotUp) and the controller's phi is the other's (Vertical)."
+    } else {
+        ""
+    };
+    dom::set_text(document, Output::PhiWarning, warning);
 }
 
 /// Writes DK's pen pose and IK's joints (or blanks, after a refused IK).

@@ -4,7 +4,7 @@
 
 use idlab_core::lab::Lab;
 use idlab_core::scara_ik::{Elbow, Scara};
-use idlab_core::{forward_kinematics, Orientation, Robot, Workspace};
+use idlab_core::{forward_kinematics, Robot, Workspace};
 use idlab_render::{Body, Camera, Frame, Rgba, Table, TracePoint};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
@@ -164,10 +164,8 @@ impl Scene {
             1.0,
         ];
         self.set_pose(session.q());
-        self.rot_up_rad = match lab.orientation() {
-            Orientation::Horizontal => 0.0,
-            Orientation::Vertical => core::f32::consts::FRAC_PI_2,
-        };
+        // The hinge's angle as it turns (its PID's transient), not the Vertical cell.
+        self.rot_up_rad = lab.rot_up_rad() as f32;
         self.sync_trace(&TraceFeed::of(session));
     }
 
@@ -244,14 +242,14 @@ mod tests {
     fn sync_follows_the_labs_joints_orientation_pen_colour_and_trace() {
         let mut lab = Lab::new();
         let mut scene = Scene::new(lab.session().plant().clone(), lab.session().q());
-        lab.set_switch(idlab_core::lab::Switch::Vertical, true)
-            .unwrap();
+        lab.set_cell(idlab_core::lab::Cell::RotUp, "90").unwrap();
+        lab.press(idlab_core::lab::Button::RotUpSet).unwrap();
         lab.set_pen_color([0, 255, 0]);
         lab.press(idlab_core::lab::Button::PenDown).unwrap();
         lab.press(idlab_core::lab::Button::DkGo).unwrap();
         lab.advance(2.0).unwrap();
         scene.sync(&lab);
-        assert_eq!(scene.rot_up_rad, core::f32::consts::FRAC_PI_2);
+        assert!((scene.rot_up_rad - core::f32::consts::FRAC_PI_2).abs() < 1e-3);
         assert_eq!(scene.pen_color, [0.0, 1.0, 0.0, 1.0]);
         let mut ws = Workspace::new(lab.session().plant());
         forward_kinematics(lab.session().plant(), &mut ws, lab.session().q());

@@ -15,15 +15,24 @@ pub struct MotorOutput {
     pub saturated: bool,
 }
 
-/// V = clamp(V_ref, +-Vmax); I = clamp((V - Kb r w) / R, +-Imax), then at most
-/// `current_rate_max * dt_s` away from `i_prev_a`; joint torque r Km I - r^2 Bm w, with w the
-/// joint speed (rad/s or m/s).
+/// Below this terminal voltage, V, SimTwo's `AxisTorqueModel` does not clamp the current to
+/// +-Imax (`if abs(Motor.voltage) > 1e-3 then Motor.Im := max(-Imax, min(Imax, Motor.Im))`): a
+/// motor at 0 V brakes with its full back-EMF current, only slewed.
+pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
+
+/// V = clamp(V_ref, +-Vmax); I = (V - Kb r w) / R, at most `current_rate_max * dt_s` away
+/// from `i_prev_a` and, while |V| > [`CURRENT_CLAMP_MIN_V`], within +-Imax; joint torque
+/// r Km I - r^2 Bm w, with w the joint speed (rad/s or m/s).
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
     let r = motor.gear_ratio;
     let voltage = v_ref.clamp(-motor.v_max, motor.v_max);
     let free = (voltage - motor.kb * r * w) / motor.resistance;
-    let mut current = free.clamp(-motor.i_max, motor.i_max);
+    let mut current = if voltage.abs() > CURRENT_CLAMP_MIN_V {
+        free.clamp(-motor.i_max, motor.i_max)
+    } else {
+        free
+    };
     let step = motor.current_rate_max * dt_s;
     current = current.clamp(i_prev_a - step, i_prev_a + step);
     let saturated = v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max;
@@ -38,14 +47,15 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
 /// A torque reference (SimTwo's SetAxisTorqueRef) is an extra torque added on top of the
 /// motor's own, and the motor model keeps running under the voltage it has: 0 V when its PID is
 /// off (SimTwo zeroes the voltage reference before every script cycle), so it brakes by its
-/// back-EMF, I = -Kb r w / R, through the same 0.5 A/ms slew and +-Imax clamp as any current
-/// ([`voltage_drive`]), and by its viscous friction. While |I| stays within both limits this is
-/// the B = r^2 (Bm + Kb Km / R) of the controller's model (seed eq. 23); past them (|qd| > Imax R /
-/// (Kb r), 4.29 rad/s on the SCARA, or a fast change of speed) the plant brakes less.
+/// back-EMF, I = -Kb r w / R, through the same slew as any current ([`voltage_drive`]; at 0 V
+/// SimTwo does not clamp it to +-Imax), and by its viscous friction. While the slew does not
+/// bind this is the B = r^2 (Bm + Kb Km / R) of the controller's model (seed eq. 23); when the
+/// speed changes faster than 0.5 A/ms allows (|qdd| > 107 rad/s^2 on the SCARA) the plant brakes
+/// less than that for a while.
 ///
 /// SimTwo's `AxisTorqueModel` and the physics loop that calls it (`Viewer.pas`): the motor
 /// current is computed, slewed and clamped from `ref.volts`, the axis gets that motor's torque,
-/// then `AddTorque(ref.Torque)` adds the reference.
+/// then `AddTorque(ref.Torque)` adds the reference (`docs/simtwo-engine.md`).
 #[inline]
 pub fn torque_drive(
     motor: &Motor,
@@ -76,11 +86,16 @@ mod tests {
         assert_eq!(out.current, free);
         let b = m.gear_ratio * m.gear_ratio * (m.bm + m.kb * m.km / m.resistance);
         assert!((out.torque - (1.5 - b * w)).abs() < 1e-12);
-        // Past Imax R / (Kb r) the current stays at -Imax: the plant brakes less than B w.
+        // At 0 V SimTwo does not clamp to Imax: past Imax R / (Kb r) the braking current is
+        // still the full back-EMF one once the slew has caught up ...
         let w = 2.0 * m.i_max * m.resistance / (m.kb * m.gear_ratio);
-        let out = torque_drive(&m, 0.0, 0.0, w, -m.i_max, dt);
+        let free = -m.kb * m.gear_ratio * w / m.resistance;
+        let out = torque_drive(&m, 0.0, 0.0, w, free, dt);
+        assert_eq!(out.current, free);
+        assert!(free < -m.i_max);
+        // ... while under a voltage (the PIDs on) the clamp holds.
+        let out = voltage_drive(&m, 1.0, w, -m.i_max, dt);
         assert_eq!(out.current, -m.i_max);
-        assert!(out.torque > -b * w + 1.0, "{} vs {}", out.torque, -b * w);
         // From rest, a sudden speed moves the current by one slew step only.
         let out = torque_drive(&m, 0.0, 0.0, 1.0, 0.0, dt);
         assert_eq!(out.current, -m.current_rate_max * dt);

@@ -76,9 +76,12 @@ impl Session {
         if let Some(a) = &mut self.axes {
             if !active {
                 a.volts.fill(0.0);
+            } else if !a.active {
+                // Back on: the first sample at the next step (SimTwo resumes its tick count,
+                // within 10 ms).
+                a.next_s = a.next_s.min(self.t_s);
             }
             a.active = active;
-            a.next_s = a.next_s.min(self.t_s);
         }
     }
 
