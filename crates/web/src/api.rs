@@ -57,8 +57,8 @@ fn document() -> Result<web_sys::Document, JsError> {
 #[wasm_bindgen]
 impl ScriptApi {
     /// The live values (`t_s`, `q`, `pen`, `error`, `r`, `aq`, `u`, `m`, `c`, `b`, `phi`,
-    /// `voltage`, `current`, `id_on`, `pen_touching`) plus `running`, `stopped`, `cells`,
-    /// `trace_points` and `log_rows`.
+    /// `voltage`, `current`, `id_on`, `pids_on`, `phi_mismatch`, `pen_touching`) plus
+    /// `running`, `stopped`, `cells`, `trace_points` and `log_rows`.
     pub fn state(&self) -> Result<JsValue, JsError> {
         let mut page = self.page.borrow_mut();
         let readouts = page.lab.readouts();

@@ -209,8 +209,10 @@ mod tests {
 
     #[test]
     fn only_the_newest_samples_are_shown() {
-        // The PIDs log every 10 ms: 6 s is 600 samples.
-        let lab = moved_lab(6.0);
+        // The lab logs once per script period (40 ms), as SimTwo's charts sample: the joint
+        // PIDs are the engine's axis controllers now, not the session's 10 ms controller.
+        // 24 s is 600 samples.
+        let lab = moved_lab(24.0);
         let log = lab.session().log();
         assert!(log.len() > VISIBLE_SAMPLES, "{} rows", log.len());
         let data = ChartData::new(Chart::Current, log, &SCARA).unwrap();
