@@ -177,7 +177,9 @@ fn rot_up_turns_robot_and_table_through_its_pid_and_the_plants_gravity_with_them
     assert_eq!(lab.rot_up_rad(), 0.0, "the cell alone does nothing");
     press(&mut lab, "rotup-set");
     // The hinge's first PID sample: Kp e + Kd (e - 0) = 220 * pi/2 V, clamped to 24 V.
-    assert!((ROT_UP_KP + ROT_UP_KD) * FRAC_PI_2 > 24.0);
+    let step = lab.rot_up_reference_rad() - lab.rot_up_rad();
+    assert_eq!(step, FRAC_PI_2);
+    assert!((ROT_UP_KP + ROT_UP_KD) * step > 24.0);
     lab.advance(0.001).unwrap();
     let base = lab.session().turning_base().unwrap();
     assert_eq!(base.motor().voltage, 24.0);
