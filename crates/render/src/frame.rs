@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix4, Point3, Rotation3, Vector3};
 
+use crate::axes::Axes;
 use crate::camera::Camera;
 
 /// An sRGB colour with alpha, each channel 0..1.
@@ -116,6 +117,9 @@ pub struct Frame<'a> {
     /// Edge of one trace dot, m (SimTwo's 2-3 px dots on a 1.2 m / 256 px canvas are ~12 mm;
     /// a few mm gives a fine line).
     pub trace_dot_m: f32,
+    /// Coordinate frames drawn as red, green, blue axes over the scene (the robot's DH
+    /// frames on request); empty for none.
+    pub axes: &'a [Axes],
     /// Orbit camera.
     pub camera: Camera,
     /// Clear colour behind the scene (sRGB).

@@ -1,10 +1,10 @@
 //! # idlab-render
 //!
 //! The lab's 3D view in wgpu: the table with its drawing surface, the links, the joint
-//! housings, the pen and its trace, an orbit camera, and picking. It knows nothing of the DOM
-//! or of the dynamics: the page builds a [`Frame`] of plain poses, sizes and colours each
-//! animation tick (from the core's forward kinematics) and hands it to
-//! [`Renderer::render`].
+//! housings, the pen and its trace, coordinate frames as axes ([`Axes`]), an orbit camera, and
+//! picking. It knows nothing of the DOM or of the dynamics: the page builds a [`Frame`] of
+//! plain poses, sizes and colours each animation tick (from the core's forward kinematics) and
+//! hands it to [`Renderer::render`].
 //!
 //! Frames: bodies and the table are posed in the *lab frame*, the robot's frame 0. The
 //! *world frame* (the camera's, z up) is the lab frame turned by SimTwo's RotUp angle
@@ -21,7 +21,7 @@
 //!     [0.9, 0.4, 0.1, 1.0]);
 //! let frame = Frame {
 //!     table: Table::lab(-0.1), bodies: &[link], rot_up_rad: 0.0, trace: &[], trace_generation: 0,
-//!     trace_dot_m: 0.004, camera: Camera::home(0.0), background: [0.1, 0.1, 0.1, 1.0],
+//!     trace_dot_m: 0.004, axes: &[], camera: Camera::home(0.0), background: [0.1, 0.1, 0.1, 1.0],
 //! };
 //! let viewport = Viewport { width: 800, height: 600 };
 //! let pixel = frame.project(&Point3::new(0.3, 0.0, 0.0), viewport).unwrap();
@@ -29,12 +29,14 @@
 //! ```
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod axes;
 mod camera;
 mod frame;
 pub mod mesh;
 mod pick;
 mod renderer;
 
+pub use axes::{Axes, AXIS_COLORS};
 pub use camera::{
     Camera, Viewport, MAX_DISTANCE_M, MAX_PITCH_RAD, MIN_DISTANCE_M, ORBIT_RAD_PER_PX,
 };

@@ -1,5 +1,5 @@
-// The lab scene: lambert-shaded boxes and cylinders, and the pen trace as round dots on the
-// drawing surface. Colours arrive in linear light; `params.z` says whether the target wants
+// The lab scene: lambert-shaded boxes and cylinders, the pen trace as round dots on the
+// drawing surface, and unlit axis bars over everything. Colours arrive in linear light; `params.z` says whether the target wants
 // sRGB-encoded values written (a non-sRGB swapchain format).
 
 struct Globals {
@@ -65,6 +65,13 @@ fn fs_solid(in: SolidOut) -> @location(0) vec4<f32> {
     let ambient = g.params.y;
     let k = ambient + (1.0 - ambient) * key + fill * (1.0 - ambient);
     return vec4<f32>(encode(in.color.rgb * min(k, 1.0)), in.color.a);
+}
+
+// Axes: the solids' vertex stage, the colour as it is (no lighting), so that each axis reads
+// as its pure colour from any side.
+@fragment
+fn fs_flat(in: SolidOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(encode(in.color.rgb), in.color.a);
 }
 
 struct TraceIn {

@@ -126,6 +126,12 @@ impl App {
         let dpr = dom::device_pixel_ratio() as f32;
         Some([px[0] / dpr, px[1] / dpr])
     }
+
+    /// How many coordinate frames the view drew last (for the DH frames checkbox's test).
+    #[cfg(test)]
+    pub(crate) fn axes_drawn(&self) -> Option<usize> {
+        Some(self.runner.borrow().view()?.scene.frame().axes.len())
+    }
 }
 
 /// The canvas's pointer and wheel input and the view's Reset button, on the runner (the host

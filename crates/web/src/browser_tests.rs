@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use idlab_core::{presets, Orientation};
 use idlab_render::{
-    pose_origin, srgb_to_linear, wgpu, Renderer, Rgba, TracePoint, Viewport, AMBIENT,
+    pose_origin, srgb_to_linear, wgpu, Renderer, Rgba, TracePoint, Viewport, AMBIENT, AXIS_COLORS,
 };
 use nalgebra::Point3;
 use wasm_bindgen::JsCast;
@@ -232,6 +232,97 @@ async fn trace_appears_on_the_table(want: Want) {
             );
         }
     }
+}
+
+/// Distance from pixel `p` to the screen segment a-b, px.
+fn to_segment(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = (dx * dx + dy * dy).max(1e-9);
+    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
+    let (cx, cy) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
+    (cx * cx + cy * cy).sqrt()
+}
+
+/// Where along an axis its colour is sampled (a fraction of the bar), and how far (px) a bar
+/// of another colour must stay from that pixel for the sample to count.
+const AXIS_SAMPLE: f32 = 0.6;
+const AXIS_CLEAR_PX: f32 = 6.0;
+
+/// The DH frames (seed Fig. 6) drawn on request: each frame's x, y, z bar shows in red, green,
+/// blue where `Frame::project` puts a point along that axis of the kinematics' frame, over the
+/// links; without the checkbox's flag those pixels show something else.
+async fn dh_frames_appear_where_projected(want: Want) {
+    let mut shown = Scene::new(presets::scara(Orientation::Horizontal), &[0.9, -0.5, 0.05]);
+    shown.camera.reset(0.0);
+    // Wider bars than the page's, so that a sample pixel sits well inside one at 320 x 240.
+    for axes in &mut shown.dh_frames {
+        axes.width_m = 0.02;
+    }
+    let mut hidden = shown.clone();
+    shown.show_dh_frames = true;
+    hidden.show_dh_frames = false;
+    let (_, on) = render_pixels(&[&shown], want).await;
+    let (_, off) = render_pixels(&[&hidden], want).await;
+    let frame = shown.frame();
+    assert_eq!(frame.axes.len(), 4, "frames 0..3");
+    let viewport = Viewport {
+        width: WIDTH,
+        height: HEIGHT,
+    };
+    let px = |p: Point3<f32>| frame.project(&p, viewport).expect("in front of the camera");
+    let bytes = |data: &[u8], at: [f32; 2]| {
+        let i = (at[1].floor() as usize * WIDTH as usize + at[0].floor() as usize) * 4;
+        [0, 1, 2].map(|c| i32::from(data[i + c]))
+    };
+    let mut checked = [[false; 3]; 4];
+    for (i, axes) in frame.axes.iter().enumerate() {
+        for k in 0..3 {
+            let at = px(axes.along(k, AXIS_SAMPLE));
+            let crossed = frame.axes.iter().any(|other| {
+                (0..3).filter(|&m| m != k).any(|m| {
+                    to_segment(at, px(other.origin()), px(other.along(m, 1.0))) < AXIS_CLEAR_PX
+                })
+            });
+            if crossed {
+                continue;
+            }
+            let want_rgb = AXIS_COLORS[k].map(|c| (c * 255.0).round() as i32);
+            let got = bytes(&on, at);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want_rgb[c]).abs() <= 3,
+                    "{want:?}: frame {i} axis {k} at {at:?} is {got:?}, not {want_rgb:?}"
+                );
+            }
+            let bare = bytes(&off, at);
+            let diff: i32 = (0..3).map(|c| (bare[c] - want_rgb[c]).abs()).sum();
+            assert!(
+                diff > 30,
+                "{want:?}: frame {i} axis {k} shows without the frames: {bare:?}"
+            );
+            checked[i][k] = true;
+        }
+    }
+    for k in 0..3 {
+        assert!(
+            checked.iter().filter(|f| f[k]).count() >= 2,
+            "{want:?}: axis {k} checked in too few frames: {checked:?}"
+        );
+    }
+    assert!(
+        checked.iter().all(|f| f.iter().any(|&c| c)),
+        "{want:?}: a frame was never checked: {checked:?}"
+    );
+}
+
+#[wasm_bindgen_test]
+async fn dh_frames_appear_where_projected_on_webgl2() {
+    dh_frames_appear_where_projected(Want::WebGl2).await;
+}
+
+#[wasm_bindgen_test]
+async fn dh_frames_appear_where_projected_on_webgpu() {
+    dh_frames_appear_where_projected(Want::WebGpu).await;
 }
 
 #[wasm_bindgen_test]

@@ -1,5 +1,5 @@
 //! The page's own controls, beside the lab's sheet: the clock (Pause/Run, Step, Reset, the
-//! speed slider), the pen colour, and the charts' Freeze, Clear and exports. An export that
+//! speed slider), the pen colour, the view's DH frames checkbox, and the charts' Freeze, Clear and exports. An export that
 //! fails says so in the status line. (The view's Reset button belongs to the runner, which owns
 //! the camera.)
 
@@ -34,6 +34,7 @@ pub fn show_controls(document: &Document, page: &Page) -> Result<(), String> {
     dom::input(document, Control::Speed)?.set_value(&format!("{}", page.speed.log10()));
     dom::set_text(document, Output::SpeedValue, &speed_text(page.speed));
     dom::input(document, Control::PenColor)?.set_value(&color_hex(page.lab.session().pen_color()));
+    dom::input(document, Control::DhFrames)?.set_checked(page.dh_frames);
     dom::set_text(
         document,
         Control::ChartFreeze,
@@ -71,7 +72,7 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
             }
         }
         // Inputs, and the view's button (bound by the runner).
-        Control::Speed | Control::PenColor | Control::ViewReset => {}
+        Control::Speed | Control::PenColor | Control::ViewReset | Control::DhFrames => {}
     }
     outputs::refresh_now(document, page);
 }
@@ -106,6 +107,13 @@ pub fn bind(
                 page.set_speed(speed_of_slider(v));
                 dom::set_text(&doc, Output::SpeedValue, &speed_text(page.speed));
             }
+        })?;
+    }
+    {
+        let frames = dom::input(document, Control::DhFrames)?;
+        let (page, el) = (page.clone(), frames.clone());
+        listeners.add(frames.as_ref(), "change", move |_| {
+            page.borrow_mut().dh_frames = el.checked();
         })?;
     }
     {

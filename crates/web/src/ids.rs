@@ -126,6 +126,8 @@ pub enum Control {
     ExportPng,
     /// The camera back to its home view.
     ViewReset,
+    /// Draw the robot's DH frames (seed Fig. 6) on the view.
+    DhFrames,
 }
 
 /// An element the page writes into.
@@ -215,7 +217,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    10,
+    11,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -227,6 +229,7 @@ page_ids!(
         (Control::ExportCsv, "export-csv"),
         (Control::ExportPng, "export-png"),
         (Control::ViewReset, "view-reset"),
+        (Control::DhFrames, "dh-frames"),
     ]
 );
 

@@ -25,6 +25,8 @@ pub struct Page {
     pub pending_s: f64,
     /// Charts stop redrawing while frozen (the log goes on).
     pub charts_frozen: bool,
+    /// The view draws the robot's DH frames (the view's checkbox).
+    pub dh_frames: bool,
     /// The message of a stopped (diverged) simulation, shown until reset.
     pub stopped: Option<String>,
     /// A page action that failed (an export), shown in the status line until the next one.
@@ -44,6 +46,7 @@ impl Page {
             speed: 1.0,
             pending_s: 0.0,
             charts_frozen: false,
+            dh_frames: false,
             stopped: None,
             notice: None,
             frames: FrameHistory::default(),

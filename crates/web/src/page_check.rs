@@ -57,6 +57,7 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
         let kind = match c {
             Control::Speed => ElementKind::Slider,
             Control::PenColor => ElementKind::ColorPicker,
+            Control::DhFrames => ElementKind::Checkbox,
             _ => ElementKind::Button,
         };
         (c.id(), kind)

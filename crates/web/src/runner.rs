@@ -58,6 +58,7 @@ impl Runner {
         self.logic(now_ms);
         let mut page = self.page.borrow_mut();
         if let Some(view) = &mut self.view {
+            view.scene.show_dh_frames = page.dh_frames;
             view.paint(&page.lab);
         }
         page.frames.on_frame(dom::now_ms() - start);

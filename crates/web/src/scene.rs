@@ -5,7 +5,7 @@
 use idlab_core::lab::Lab;
 use idlab_core::scara_ik::{Elbow, Scara};
 use idlab_core::{forward_kinematics, Orientation, Robot, Workspace};
-use idlab_render::{Body, Camera, Frame, Rgba, Table, TracePoint};
+use idlab_render::{Axes, Body, Camera, Frame, Rgba, Table, TracePoint};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::trace_sync::{Synced, TraceFeed, TraceSync};
@@ -43,6 +43,11 @@ pub fn pose_at(robot: &Robot, p: [f64; 3]) -> Option<[f64; 3]> {
 /// are about 12 mm).
 pub const TRACE_DOT_M: f32 = 0.004;
 
+/// Length of each drawn DH frame axis, m (a third of link 2, clear of the 0.04 m links).
+pub const DH_AXIS_LENGTH_M: f32 = 0.12;
+/// Width of each drawn DH frame axis, m.
+pub const DH_AXIS_WIDTH_M: f32 = 0.008;
+
 /// Index of link 1 in [`Scene::bodies`] (links first, so picking maps to links directly).
 pub const LINK1: usize = 0;
 /// Index of link 2 in [`Scene::bodies`].
@@ -66,6 +71,11 @@ pub struct Scene {
     ws: Workspace,
     /// Links, pen, housings, in the order of the index constants above.
     pub bodies: Vec<Body>,
+    /// The DH frames 0..n (seed Fig. 6) at the last pose: origins and axes from the core's
+    /// forward kinematics.
+    pub dh_frames: Vec<Axes>,
+    /// Whether [`Scene::frame`] draws [`Scene::dh_frames`] (the view's checkbox).
+    pub show_dh_frames: bool,
     /// The pen trace (grows while the pen touches the table).
     pub trace: Vec<TracePoint>,
     /// Bumped when the trace is cleared.
@@ -90,6 +100,8 @@ impl Scene {
             robot,
             ws,
             bodies: Vec::with_capacity(8),
+            dh_frames: Vec::with_capacity(4),
+            show_dh_frames: false,
             trace: Vec::new(),
             trace_generation: 0,
             camera: Camera::home(0.0),
@@ -108,10 +120,15 @@ impl Scene {
     }
 
     /// Places every body for joint values `q` (forward kinematics, then boxes between frame
-    /// origins: link i spans frame i-1's origin to frame i's).
+    /// origins: link i spans frame i-1's origin to frame i's) and the DH frames 0..n.
     pub fn set_pose(&mut self, q: &[f64]) {
         forward_kinematics(&self.robot, &mut self.ws, q);
         let (rot, pos) = (&self.ws.rot, &self.ws.pos);
+        self.dh_frames.clear();
+        for (r, o) in rot.iter().zip(pos).take(self.robot.dof() + 1) {
+            self.dh_frames
+                .push(Axes::new(pose(r, o), DH_AXIS_LENGTH_M, DH_AXIS_WIDTH_M));
+        }
         let links = self.robot.links();
         let s = LINK_SECTION_M as f32;
         let link_body = |i: usize, color| {
@@ -187,6 +204,11 @@ impl Scene {
             trace: &self.trace,
             trace_generation: self.trace_generation,
             trace_dot_m: self.trace_dot_m,
+            axes: if self.show_dh_frames {
+                &self.dh_frames
+            } else {
+                &[]
+            },
             camera: self.camera,
             background: BACKGROUND,
         }
@@ -220,6 +242,49 @@ mod tests {
         assert!((pose_origin(&scene.bodies[PEN].pose) - p(3)).norm() < 1e-6);
         assert_eq!(l1.size, [0.6, 0.04, 0.04]);
         assert_eq!(l2.size, [0.4, 0.04, 0.04]);
+    }
+
+    /// The drawn frames are the seed's Fig. 6 (Table 1's DH): frame 0 at the base with z up,
+    /// frame 1 at the elbow with x along link 1, frame 2 at link 2's end with z down (alpha2 =
+    /// 180 deg), frame 3 q3 below it (d3 = q3) with frame 2's axes; and the frame shows them
+    /// only on request.
+    #[test]
+    fn the_dh_frames_follow_the_seeds_figure_6() {
+        let (q1, q2, q3) = (0.5f64, -0.3f64, 0.04f64);
+        let mut scene = Scene::new(presets::scara(Orientation::Horizontal), &[q1, q2, q3]);
+        let f = &scene.dh_frames;
+        assert_eq!(f.len(), 4, "frames 0..3");
+        let close =
+            |a: Vector3<f32>, b: [f64; 3]| (a - Vector3::from(b.map(|v| v as f32))).norm() < 1e-6;
+        let o = |i: usize| f[i].origin().coords;
+        let (l1, l2) = (0.6, 0.4);
+        let (c1, s1) = (q1.cos(), q1.sin());
+        let (c12, s12) = ((q1 + q2).cos(), (q1 + q2).sin());
+        assert!(close(o(0), [0.0, 0.0, 0.0]));
+        assert!(close(o(1), [l1 * c1, l1 * s1, 0.0]));
+        let elbow = [l1 * c1 + l2 * c12, l1 * s1 + l2 * s12];
+        assert!(close(o(2), [elbow[0], elbow[1], 0.0]));
+        assert!(close(o(3), [elbow[0], elbow[1], -q3]), "{}", o(3));
+        assert!(close(f[0].direction(2), [0.0, 0.0, 1.0]));
+        assert!(close(f[1].direction(0), [c1, s1, 0.0]));
+        assert!(close(f[1].direction(2), [0.0, 0.0, 1.0]));
+        assert!(close(f[2].direction(0), [c12, s12, 0.0]));
+        assert!(close(f[2].direction(2), [0.0, 0.0, -1.0]));
+        for k in 0..3 {
+            assert!((f[3].direction(k) - f[2].direction(k)).norm() < 1e-6);
+        }
+        // The same frames as the kinematics' R_i and o_i.
+        for (i, axes) in f.iter().enumerate() {
+            assert!((axes.origin().coords - scene.workspace().pos[i].cast::<f32>()).norm() < 1e-6);
+        }
+        assert!(scene.frame().axes.is_empty(), "hidden unless asked for");
+        scene.show_dh_frames = true;
+        assert_eq!(scene.frame().axes, &scene.dh_frames[..]);
+        scene.set_pose(&[0.0, 0.0, 0.0]);
+        assert!(close(
+            scene.frame().axes[2].origin().coords,
+            [1.0, 0.0, 0.0]
+        ));
     }
 
     #[test]

@@ -9,7 +9,7 @@ use idlab_core::lab::{Button, Switch};
 
 use crate::app::App;
 use crate::gpu::{Backend, Want};
-use crate::ids::{Output, Region};
+use crate::ids::{Control, Output, Region};
 use crate::test_page::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -100,6 +100,27 @@ async fn without_a_view_the_same_loop_runs_the_sheet() {
         (t - shown).abs() <= period + 0.01,
         "#sim-time {shown} s, lab {t} s"
     );
+    drop(app);
+}
+
+/// The view's DH frames checkbox: off at start, the view draws the four frames once ticked and
+/// none once unticked.
+#[wasm_bindgen_test]
+async fn the_dh_frames_checkbox_shows_and_hides_the_frames() {
+    let m = mounted();
+    sized_canvas();
+    let page = m.page.clone();
+    let app = App::start(m, &document(), Want::WebGl2).await;
+    sleep_ms(100).await;
+    assert!(!input(Control::DhFrames).checked());
+    assert_eq!(app.axes_drawn(), Some(0));
+    toggle(Control::DhFrames, true);
+    assert!(page.borrow().dh_frames);
+    sleep_ms(200).await;
+    assert_eq!(app.axes_drawn(), Some(4), "frames 0..3");
+    toggle(Control::DhFrames, false);
+    sleep_ms(200).await;
+    assert_eq!(app.axes_drawn(), Some(0));
     drop(app);
 }
 

@@ -1,4 +1,4 @@
-//! Building a renderer: the shader, the pipelines (solids, trace dots, the table), their bind
+//! Building a renderer: the shader, the pipelines (solids, trace dots, axes over the scene), their bind
 //! groups and first buffers, and the render targets.
 
 use super::*;
@@ -65,10 +65,15 @@ impl Renderer {
         ];
         let trace_corner = wgpu::vertex_attr_array![0 => Float32x2];
         let trace_instance = wgpu::vertex_attr_array![1 => Float32x2, 2 => Float32x3];
-        let depth = |write: bool| wgpu::DepthStencilState {
+        // Over everything (the axes): no depth test, no depth write.
+        let depth = |over: bool| wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(write),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            depth_write_enabled: Some(!over),
+            depth_compare: Some(if over {
+                wgpu::CompareFunction::Always
+            } else {
+                wgpu::CompareFunction::LessEqual
+            }),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         };
@@ -82,50 +87,61 @@ impl Renderer {
             mask: !0,
             alpha_to_coverage_enabled: false,
         };
-        let pipeline = |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], cull| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    cull_mode: cull,
-                    ..Default::default()
-                },
-                depth_stencil: Some(depth(true)),
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
+        let pipeline =
+            |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], cull, over: bool| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &shader,
+                        entry_point: Some(vs),
+                        compilation_options: Default::default(),
+                        buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        cull_mode: cull,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(depth(over)),
+                    multisample,
+                    fragment: Some(wgpu::FragmentState {
+                        module: &shader,
+                        entry_point: Some(fs),
+                        compilation_options: Default::default(),
+                        targets: &targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let solid_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: 24,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &solid_attributes,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: (SOLID_FLOATS * 4) as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &instance_attributes,
+            }),
+        ];
         let solid_pipeline = pipeline(
             "idlab solids",
             "vs_solid",
             "fs_solid",
-            &[
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: 24,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &solid_attributes,
-                }),
-                Some(wgpu::VertexBufferLayout {
-                    array_stride: (SOLID_FLOATS * 4) as u64,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &instance_attributes,
-                }),
-            ],
+            &solid_buffers,
             Some(wgpu::Face::Back),
+            false,
+        );
+        let axes_pipeline = pipeline(
+            "idlab axes",
+            "vs_solid",
+            "fs_flat",
+            &solid_buffers,
+            Some(wgpu::Face::Back),
+            true,
         );
         let trace_pipeline = pipeline(
             "idlab trace",
@@ -144,6 +160,7 @@ impl Renderer {
                 }),
             ],
             None,
+            false,
         );
 
         let cube = mesh::cube();
@@ -206,6 +223,7 @@ impl Renderer {
             sample_count,
             solid_pipeline,
             trace_pipeline,
+            axes_pipeline,
             globals,
             bind_group,
             mesh_vertices,

@@ -38,6 +38,7 @@ pub struct Renderer {
     sample_count: u32,
     solid_pipeline: wgpu::RenderPipeline,
     trace_pipeline: wgpu::RenderPipeline,
+    axes_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,
@@ -186,7 +187,15 @@ impl Renderer {
             push_solid(&mut self.scratch, &world_from_lab, b);
             cylinders += 1;
         }
-        let count = u64::from(cubes + cylinders);
+        // The axis bars last: cubes drawn over everything.
+        let mut bars = 0u32;
+        for axes in frame.axes {
+            for b in &axes.bars() {
+                push_solid(&mut self.scratch, &world_from_lab, b);
+                bars += 1;
+            }
+        }
+        let count = u64::from(cubes + cylinders + bars);
         if count > self.solids_capacity {
             self.solids_capacity = count.next_power_of_two();
             self.solids = Self::vertex_buffer(
@@ -270,6 +279,14 @@ impl Renderer {
                 pass.set_vertex_buffer(1, self.trace.slice(..));
                 pass.set_index_buffer(self.quad_indices.slice(..), wgpu::IndexFormat::Uint16);
                 pass.draw_indexed(0..6, 0, 0..self.trace_uploaded as u32);
+            }
+            if bars > 0 {
+                let offset = u64::from(cubes + cylinders) * (SOLID_FLOATS as u64) * 4;
+                pass.set_pipeline(&self.axes_pipeline);
+                pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+                pass.set_vertex_buffer(1, self.solids.slice(offset..));
+                pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint16);
+                pass.draw_indexed(self.cube.clone(), 0, 0..bars);
             }
         }
         self.queue.submit([encoder.finish()]);
