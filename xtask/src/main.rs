@@ -11,6 +11,8 @@
 //! - `setup-web`: installs the page's tools (wasm target, wasm-bindgen CLI, Trunk, wasm-opt,
 //!   wasm-pack, Chromium), each checked first ([`tools`]).
 //! - `build`: the page's release `dist/` (relative paths: works from any sub-path) ([`page`]).
+//! - `js`: the page's JavaScript from npm (`web/package-lock.json`), one esbuild bundle per
+//!   entry of `web/js/`, into `target/js/` (`build` runs it first) ([`js`]).
 //! - `serve [--port N] [--no-build]`: builds `dist/` and serves it on 127.0.0.1 ([`serve`]).
 //! - `test-web`: the browser tests (headless Chromium, WebGL2 and WebGPU) ([`browser_tests`]).
 //! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
@@ -28,6 +30,7 @@ mod browser_tests;
 mod ci;
 mod csp;
 mod fuzz;
+mod js;
 mod layers;
 mod page;
 mod screenshot;
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         "bench" => bench::bench(&args[1..]),
         "setup-web" => tools::setup_web(true),
         "build" => page::build(),
+        "js" => js::bundle(),
         "serve" => serve::serve(&args[1..]),
         "test-web" => browser_tests::web_tests(),
         "screenshot" => screenshot::screenshot(&args[1..]),
@@ -52,12 +56,12 @@ fn main() -> ExitCode {
         "csp" => csp::planted_inline_script_is_blocked(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, serve, screenshot, layers, fuzz or csp");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz or csp");
             Err(())
         }
     };

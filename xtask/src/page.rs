@@ -32,10 +32,12 @@ pub fn built_dist() -> Result<PathBuf, ()> {
     }
 }
 
-/// `cargo xtask build`: a release `dist/` whose paths are relative (`--public-url ./`), so it
-/// works from any sub-path (GitHub Pages) and requests nothing from other hosts.
+/// `cargo xtask build`: the JavaScript bundles ([`crate::js::bundle`]), then a release
+/// `dist/` whose paths are relative (`--public-url ./`), so it works from any sub-path (GitHub
+/// Pages) and requests nothing from other hosts.
 pub fn build() -> Result<(), ()> {
     setup_web(false)?;
+    crate::js::bundle()?;
     eprintln!("xtask: $ trunk build --release --public-url ./");
     let status = Command::new("trunk")
         .args(["build", "--release", "--public-url", "./"])
@@ -100,7 +102,7 @@ pub fn externalize_inline_scripts(html: &str) -> (String, Vec<(String, String)>)
 }
 
 /// FNV-1a, 64 bits: a content name that changes when the code does.
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
     })

@@ -2,8 +2,9 @@
 //! each checked before it is installed).
 //!
 //! Offline machines reach only the package registries, so every tool comes from one:
-//! rustup, crates.io (wasm-bindgen-cli, trunk, wasm-pack), npm (binaryen's wasm-opt) and
-//! Debian (chromium, chromium-driver).
+//! rustup, crates.io (wasm-bindgen-cli, trunk, wasm-pack), npm (binaryen's wasm-opt, and the
+//! page's JavaScript through `web/package-lock.json`, [`crate::js`]) and Debian (chromium,
+//! chromium-driver).
 
 use std::path::{Path, PathBuf};
 
@@ -146,12 +147,7 @@ fn ensure_binaryen() -> Result<(), ()> {
     if have.contains(&format!("version {major}")) {
         return Ok(());
     }
-    if output("npm", &["--version"]).is_none() {
-        eprintln!(
-            "xtask: npm not found (wasm-opt comes from npm's binaryen); installing Debian's npm"
-        );
-        apt_install(&["npm"], false)?;
-    }
+    ensure_npm()?;
     let dir = root().join(BINARYEN_DIR);
     if std::fs::create_dir_all(&dir).is_err() {
         eprintln!("xtask: cannot create {}", dir.display());
@@ -172,6 +168,15 @@ fn ensure_binaryen() -> Result<(), ()> {
     .inspect_err(|()| {
         eprintln!("xtask: wasm-opt comes from npm; install node and npm (`apt-get install npm`)")
     })
+}
+
+/// npm (for binaryen's wasm-opt and the page's JavaScript), Debian's if missing.
+pub fn ensure_npm() -> Result<(), ()> {
+    if output("npm", &["--version"]).is_some() {
+        return Ok(());
+    }
+    eprintln!("xtask: npm not found (wasm-opt and the page's JavaScript come from npm); installing Debian's npm");
+    apt_install(&["npm"], false)
 }
 
 fn is_root() -> bool {
@@ -209,12 +214,14 @@ pub fn ensure_chromium() -> Result<(), ()> {
 }
 
 /// Everything the page's build needs (wasm target, wasm-bindgen CLI at the locked version,
-/// Trunk, wasm-opt); with `browser`, also wasm-pack and Chromium for the browser tests.
+/// Trunk, wasm-opt, the page's npm packages); with `browser`, also wasm-pack and Chromium for
+/// the browser tests.
 pub fn setup_web(browser: bool) -> Result<(), ()> {
     ensure_wasm_target()?;
     ensure_wasm_bindgen()?;
     ensure_trunk()?;
     ensure_binaryen()?;
+    crate::js::install()?;
     if browser {
         ensure_wasm_pack()?;
         ensure_chromium()?;

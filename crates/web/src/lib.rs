@@ -16,7 +16,8 @@
 //! - [`dom`]: the one listener registry, element lookups, the clock;
 //! - [`sheet`], [`outputs`], [`controls`]: the lab's controls, what the page shows, the page's
 //!   own controls; [`charts`]: canvases and exports; [`input`]: pointer and wheel on the view;
-//! - [`api`]: `window.idlab`; [`panic`]: the error banner.
+//! - [`api`]: `window.idlab`; [`panic`]: the error banner;
+//! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
 
 pub mod chart_data;
 pub mod drag;
@@ -32,6 +33,8 @@ pub mod trace_sync;
 pub mod api;
 #[cfg(target_arch = "wasm32")]
 pub mod app;
+#[cfg(target_arch = "wasm32")]
+pub mod bundle;
 #[cfg(target_arch = "wasm32")]
 pub mod charts;
 #[cfg(target_arch = "wasm32")]

@@ -1,0 +1,209 @@
+// The page's code editor, the one module that knows it is CodeMirror 6 (bundled offline by
+// `cargo xtask js`; the page imports it from crates/web/src/bundle.rs). It exports
+// `createEditor(host, options)`, which returns a small handle the page drives: text(),
+// setText(text), markError(line, col, message), clearError(), focus(), destroy().
+//
+// The editor lives in an open shadow root on `host`: there CodeMirror's styles go into a
+// constructed (adopted) style sheet, which the page's Content-Security-Policy
+// (style-src 'self', no inline <style>) allows; in the document itself they would need an
+// inline <style> element.
+
+import { EditorState, StateEffect, StateField, Prec } from "@codemirror/state";
+import {
+  Decoration,
+  EditorView,
+  WidgetType,
+  drawSelection,
+  highlightActiveLine,
+  highlightActiveLineGutter,
+  highlightSpecialChars,
+  keymap,
+  lineNumbers,
+} from "@codemirror/view";
+import { defaultKeymap, history, historyKeymap, indentWithTab } from "@codemirror/commands";
+import {
+  StreamLanguage,
+  bracketMatching,
+  defaultHighlightStyle,
+  indentUnit,
+  syntaxHighlighting,
+} from "@codemirror/language";
+
+// Rhai's words, for highlighting (https://rhai.rs/book/appendix/keywords.html).
+const KEYWORDS = new Set(
+  "fn let const if else switch while loop do until for in return break continue throw try catch import export as private this global is_def_var is_def_fn".split(
+    " ",
+  ),
+);
+const ATOMS = new Set(["true", "false", "()"]);
+
+// A small stream tokenizer for Rhai: comments, strings, numbers, keywords, function names.
+const rhai = StreamLanguage.define({
+  name: "rhai",
+  startState: () => ({ comment: 0, afterFn: false }),
+  token(stream, state) {
+    if (state.comment > 0) {
+      while (!stream.eol()) {
+        if (stream.match("*/")) {
+          state.comment -= 1;
+          if (state.comment === 0) break;
+        } else if (stream.match("/*")) {
+          state.comment += 1;
+        } else {
+          stream.next();
+        }
+      }
+      return "comment";
+    }
+    if (stream.eatSpace()) return null;
+    if (stream.match("//")) {
+      stream.skipToEnd();
+      return "comment";
+    }
+    if (stream.match("/*")) {
+      state.comment = 1;
+      return "comment";
+    }
+    const quote = stream.peek();
+    if (quote === '"' || quote === "`" || quote === "'") {
+      stream.next();
+      let escaped = false;
+      for (let c = stream.next(); c !== undefined; c = stream.next()) {
+        if (c === quote && !escaped) break;
+        escaped = !escaped && c === "\\";
+      }
+      return "string";
+    }
+    if (stream.match(/^\d[\d_]*(\.[\d_]+)?([eE][+-]?\d+)?/)) return "number";
+    if (stream.match(/^[A-Za-z_][A-Za-z0-9_]*/)) {
+      const word = stream.current();
+      const afterFn = state.afterFn;
+      state.afterFn = word === "fn";
+      if (KEYWORDS.has(word)) return "keyword";
+      if (ATOMS.has(word)) return "atom";
+      if (afterFn) return "def";
+      return stream.match(/^\s*\(/, false) ? "variableName.function" : "variableName";
+    }
+    if (stream.match("#{")) return "bracket";
+    if (stream.match(/^[+\-*/%=<>!&|^~?:.]+/)) return "operator";
+    stream.next();
+    return null;
+  },
+  languageData: { commentTokens: { line: "//", block: { open: "/*", close: "*/" } } },
+});
+
+// The error mark: the line highlighted, the message in a block below it.
+const setError = StateEffect.define();
+
+class MessageWidget extends WidgetType {
+  constructor(message) {
+    super();
+    this.message = message;
+  }
+  eq(other) {
+    return other.message === this.message;
+  }
+  toDOM() {
+    const div = document.createElement("div");
+    div.className = "cm-error-message";
+    div.setAttribute("role", "alert");
+    div.textContent = this.message;
+    return div;
+  }
+}
+
+const errorField = StateField.define({
+  create: () => Decoration.none,
+  update(marks, tr) {
+    for (const e of tr.effects) {
+      if (e.is(setError)) {
+        if (e.value === null) return Decoration.none;
+        const { line, message } = e.value;
+        const doc = tr.state.doc;
+        const at = doc.line(Math.min(Math.max(1, line), doc.lines));
+        return Decoration.set([
+          Decoration.line({ class: "cm-error-line" }).range(at.from),
+          Decoration.widget({ widget: new MessageWidget(message), block: true, side: 1 }).range(
+            at.to,
+          ),
+        ]);
+      }
+    }
+    // Editing clears the mark: the message was about the text as it was.
+    return tr.docChanged ? Decoration.none : marks;
+  },
+  provide: (f) => EditorView.decorations.from(f),
+});
+
+const theme = EditorView.theme({
+  "&": { height: "22em", fontSize: "13px", border: "1px solid #bbb", backgroundColor: "#fff" },
+  "&.cm-focused": { outline: "2px solid #4a7bd0" },
+  ".cm-scroller": { fontFamily: "ui-monospace, 'DejaVu Sans Mono', monospace", lineHeight: "1.4" },
+  ".cm-error-line": { backgroundColor: "#fde2e2" },
+  ".cm-error-message": {
+    backgroundColor: "#fde2e2",
+    color: "#8a1010",
+    padding: "2px 6px",
+    borderLeft: "3px solid #c62828",
+    fontFamily: "system-ui, sans-serif",
+    whiteSpace: "pre-wrap",
+  },
+});
+
+/// The editor in `host`: `options.text` to start with, `options.onChange(text)` after every
+/// edit, `options.onApply()` on Ctrl-Enter (or Cmd-Enter).
+export function createEditor(host, options = {}) {
+  const root = host.shadowRoot || host.attachShadow({ mode: "open" });
+  root.replaceChildren();
+  const onChange = options.onChange || (() => {});
+  const onApply = options.onApply || (() => {});
+  const apply = () => {
+    onApply();
+    return true;
+  };
+  const view = new EditorView({
+    parent: root,
+    state: EditorState.create({
+      doc: options.text || "",
+      extensions: [
+        lineNumbers(),
+        highlightActiveLineGutter(),
+        highlightSpecialChars(),
+        history(),
+        drawSelection(),
+        bracketMatching(),
+        highlightActiveLine(),
+        rhai,
+        syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
+        indentUnit.of("    "),
+        errorField,
+        theme,
+        Prec.highest(
+          keymap.of([
+            { key: "Mod-Enter", run: apply },
+            { key: "Ctrl-Enter", run: apply },
+          ]),
+        ),
+        keymap.of([indentWithTab, ...defaultKeymap, ...historyKeymap]),
+        EditorView.contentAttributes.of({ "aria-label": "Control script" }),
+        EditorView.updateListener.of((u) => {
+          if (u.docChanged) onChange(u.state.doc.toString());
+        }),
+      ],
+    }),
+  });
+  return {
+    text: () => view.state.doc.toString(),
+    setText(text) {
+      view.dispatch({ changes: { from: 0, to: view.state.doc.length, insert: String(text) } });
+    },
+    markError(line, col, message) {
+      view.dispatch({ effects: setError.of({ line: Number(line) || 1, col, message: String(message) }) });
+    },
+    clearError() {
+      view.dispatch({ effects: setError.of(null) });
+    },
+    focus: () => view.focus(),
+    destroy: () => view.destroy(),
+  };
+}
