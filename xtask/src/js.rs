@@ -127,20 +127,22 @@ pub fn bundle() -> Result<(), ()> {
             return Err(());
         }
     }
-    for entry in &entries {
-        if let Some(name) = entry.file_name() {
-            let path = out.join(name);
-            let raw = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-            let gz = std::fs::File::open(&path)
-                .and_then(crate::page::gzip_len)
-                .unwrap_or(0);
-            eprintln!(
-                "xtask: js: {}: {:.1} KB raw, {:.1} KB gzipped",
-                path.display(),
-                raw as f64 / 1000.0,
-                gz as f64 / 1000.0
-            );
-        }
+    // Each bundle, and the stylesheet esbuild writes beside an entry that imports CSS.
+    let mut outputs: Vec<PathBuf> = std::fs::read_dir(&out)
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    outputs.sort();
+    for path in &outputs {
+        let raw = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        let gz = std::fs::File::open(path)
+            .and_then(crate::page::gzip_len)
+            .unwrap_or(0);
+        eprintln!(
+            "xtask: js: {}: {:.1} KB raw, {:.1} KB gzipped",
+            path.display(),
+            raw as f64 / 1000.0,
+            gz as f64 / 1000.0
+        );
     }
     Ok(())
 }

@@ -20,6 +20,8 @@
 //! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
 //! - `csp`: a copy of the built `dist/` with an inline script planted: it must be blocked and
 //!   reported ([`csp`]; the screenshots check `dist/` itself runs without a violation).
+//! - `charts`: the built `dist/`'s charts read as a student reads them: legend values, the
+//!   hover readout, zoom and back, Freeze, Clear, PNG, against the run's log ([`charts_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -27,6 +29,7 @@ use std::process::{Command, ExitCode};
 
 mod bench;
 mod browser_tests;
+mod charts_check;
 mod ci;
 mod csp;
 mod fuzz;
@@ -54,14 +57,15 @@ fn main() -> ExitCode {
         "layers" => layers::layers(),
         "fuzz" => fuzz::fuzz(&args[1..]),
         "csp" => csp::planted_inline_script_is_blocked(),
+        "charts" => charts_check::charts(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz or csp");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp or charts");
             Err(())
         }
     };

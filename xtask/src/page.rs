@@ -146,6 +146,30 @@ pub fn wasm_sizes(dir: &Path) -> Vec<(PathBuf, u64, Option<u64>)> {
     out
 }
 
+/// Every file under `dir` (recursively, sorted by path) with its raw and gzipped (level 9)
+/// size in bytes: what the page downloads in all.
+pub fn all_sizes(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let raw = entry.metadata().map(|m| m.len()).unwrap_or(0);
+                let gz = std::fs::File::open(&path).and_then(gzip_len).unwrap_or(raw);
+                out.push((path, raw, gz));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// One line of [`report_sizes`].
 fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     let mb = |b: u64| b as f64 / 1_000_000.0;
@@ -252,6 +276,28 @@ mod tests {
         assert_eq!(*raw, 4000);
         let gz = gz.expect("gzipped size");
         assert!(gz > 4000 && gz < 4100, "noise does not compress: {gz}");
+    }
+
+    #[test]
+    fn all_sizes_counts_every_file_in_sub_folders_too() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-all-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("js")).expect("temp dir");
+        std::fs::write(dir.join("index.html"), "<!doctype html>").expect("write");
+        std::fs::write(dir.join("js").join("charts.js"), noise(3000)).expect("write");
+        let sizes = all_sizes(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        let names: Vec<_> = sizes
+            .iter()
+            .map(|(p, _, _)| {
+                p.file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        assert_eq!(names, ["index.html", "charts.js"]);
+        assert_eq!(sizes[1].1, 3000);
+        assert!(sizes[1].2 > 3000, "noise does not compress");
     }
 
     #[test]

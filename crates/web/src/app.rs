@@ -9,6 +9,7 @@ use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 use web_sys::Document;
 
+use crate::charts::{Charts, SharedCharts};
 use crate::dom::{self, Listeners};
 use crate::gpu::{self, Backend, Want};
 use crate::ids::{Control, Output, Region};
@@ -24,6 +25,8 @@ use crate::{api, controls, panic, sheet};
 pub struct Mounted {
     /// The lab and its clock.
     pub page: Rc<RefCell<Page>>,
+    /// The charts (loading their bundle, drawn, or saying why not).
+    pub charts: SharedCharts,
     listeners: Listeners,
 }
 
@@ -32,10 +35,15 @@ pub struct Mounted {
 pub fn mount(document: &Document) -> Result<Mounted, String> {
     let page = Rc::new(RefCell::new(Page::new()));
     let mut listeners = Listeners::default();
+    let charts = Charts::start(document, &page.borrow().lab);
     sheet::bind(document, &page, &mut listeners)?;
-    controls::bind(document, &page, &mut listeners)?;
+    controls::bind(document, &page, &charts, &mut listeners)?;
     api::install(page.clone())?;
-    Ok(Mounted { page, listeners })
+    Ok(Mounted {
+        page,
+        charts,
+        listeners,
+    })
 }
 
 /// The running page. Dropping it (or [`App::destroy`]) stops the frame loop and removes every
@@ -62,6 +70,7 @@ impl App {
     pub async fn start(mounted: Mounted, document: &Document, want: Want) -> App {
         let Mounted {
             page,
+            charts,
             mut listeners,
         } = mounted;
         let view = match dom::canvas(document, Region::View) {
@@ -91,6 +100,7 @@ impl App {
             page.clone(),
             document.clone(),
             view,
+            charts,
         )));
         if let Err(e) = bind_view(document, &runner, &mut listeners) {
             panic::show_error(&format!("The 3D view takes no input: {e}."));

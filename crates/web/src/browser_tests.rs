@@ -243,50 +243,51 @@ fn to_segment(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
     (cx * cx + cy * cy).sqrt()
 }
 
-/// Where along an axis its colour is sampled (a fraction of the bar), and how far (px) a bar
-/// of another colour must stay from that pixel for the sample to count.
-const AXIS_SAMPLE: f32 = 0.6;
-const AXIS_CLEAR_PX: f32 = 6.0;
+/// Where along an axis its colour is sampled (a fraction of the bar), and how far (px) the
+/// frame's other bars must stay from that pixel for the sample to count.
+const AXIS_SAMPLE: f32 = 0.7;
+const AXIS_CLEAR_PX: f32 = 4.0;
+/// The camera's distance to the frame looked at, m (its bars then span tens of pixels).
+const AXIS_VIEW_M: f32 = 0.6;
 
-/// The DH frames (seed Fig. 6) drawn on request: each frame's x, y, z bar shows in red, green,
-/// blue where `Frame::project` puts a point along that axis of the kinematics' frame, over the
-/// links; without the checkbox's flag those pixels show something else.
+/// The DH frames (seed Fig. 6) drawn on request: looking at each frame in turn, its x, y, z
+/// bars show in red, green, blue where `Frame::project` puts a point along the kinematics'
+/// axes, over the links; without the checkbox's flag those pixels show something else.
 async fn dh_frames_appear_where_projected(want: Want) {
-    let mut shown = Scene::new(presets::scara(Orientation::Horizontal), &[0.9, -0.5, 0.05]);
-    shown.camera.reset(0.0);
-    // Wider bars than the page's, so that a sample pixel sits well inside one at 320 x 240.
-    for axes in &mut shown.dh_frames {
-        axes.width_m = 0.02;
-    }
-    let mut hidden = shown.clone();
-    shown.show_dh_frames = true;
-    hidden.show_dh_frames = false;
-    let (_, on) = render_pixels(&[&shown], want).await;
-    let (_, off) = render_pixels(&[&hidden], want).await;
-    let frame = shown.frame();
-    assert_eq!(frame.axes.len(), 4, "frames 0..3");
+    let robot = Scene::new(presets::scara(Orientation::Horizontal), &[0.9, -0.5, 0.05]);
+    assert_eq!(robot.dh_frames.len(), 4, "frames 0..3");
     let viewport = Viewport {
         width: WIDTH,
         height: HEIGHT,
     };
-    let px = |p: Point3<f32>| frame.project(&p, viewport).expect("in front of the camera");
     let bytes = |data: &[u8], at: [f32; 2]| {
         let i = (at[1].floor() as usize * WIDTH as usize + at[0].floor() as usize) * 4;
         [0, 1, 2].map(|c| i32::from(data[i + c]))
     };
     let mut checked = [[false; 3]; 4];
-    for (i, axes) in frame.axes.iter().enumerate() {
+    for (i, axes) in robot.dh_frames.iter().enumerate() {
+        // This frame alone (frames 2 and 3 overlap on screen), looked at from close by.
+        let mut shown = robot.clone();
+        shown.dh_frames = vec![*axes];
+        shown.camera.target = axes.origin();
+        shown.camera.distance_m = AXIS_VIEW_M;
+        let mut hidden = shown.clone();
+        shown.show_dh_frames = true;
+        hidden.show_dh_frames = false;
+        let (_, on) = render_pixels(&[&shown], want).await;
+        let (_, off) = render_pixels(&[&hidden], want).await;
+        let frame = shown.frame();
+        let px = |p: Point3<f32>| frame.project(&p, viewport).expect("in front of the camera");
         for k in 0..3 {
             let at = px(axes.along(k, AXIS_SAMPLE));
-            let crossed = frame.axes.iter().any(|other| {
-                (0..3).filter(|&m| m != k).any(|m| {
-                    to_segment(at, px(other.origin()), px(other.along(m, 1.0))) < AXIS_CLEAR_PX
-                })
-            });
+            // Skip a sample that another bar of this frame covers on screen.
+            let crossed = (0..3)
+                .filter(|&m| m != k)
+                .any(|m| to_segment(at, px(axes.origin()), px(axes.along(m, 1.0))) < AXIS_CLEAR_PX);
             if crossed {
                 continue;
             }
-            let want_rgb = AXIS_COLORS[k].map(|c| (c * 255.0).round() as i32);
+            let want_rgb = [0, 1, 2].map(|c| (AXIS_COLORS[k][c] * 255.0).round() as i32);
             let got = bytes(&on, at);
             for c in 0..3 {
                 assert!(
@@ -303,16 +304,18 @@ async fn dh_frames_appear_where_projected(want: Want) {
             checked[i][k] = true;
         }
     }
+    for (i, f) in checked.iter().enumerate() {
+        assert!(
+            f.iter().filter(|&&c| c).count() >= 2,
+            "{want:?}: frame {i} had too few axes to check: {checked:?}"
+        );
+    }
     for k in 0..3 {
         assert!(
             checked.iter().filter(|f| f[k]).count() >= 2,
             "{want:?}: axis {k} checked in too few frames: {checked:?}"
         );
     }
-    assert!(
-        checked.iter().all(|f| f.iter().any(|&c| c)),
-        "{want:?}: a frame was never checked: {checked:?}"
-    );
 }
 
 #[wasm_bindgen_test]

@@ -1,145 +1,238 @@
-//! The live time charts on their canvases (the numbers come from [`crate::chart_data`]), and
-//! the exports: the log as CSV, the charts as one PNG.
+//! The live time charts: one per [`Chart`], drawn by the page's chart bundle (`web/js/charts.js`,
+//! uPlot behind a small API, imported through [`crate::bundle`]); the numbers come from
+//! [`crate::chart_data`]. And the exports: the log as CSV, the charts as one PNG.
+//!
+//! The bridge is one call per chart and refresh: the chart's [`Columns`] (time, then each
+//! series, end to end) are copied with one memcpy into a `Float64Array` kept for the chart's
+//! life, and `setData(buffer, rows, gaps)` hands it over. Nothing is allocated per point, and
+//! only the buffer's view per refresh.
+//!
+//! Without the bundle (the wasm-bindgen test runner serves none, or the load failed) the charts
+//! say why in `#chart-status` and everything else runs: updates and the PNG do nothing or say
+//! so; the CSV needs no chart.
+
+use std::cell::RefCell;
+use std::rc::Rc;
 
 use idlab_core::lab::Lab;
 use idlab_core::sim::Log;
 use idlab_core::JointKind;
+use js_sys::{Array, Float64Array, Function, Object, Reflect};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{CanvasRenderingContext2d, Document, HtmlCanvasElement};
+use web_sys::Document;
 
-use crate::chart_data::{ChartData, VISIBLE_SAMPLES};
-use crate::dom;
-use crate::ids::Chart;
+use crate::chart_data::{ChartSpec, Columns, VISIBLE_SAMPLES};
+use crate::ids::{Chart, Output};
+use crate::{bundle, dom};
 
-/// Joint colours.
-pub const JOINT_COLORS: [&str; 3] = ["#e8892a", "#3b82d6", "#3fae5a"];
+/// The chart bundle, as `cargo xtask js` names it.
+pub const BUNDLE: &str = "charts.js";
+/// The PNG's background (the charts' own).
+pub const PNG_BACKGROUND: &str = "#15171b";
 /// How long a CSV download's object URL lives before it is revoked, ms: long enough for the
 /// browser to start the download (FileSaver.js waits as long), short of the page's life.
 pub const OBJECT_URL_LIFE_MS: i32 = 40_000;
 
-fn context(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
-    canvas.get_context("2d").ok()??.dyn_into().ok()
+/// One chart on the page: its spec, its numbers, its buffer and the bundle's handle.
+struct Live {
+    spec: ChartSpec,
+    columns: Columns,
+    buffer: Float64Array,
+    handle: JsValue,
+    set_data: Function,
 }
 
-/// Draws `data` on `canvas`, sized to its CSS box at the device pixel ratio; just the
-/// background while there is no data (an empty log).
-pub fn draw(canvas: &HtmlCanvasElement, data: Option<&ChartData>) {
-    let dpr = dom::device_pixel_ratio();
-    let (w, h) = (
-        (canvas.client_width().max(1) as f64 * dpr) as u32,
-        (canvas.client_height().max(1) as f64 * dpr) as u32,
-    );
-    if canvas.width() != w || canvas.height() != h {
-        canvas.set_width(w);
-        canvas.set_height(h);
-    }
-    let Some(ctx) = context(canvas) else {
-        return;
-    };
-    let (w, h) = (w as f64, h as f64);
-    ctx.set_fill_style_str("#15171b");
-    ctx.fill_rect(0.0, 0.0, w, h);
-    let Some(data) = data else {
-        return;
-    };
-    let (lo, hi) = data.padded();
-    let left = 48.0 * dpr;
-    let plot_w = (w - left - 6.0 * dpr).max(1.0);
-    let x_of = |i: usize| left + plot_w * i as f64 / (VISIBLE_SAMPLES - 1) as f64;
-    let y_of = |v: f64| h - (v - lo) / (hi - lo) * h;
-    // Axis: zero line and the range.
-    ctx.set_stroke_style_str("#3a3f47");
-    ctx.set_line_width(dpr);
-    if lo < 0.0 && hi > 0.0 {
-        ctx.begin_path();
-        ctx.move_to(left, y_of(0.0));
-        ctx.line_to(w, y_of(0.0));
-        ctx.stroke();
-    }
-    ctx.set_fill_style_str("#9aa1ab");
-    ctx.set_font(&format!("{}px sans-serif", (11.0 * dpr).round()));
-    for (text, y) in [
-        (format!("{:.3}", data.hi), 12.0 * dpr),
-        (format!("{:.3}", data.lo), h - 3.0 * dpr),
-    ] {
-        if let Err(e) = ctx.fill_text(&text, 2.0, y) {
-            dom::warn("cannot label a chart", &e);
-        }
-    }
-    for line in &data.lines {
-        let dash = js_sys::Array::new();
-        if line.dashed {
-            dash.push(&(4.0 * dpr).into());
-            dash.push(&(3.0 * dpr).into());
-        }
-        if let Err(e) = ctx.set_line_dash(&dash) {
-            dom::warn("cannot dash a chart line", &e);
-        }
-        ctx.set_stroke_style_str(JOINT_COLORS[line.joint % JOINT_COLORS.len()]);
-        ctx.set_line_width(if line.dashed { dpr } else { 1.5 * dpr });
-        ctx.begin_path();
-        for (i, &v) in line.values.iter().enumerate() {
-            if i == 0 {
-                ctx.move_to(x_of(i), y_of(v));
-            } else {
-                ctx.line_to(x_of(i), y_of(v));
+impl Drop for Live {
+    fn drop(&mut self) {
+        if let Ok(destroy) = bundle::function(&self.handle, "destroy") {
+            if let Err(e) = destroy.call0(&self.handle) {
+                dom::warn("cannot destroy a chart", &e);
             }
         }
-        ctx.stroke();
-    }
-    if let Err(e) = ctx.set_line_dash(&js_sys::Array::new()) {
-        dom::warn("cannot reset a chart's dash", &e);
     }
 }
 
-/// Redraws every chart from the lab's log (the units follow the model's joint kinds).
-pub fn draw_all(document: &Document, lab: &Lab) {
-    let kinds: Vec<JointKind> = lab
-        .session()
+/// Where the charts are.
+enum State {
+    /// The bundle is being imported.
+    Loading,
+    /// Every chart, in [`Chart::ALL`]'s order, and the bundle's PNG export.
+    Ready {
+        charts: Vec<Live>,
+        export_png: Function,
+    },
+    /// Why there are none.
+    Failed(String),
+}
+
+/// The page's charts. Shared (`Rc<RefCell<..>>`) by the runner, which updates them, and the
+/// page's buttons (Clear, Export PNG); dropping it destroys every chart.
+pub struct Charts {
+    state: State,
+}
+
+/// The charts as the page shares them.
+pub type SharedCharts = Rc<RefCell<Charts>>;
+
+/// The joint kinds of the lab's controller model (the charts' units follow them).
+pub fn kinds(lab: &Lab) -> Vec<JointKind> {
+    lab.session()
         .model()
         .links()
         .iter()
         .map(|l| l.joint)
-        .collect();
+        .collect()
+}
+
+/// The spec as the bundle takes it: `{ title, unit, series: [{ label, color, dash }] }`.
+fn spec_object(spec: &ChartSpec) -> Result<Object, JsValue> {
+    let o = Object::new();
+    Reflect::set(&o, &"title".into(), &spec.title.into())?;
+    Reflect::set(&o, &"unit".into(), &spec.unit.as_str().into())?;
+    let series = Array::new();
+    for s in &spec.series {
+        let e = Object::new();
+        Reflect::set(&e, &"label".into(), &s.label.as_str().into())?;
+        Reflect::set(&e, &"color".into(), &s.color().into())?;
+        Reflect::set(&e, &"dash".into(), &s.dashed.into())?;
+        series.push(&e);
+    }
+    Reflect::set(&o, &"series".into(), &series)?;
+    Ok(o)
+}
+
+fn js_error(what: &str, e: &JsValue) -> String {
+    let why = Reflect::get(e, &"message".into())
+        .ok()
+        .and_then(|m| m.as_string())
+        .or_else(|| e.as_string())
+        .unwrap_or_else(|| "unknown error".into());
+    format!("{what}: {why}")
+}
+
+/// Imports the bundle and makes every chart in its container, for joints of `kinds`.
+async fn load(document: &Document, kinds: &[JointKind]) -> Result<State, String> {
+    let module = bundle::import(BUNDLE).await?;
+    let create = bundle::function(&module, "createChart")?;
+    let export_png = bundle::function(&module, "exportPng")?;
+    let mut charts = Vec::with_capacity(Chart::ALL.len());
     for chart in Chart::ALL {
-        let Ok(canvas) = dom::canvas(document, chart) else {
-            continue;
+        let host = dom::element(document, chart)?;
+        let spec = ChartSpec::new(chart, kinds);
+        let options = spec_object(&spec).map_err(|e| js_error("a chart's options", &e))?;
+        let handle = create
+            .call2(&JsValue::NULL, &host, &options)
+            .map_err(|e| js_error(&format!("cannot make #{}", chart.id()), &e))?;
+        let set_data = bundle::function(&handle, "setData")?;
+        let columns = Columns::with_capacity(spec.series.len());
+        let buffer =
+            Float64Array::new_with_length(((spec.series.len() + 1) * VISIBLE_SAMPLES) as u32);
+        charts.push(Live {
+            spec,
+            columns,
+            buffer,
+            handle,
+            set_data,
+        });
+    }
+    Ok(State::Ready { charts, export_png })
+}
+
+impl Charts {
+    /// Starts importing the chart bundle and returns the charts (loading until it arrives; then
+    /// drawn from `lab` at the next update, or failed with the reason in `#chart-status`).
+    pub fn start(document: &Document, lab: &Lab) -> SharedCharts {
+        let shared = Rc::new(RefCell::new(Charts {
+            state: State::Loading,
+        }));
+        let weak = Rc::downgrade(&shared);
+        let (document, kinds) = (document.clone(), kinds(lab));
+        wasm_bindgen_futures::spawn_local(async move {
+            let state = load(&document, &kinds).await.unwrap_or_else(State::Failed);
+            if let State::Failed(why) = &state {
+                show_status(
+                    &document,
+                    Some(&format!("The charts are unavailable: {why}.")),
+                );
+            }
+            if let Some(charts) = weak.upgrade() {
+                charts.borrow_mut().state = state;
+            }
+        });
+        shared
+    }
+
+    /// True once every chart is on the page.
+    pub fn ready(&self) -> bool {
+        matches!(self.state, State::Ready { .. })
+    }
+
+    /// Why there are no charts, if the bundle failed.
+    pub fn failure(&self) -> Option<&str> {
+        match &self.state {
+            State::Failed(why) => Some(why),
+            _ => None,
+        }
+    }
+
+    /// Redraws every chart from the newest rows of the lab's log.
+    pub fn update(&mut self, lab: &Lab) {
+        let State::Ready { charts, .. } = &mut self.state else {
+            return;
         };
-        let data = ChartData::new(chart, lab.session().log(), &kinds);
-        draw(&canvas, data.as_ref());
+        let kinds = kinds(lab);
+        let log = lab.session().log();
+        for live in charts.iter_mut() {
+            live.update(log, &kinds);
+        }
+    }
+
+    /// The charts stacked in one PNG (titles, legends, plots), as a data URL.
+    pub fn png_data_url(&self) -> Result<String, String> {
+        let State::Ready { charts, export_png } = &self.state else {
+            return Err(self
+                .failure()
+                .map_or("the charts are still loading".into(), |w| {
+                    format!("there are no charts ({w})")
+                }));
+        };
+        let handles: Array = charts.iter().map(|c| c.handle.clone()).collect();
+        export_png
+            .call2(&JsValue::NULL, &handles, &PNG_BACKGROUND.into())
+            .map_err(|e| js_error("cannot draw the PNG", &e))?
+            .as_string()
+            .ok_or_else(|| "the PNG export returned no URL".into())
     }
 }
 
-/// The charts stacked in one PNG, as a data URL.
-pub fn png_data_url(document: &Document) -> Result<String, String> {
-    let canvases: Vec<HtmlCanvasElement> = Chart::ALL
-        .iter()
-        .filter_map(|&chart| dom::canvas(document, chart).ok())
-        .collect();
-    let width = canvases
-        .iter()
-        .map(|c| c.width())
-        .max()
-        .ok_or("the page has no chart")?;
-    let height: u32 = canvases.iter().map(|c| c.height()).sum();
-    let sheet: HtmlCanvasElement = document
-        .create_element("canvas")
-        .ok()
-        .and_then(|e| e.dyn_into().ok())
-        .ok_or("cannot make a canvas")?;
-    sheet.set_width(width.max(1));
-    sheet.set_height(height.max(1));
-    let ctx = context(&sheet).ok_or("no 2D context")?;
-    let mut y = 0.0;
-    for c in &canvases {
-        ctx.draw_image_with_html_canvas_element(c, 0.0, y)
-            .map_err(|_| "cannot copy a chart")?;
-        y += c.height() as f64;
+impl Live {
+    fn update(&mut self, log: &Log, kinds: &[JointKind]) {
+        self.columns.fill(&self.spec, log, kinds);
+        let values = self.columns.as_slice();
+        if values.len() > self.buffer.length() as usize {
+            self.buffer = Float64Array::new_with_length(values.len() as u32);
+        }
+        let view = self.buffer.subarray(0, values.len() as u32);
+        view.copy_from(values);
+        let args = Array::of3(
+            &view,
+            &(self.columns.rows() as f64).into(),
+            &self.columns.has_gaps().into(),
+        );
+        if let Err(e) = self.set_data.apply(&self.handle, &args) {
+            dom::warn("cannot update a chart", &e);
+        }
     }
-    sheet
-        .to_data_url_with_type("image/png")
-        .map_err(|_| "cannot encode the PNG".to_string())
+}
+
+/// Shows or hides the charts' status line.
+fn show_status(document: &Document, text: Option<&str>) {
+    let Ok(el) = dom::element(document, Output::ChartStatus) else {
+        return;
+    };
+    el.set_text_content(text);
+    dom::set_attribute(&el, "hidden", text.is_none().then_some(""));
 }
 
 /// Offers `href` to the user as a download named `name`.

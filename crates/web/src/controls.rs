@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use web_sys::Document;
 
-use crate::charts;
+use crate::charts::{self, SharedCharts};
 use crate::dom::{self, Listeners};
 use crate::format::{color_hex, parse_color, speed_text};
 use crate::ids::{Control, Output};
@@ -45,7 +45,7 @@ pub fn show_controls(document: &Document, page: &Page) -> Result<(), String> {
 }
 
 /// Runs one of the page's buttons.
-pub fn click(document: &Document, page: &mut Page, control: Control) {
+pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, control: Control) {
     page.notice = None;
     match control {
         Control::RunToggle => page.toggle_running(),
@@ -57,7 +57,7 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
         }
         Control::ChartClear => {
             page.lab.session_mut().clear_log();
-            charts::draw_all(document, &page.lab);
+            charts.borrow_mut().update(&page.lab);
         }
         Control::ExportCsv => {
             if let Err(e) = charts::download_csv(document, page.lab.session().log()) {
@@ -65,7 +65,9 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
             }
         }
         Control::ExportPng => {
-            let exported = charts::png_data_url(document)
+            let exported = charts
+                .borrow()
+                .png_data_url()
                 .and_then(|url| charts::download(document, &url, "idlab-charts.png"));
             if let Err(e) = exported {
                 page.notice = Some(format!("Export PNG failed: {e}."));
@@ -81,6 +83,7 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
 pub fn bind(
     document: &Document,
     page: &Rc<RefCell<Page>>,
+    charts: &SharedCharts,
     listeners: &mut Listeners,
 ) -> Result<(), String> {
     show_controls(document, &page.borrow())?;
@@ -93,9 +96,9 @@ pub fn bind(
         Control::ExportCsv,
         Control::ExportPng,
     ] {
-        let (page, doc) = (page.clone(), document.clone());
+        let (page, doc, charts) = (page.clone(), document.clone(), charts.clone());
         listeners.on(document, control, "click", move |_| {
-            click(&doc, &mut page.borrow_mut(), control);
+            click(&doc, &mut page.borrow_mut(), &charts, control);
         })?;
     }
     {

@@ -173,6 +173,8 @@ pub enum Output {
     Backend,
     /// The error banner.
     ErrorBanner,
+    /// Why the charts cannot be drawn (their bundle did not load), hidden otherwise.
+    ChartStatus,
 }
 
 /// A structural element of the page.
@@ -196,19 +198,23 @@ pub enum Region {
     Charts,
 }
 
-/// A chart canvas, named after the series it shows.
+/// A chart (the container the chart library draws in), named after the series it shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Chart {
     /// q (solid) and q_d (dashed).
     Position,
     /// q - q_d.
     Error,
+    /// Joint speed qd.
+    Speed,
     /// Joint-side actuator torque.
     Torque,
     /// Motor voltage.
     Voltage,
     /// Motor current.
     Current,
+    /// Motor power V I.
+    Power,
 }
 
 use Axis::{X, Y, Z};
@@ -236,7 +242,7 @@ page_ids!(
 page_ids!(
     Output,
     "output",
-    36,
+    37,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -274,6 +280,7 @@ page_ids!(
         (Output::SimStatus, "sim-status"),
         (Output::Backend, "backend"),
         (Output::ErrorBanner, "error-banner"),
+        (Output::ChartStatus, "chart-status"),
     ]
 );
 
@@ -296,13 +303,15 @@ page_ids!(
 page_ids!(
     Chart,
     "chart",
-    5,
+    7,
     [
         (Chart::Position, "chart-q"),
         (Chart::Error, "chart-error"),
+        (Chart::Speed, "chart-qd"),
         (Chart::Torque, "chart-u"),
         (Chart::Voltage, "chart-v"),
         (Chart::Current, "chart-i"),
+        (Chart::Power, "chart-p"),
     ]
 );
 

@@ -15,7 +15,8 @@
 //! - [`runner`]: the one frame loop; [`view`]: surface, renderer and scene; [`gpu`]: wgpu start;
 //! - [`dom`]: the one listener registry, element lookups, the clock;
 //! - [`sheet`], [`outputs`], [`controls`]: the lab's controls, what the page shows, the page's
-//!   own controls; [`charts`]: canvases and exports; [`input`]: pointer and wheel on the view;
+//!   own controls; [`charts`]: the charts (the uPlot bundle, fed one buffer per chart) and the
+//!   exports; [`input`]: pointer and wheel on the view;
 //! - [`api`]: `window.idlab`; [`panic`]: the error banner;
 //! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
 

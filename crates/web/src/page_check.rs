@@ -26,6 +26,8 @@ pub enum ElementKind {
     Button,
     /// `<canvas>`.
     Canvas,
+    /// `<div>`: a container the page fills (a chart).
+    Div,
     /// Any element the page writes text or rows into, or a container.
     Any,
 }
@@ -41,6 +43,7 @@ impl ElementKind {
             ElementKind::ColorPicker => input("color"),
             ElementKind::Button => tag == "button",
             ElementKind::Canvas => tag == "canvas",
+            ElementKind::Div => tag == "div",
             ElementKind::Any => true,
         }
     }
@@ -71,7 +74,7 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
         };
         (r.id(), kind)
     }));
-    ids.extend(Chart::ALL.map(|c| (c.id(), ElementKind::Canvas)));
+    ids.extend(Chart::ALL.map(|c| (c.id(), ElementKind::Div)));
     ids
 }
 
@@ -249,6 +252,8 @@ mod tests {
         assert!(ElementKind::Checkbox.matches("input", Some("checkbox")));
         assert!(!ElementKind::Button.matches("input", Some("button")));
         assert!(ElementKind::Canvas.matches("canvas", None));
+        assert!(ElementKind::Div.matches("div", None));
+        assert!(!ElementKind::Div.matches("canvas", None));
         assert!(ElementKind::Any.matches("td", None));
     }
 

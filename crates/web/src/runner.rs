@@ -11,7 +11,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::Document;
 
-use crate::charts;
+use crate::charts::SharedCharts;
 use crate::dom;
 use crate::drag::Grab;
 use crate::frames::Throttle;
@@ -30,19 +30,26 @@ pub struct Runner {
     view: Option<View>,
     held: Option<Grab>,
     last_ms: Option<f64>,
-    charts: Throttle,
+    charts: SharedCharts,
+    chart_throttle: Throttle,
 }
 
 impl Runner {
-    /// A runner of `page` in `document`, drawing into `view` if there is one.
-    pub fn new(page: Rc<RefCell<Page>>, document: Document, view: Option<View>) -> Runner {
+    /// A runner of `page` in `document`, drawing into `view` if there is one, and `charts`.
+    pub fn new(
+        page: Rc<RefCell<Page>>,
+        document: Document,
+        view: Option<View>,
+        charts: SharedCharts,
+    ) -> Runner {
         Runner {
             page,
             document,
             view,
             held: None,
             last_ms: None,
-            charts: Throttle::new(CHART_INTERVAL_MS),
+            charts,
+            chart_throttle: Throttle::new(CHART_INTERVAL_MS),
         }
     }
 
@@ -72,8 +79,8 @@ impl Runner {
         let mut page = self.page.borrow_mut();
         page.tick(dt_s, dom::now_ms);
         outputs::refresh(&self.document, &mut page);
-        if !page.charts_frozen && self.charts.due(now_ms) {
-            charts::draw_all(&self.document, &page.lab);
+        if !page.charts_frozen && self.chart_throttle.due(now_ms) {
+            self.charts.borrow_mut().update(&page.lab);
         }
     }
 }

@@ -124,6 +124,51 @@ async fn the_dh_frames_checkbox_shows_and_hides_the_frames() {
     drop(app);
 }
 
+/// Where the chart bundle cannot load (this test runner serves none), the charts say why, the
+/// PNG export says it failed, and the lab, Clear and the CSV go on.
+#[wasm_bindgen_test]
+async fn without_the_chart_bundle_the_charts_say_why_and_the_page_runs() {
+    let m = mounted();
+    let charts = m.charts.clone();
+    let page = m.page.clone();
+    for _ in 0..100 {
+        if charts.borrow().failure().is_some() {
+            break;
+        }
+        sleep_ms(20).await;
+    }
+    let why = charts.borrow().failure().map(str::to_string);
+    assert!(
+        why.as_deref().is_some_and(|w| w.contains("charts.js")),
+        "{why:?}"
+    );
+    assert!(!charts.borrow().ready());
+    assert!(!element(Output::ChartStatus).has_attribute("hidden"));
+    assert!(
+        text(Output::ChartStatus).contains("unavailable"),
+        "{}",
+        text(Output::ChartStatus)
+    );
+    run(&page, 0.5);
+    click(Control::ChartClear);
+    assert_eq!(
+        page.borrow().lab.session().log().len(),
+        0,
+        "Clear empties the log"
+    );
+    click(Control::ExportPng);
+    assert!(
+        text(Output::SimStatus).contains("Export PNG failed"),
+        "{}",
+        text(Output::SimStatus)
+    );
+    assert!(
+        element(Output::ErrorBanner).has_attribute("hidden"),
+        "no banner"
+    );
+    drop(m);
+}
+
 fn pointer(kind: &str, canvas: &HtmlCanvasElement, x: f32, y: f32) {
     let rect = canvas.get_bounding_client_rect();
     let init = web_sys::PointerEventInit::new();

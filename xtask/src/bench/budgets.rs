@@ -1,7 +1,7 @@
 //! The page's budgets: a release `dist/` in headless Chromium, its wasm size, first frame,
 //! frame time and steps per second.
 
-use crate::page::{build, dist, wasm_sizes};
+use crate::page::{all_sizes, build, dist, wasm_sizes};
 use crate::webdriver::{Browser, PageStart};
 
 /// One backend's page budgets, measured in headless Chromium.
@@ -152,6 +152,31 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             "< 1.5 MB".into(),
         ),
     ];
+    // What else the page loads: the JavaScript bundles (one row each) and everything in all.
+    let files = all_sizes(&dist());
+    for (path, raw, gz) in &files {
+        let in_js = path.parent().is_some_and(|p| p.ends_with("js"));
+        if in_js {
+            let name = path.file_name().unwrap_or_default().to_string_lossy();
+            rows.push((
+                format!("js/{name}, raw / gzip -9"),
+                format!(
+                    "{:.1} / {:.1} KB",
+                    *raw as f64 / 1000.0,
+                    *gz as f64 / 1000.0
+                ),
+                "(the same file)".into(),
+                String::new(),
+            ));
+        }
+    }
+    let total_gz: u64 = files.iter().map(|f| f.2).sum();
+    rows.push((
+        "dist/ in all, gzip -9".into(),
+        mb(total_gz),
+        "(the same files)".into(),
+        "< 1.5 MB".into(),
+    ));
     let per = |f: &dyn Fn(&PageBudgets) -> String| -> (String, String) {
         (f(&measured[0]), f(&measured[1]))
     };
