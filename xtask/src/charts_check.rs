@@ -10,8 +10,9 @@ use std::time::{Duration, Instant};
 
 use crate::webdriver::{Browser, PageStart};
 
-/// The helpers the checks run in the page: a chart's legend as `label=value` rows, the log's
-/// rows, mouse events on a chart's plot area.
+/// The helpers the checks run in the page: a chart's legend as (label, value) rows, one
+/// legend value, mouse events on a chart's plot area (with a movement: uPlot ignores a
+/// motionless move while dragging).
 const HELPERS: &str = r#"
 const host = id => document.getElementById(id);
 const legend = id => Array.from(host(id).querySelectorAll('.u-legend .u-series')).map(r =>
@@ -21,7 +22,7 @@ const mouse = (id, type, fx, fy) => {
   const over = host(id).querySelector('.u-over');
   const r = over.getBoundingClientRect();
   const e = new MouseEvent(type, { bubbles: true, cancelable: true, button: 0, buttons: type === 'mouseup' ? 0 : 1,
-    clientX: r.left + fx * r.width, clientY: r.top + fy * r.height, view: window });
+    clientX: r.left + fx * r.width, clientY: r.top + fy * r.height, movementX: 3, view: window });
   over.dispatchEvent(e);
 };
 "#;
@@ -79,9 +80,33 @@ fn window(browser: &Browser, id: &str) -> Result<(f64, f64), ()> {
     ))
 }
 
-/// Waits for the next chart refresh (the page redraws the charts every 100 ms).
+/// Waits (up to [`LOAD_TIMEOUT`]) until `probe` (a function body after [`HELPERS`]) returns
+/// "yes": the page redraws the charts every 100 ms, but a loaded machine may take longer.
+fn wait_until(browser: &Browser, what: &str, probe: &str) -> Result<(), ()> {
+    let started = Instant::now();
+    while run(browser, probe)? != "yes" {
+        if started.elapsed() > LOAD_TIMEOUT {
+            eprintln!("xtask: charts: FAILED: waiting for {what}");
+            return Err(());
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Ok(())
+}
+
+/// Waits until the charts show the log's newest sample.
+fn caught_up(browser: &Browser) -> Result<(), ()> {
+    wait_until(
+        browser,
+        "the charts to show the newest sample",
+        "const csv = idlab.exportLog().trim().split('\\n'); const last = csv[csv.length - 1].split(',')[0]; \
+         return Math.abs(Number(value('chart-q', 't (s)')) - Number(last)) < 0.001 ? 'yes' : 'no';",
+    )
+}
+
+/// Gives the page time for a few chart refreshes (where nothing may change).
 fn refresh() {
-    std::thread::sleep(Duration::from_millis(350));
+    std::thread::sleep(Duration::from_millis(600));
 }
 
 /// `cargo xtask charts` (a stage of `cargo xtask test`): on the built `dist/`.
@@ -116,7 +141,7 @@ pub fn charts() -> Result<(), ()> {
     }
     // Move the arm (DK's defaults) and pause, so that the values stand still.
     browser.run("idlab.press('dk-go'); idlab.step(1.5); idlab.setRunning(false); return '';")?;
-    refresh();
+    caught_up(&browser)?;
 
     // The legend's live values are the log's newest row (t, q1 in deg, V2, P1 = V1 I1).
     let rows = log_rows(&browser)?;
@@ -153,16 +178,18 @@ pub fn charts() -> Result<(), ()> {
         &format!("live P1 {live_p1} W = V1 I1 {p1} W"),
     )?;
 
-    // Hovering at 30 % of the plot reads an older sample, on every chart at once.
+    // Hovering at 75 % of the plot (while DK moves the arm) reads an older sample, on every
+    // chart at once.
     let hovered = run(
         &browser,
-        "mouse('chart-q', 'mouseenter', 0.3, 0.5); mouse('chart-q', 'mousemove', 0.3, 0.5); \
+        "mouse('chart-q', 'mouseenter', 0.75, 0.5); mouse('chart-q', 'mousemove', 0.75, 0.5); \
          return [host('chart-q').dataset.readout, value('chart-q', 't (s)'), value('chart-q', 'q1 (deg)'), \
-                 host('chart-v').dataset.readout, value('chart-v', 't (s)'), value('chart-v', 'V1 (V)')].join('|');",
+                 host('chart-v').dataset.readout, value('chart-v', 't (s)'), value('chart-v', 'V1 (V)'), \
+                 value('chart-p', 'P1 (W)')].join('|');",
     )?;
     let h: Vec<&str> = hovered.split('|').collect();
     check(
-        h.len() == 6 && h[0] == "hover" && h[3] == "hover",
+        h.len() == 7 && h[0] == "hover" && h[3] == "hover",
         &format!("hover readouts {hovered}"),
     )?;
     let t_h = number(h[1], "the hovered t")?;
@@ -171,18 +198,18 @@ pub fn charts() -> Result<(), ()> {
         .min_by(|a, b| (a[0] - t_h).abs().total_cmp(&(b[0] - t_h).abs()))
         .ok_or(())?;
     check(
-        t_h < live_t - 1.0,
+        t_h < live_t - 0.3,
         &format!("hovered t {t_h} s is older than the newest {live_t} s"),
     )?;
     check(
         reads(t_h, row[0]),
         &format!("hovered t {t_h} is a logged sample {}", row[0]),
     )?;
+    let q1_h = number(h[2], "hovered q1")?;
     check(
-        reads(number(h[2], "hovered q1")?, row[q].to_degrees()),
+        reads(q1_h, row[q].to_degrees()) && (q1_h - live_q1).abs() > 0.01,
         &format!(
-            "hovered q1 {} deg = the log's {} deg at t {}",
-            h[2],
+            "hovered q1 {q1_h} deg = the log's {} deg at t {} (not the newest {live_q1})",
             row[q].to_degrees(),
             row[0]
         ),
@@ -194,6 +221,14 @@ pub fn charts() -> Result<(), ()> {
     check(
         reads(number(h[5], "hovered V1")?, row[v]),
         &format!("hovered V1 {} V = the log's {} V", h[5], row[v]),
+    )?;
+    check(
+        reads(number(h[6], "hovered P1")?, row[v] * row[i]),
+        &format!(
+            "hovered P1 {} W = the log's V1 I1 {} W",
+            h[6],
+            row[v] * row[i]
+        ),
     )?;
     let left = run(
         &browser,
@@ -224,7 +259,7 @@ pub fn charts() -> Result<(), ()> {
         &format!("the drag zoomed [{lo:.2}, {hi:.2}] s to [{zlo:.2}, {zhi:.2}] s (about [{want_lo:.2}, {want_hi:.2}])"),
     )?;
     browser.run("idlab.step(0.5); return '';")?;
-    refresh();
+    caught_up(&browser)?;
     let kept = window(&browser, "chart-q")?;
     let zoomed = run(&browser, "return host('chart-q').dataset.zoomed;")?;
     check(
@@ -235,7 +270,7 @@ pub fn charts() -> Result<(), ()> {
         &browser,
         "mouse('chart-q', 'dblclick', 0.5, 0.5); return '';",
     )?;
-    refresh();
+    caught_up(&browser)?;
     let back = window(&browser, "chart-q")?;
     let newest = log_rows(&browser)?.last().map_or(f64::NAN, |r| r[0]);
     check(
@@ -255,23 +290,23 @@ pub fn charts() -> Result<(), ()> {
         &format!("frozen charts hold t {t_before} ({t_frozen})"),
     )?;
     run(&browser, "host('chart-freeze').click(); return '';")?;
-    refresh();
+    caught_up(&browser)?;
     let t_after = number(&run(&browser, "return value('chart-q', 't (s)');")?, "t")?;
     check(
         t_after > number(&t_before, "t")?,
         &format!("unfrozen, they follow again: t {t_after}"),
     )?;
     run(&browser, "host('chart-clear').click(); return '';")?;
-    refresh();
-    let cleared = run(&browser, "return value('chart-q', 'q1 (deg)');")?;
-    check(
-        cleared == "--",
-        &format!("Clear empties the charts: q1 shows `{cleared}`"),
+    wait_until(
+        &browser,
+        "Clear to empty the charts (q1 showing `--`)",
+        "return value('chart-q', 'q1 (deg)') === '--' && idlab.exportLog().trim().split('\\n').length === 1 ? 'yes' : 'no';",
     )?;
+    eprintln!("xtask: charts: ok: Clear empties the log and the charts");
 
     // The PNG export draws (it says so in the status line when it cannot).
     browser.run("idlab.step(0.3); return '';")?;
-    refresh();
+    caught_up(&browser)?;
     let status = run(
         &browser,
         "host('export-png').click(); const s = document.getElementById('sim-status'); \
