@@ -32,10 +32,12 @@ pub fn built_dist() -> Result<PathBuf, ()> {
     }
 }
 
-/// `cargo xtask build`: a release `dist/` whose paths are relative (`--public-url ./`), so it
-/// works from any sub-path (GitHub Pages) and requests nothing from other hosts.
+/// `cargo xtask build`: the JavaScript bundles ([`crate::js::bundle`]), then a release
+/// `dist/` whose paths are relative (`--public-url ./`), so it works from any sub-path (GitHub
+/// Pages) and requests nothing from other hosts.
 pub fn build() -> Result<(), ()> {
     setup_web(false)?;
+    crate::js::bundle()?;
     eprintln!("xtask: $ trunk build --release --public-url ./");
     let status = Command::new("trunk")
         .args(["build", "--release", "--public-url", "./"])
@@ -100,7 +102,7 @@ pub fn externalize_inline_scripts(html: &str) -> (String, Vec<(String, String)>)
 }
 
 /// FNV-1a, 64 bits: a content name that changes when the code does.
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
@@ -141,6 +143,30 @@ pub fn wasm_sizes(dir: &Path) -> Vec<(PathBuf, u64, Option<u64>)> {
             out.push((path, raw, gz));
         }
     }
+    out
+}
+
+/// Every file under `dir` (recursively, sorted by path) with its raw and gzipped (level 9)
+/// size in bytes: what the page downloads in all.
+pub fn all_sizes(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let raw = entry.metadata().map(|m| m.len()).unwrap_or(0);
+                let gz = std::fs::File::open(&path).and_then(gzip_len).unwrap_or(raw);
+                out.push((path, raw, gz));
+            }
+        }
+    }
+    out.sort();
     out
 }
 
@@ -250,6 +276,28 @@ mod tests {
         assert_eq!(*raw, 4000);
         let gz = gz.expect("gzipped size");
         assert!(gz > 4000 && gz < 4100, "noise does not compress: {gz}");
+    }
+
+    #[test]
+    fn all_sizes_counts_every_file_in_sub_folders_too() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-all-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("js")).expect("temp dir");
+        std::fs::write(dir.join("index.html"), "<!doctype html>").expect("write");
+        std::fs::write(dir.join("js").join("charts.js"), noise(3000)).expect("write");
+        let sizes = all_sizes(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        let names: Vec<_> = sizes
+            .iter()
+            .map(|(p, _, _)| {
+                p.file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        assert_eq!(names, ["index.html", "charts.js"]);
+        assert_eq!(sizes[1].1, 3000);
+        assert!(sizes[1].2 > 3000, "noise does not compress");
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! The page's own controls, beside the lab's sheet: the clock (Pause/Run, Step, Reset, the
-//! speed slider), the pen colour, and the charts' Freeze, Clear and exports. An export that
+//! speed slider), the pen colour, the view's DH frames checkbox, and the charts' Freeze, Clear and exports. An export that
 //! fails says so in the status line. (The view's Reset button belongs to the runner, which owns
 //! the camera.)
 
@@ -8,7 +8,7 @@ use std::rc::Rc;
 
 use web_sys::Document;
 
-use crate::charts;
+use crate::charts::{self, SharedCharts};
 use crate::dom::{self, Listeners};
 use crate::format::{color_hex, parse_color, speed_text};
 use crate::ids::{Control, Output};
@@ -34,6 +34,7 @@ pub fn show_controls(document: &Document, page: &Page) -> Result<(), String> {
     dom::input(document, Control::Speed)?.set_value(&format!("{}", page.speed.log10()));
     dom::set_text(document, Output::SpeedValue, &speed_text(page.speed));
     dom::input(document, Control::PenColor)?.set_value(&color_hex(page.lab.session().pen_color()));
+    dom::input(document, Control::DhFrames)?.set_checked(page.dh_frames);
     dom::set_text(
         document,
         Control::ChartFreeze,
@@ -44,7 +45,7 @@ pub fn show_controls(document: &Document, page: &Page) -> Result<(), String> {
 }
 
 /// Runs one of the page's buttons.
-pub fn click(document: &Document, page: &mut Page, control: Control) {
+pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, control: Control) {
     page.notice = None;
     match control {
         Control::RunToggle => page.toggle_running(),
@@ -56,7 +57,7 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
         }
         Control::ChartClear => {
             page.lab.session_mut().clear_log();
-            charts::draw_all(document, &page.lab);
+            charts.borrow_mut().update(&page.lab);
         }
         Control::ExportCsv => {
             if let Err(e) = charts::download_csv(document, page.lab.session().log()) {
@@ -64,14 +65,16 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
             }
         }
         Control::ExportPng => {
-            let exported = charts::png_data_url(document)
+            let exported = charts
+                .borrow()
+                .png_data_url()
                 .and_then(|url| charts::download(document, &url, "idlab-charts.png"));
             if let Err(e) = exported {
                 page.notice = Some(format!("Export PNG failed: {e}."));
             }
         }
         // Inputs, and the view's button (bound by the runner).
-        Control::Speed | Control::PenColor | Control::ViewReset => {}
+        Control::Speed | Control::PenColor | Control::ViewReset | Control::DhFrames => {}
     }
     outputs::refresh_now(document, page);
 }
@@ -80,6 +83,7 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
 pub fn bind(
     document: &Document,
     page: &Rc<RefCell<Page>>,
+    charts: &SharedCharts,
     listeners: &mut Listeners,
 ) -> Result<(), String> {
     show_controls(document, &page.borrow())?;
@@ -92,9 +96,9 @@ pub fn bind(
         Control::ExportCsv,
         Control::ExportPng,
     ] {
-        let (page, doc) = (page.clone(), document.clone());
+        let (page, doc, charts) = (page.clone(), document.clone(), charts.clone());
         listeners.on(document, control, "click", move |_| {
-            click(&doc, &mut page.borrow_mut(), control);
+            click(&doc, &mut page.borrow_mut(), &charts, control);
         })?;
     }
     {
@@ -106,6 +110,13 @@ pub fn bind(
                 page.set_speed(speed_of_slider(v));
                 dom::set_text(&doc, Output::SpeedValue, &speed_text(page.speed));
             }
+        })?;
+    }
+    {
+        let frames = dom::input(document, Control::DhFrames)?;
+        let (page, el) = (page.clone(), frames.clone());
+        listeners.add(frames.as_ref(), "change", move |_| {
+            page.borrow_mut().dh_frames = el.checked();
         })?;
     }
     {

@@ -126,6 +126,8 @@ pub enum Control {
     ExportPng,
     /// The camera back to its home view.
     ViewReset,
+    /// Draw the robot's DH frames (seed Fig. 6) on the view.
+    DhFrames,
 }
 
 /// An element the page writes into.
@@ -174,6 +176,8 @@ pub enum Output {
     /// The warning that the robot's orientation (RotUp) and the controller's phi (Vertical)
     /// disagree.
     PhiWarning,
+    /// Why the charts cannot be drawn (their bundle did not load), hidden otherwise.
+    ChartStatus,
 }
 
 /// A structural element of the page.
@@ -197,19 +201,23 @@ pub enum Region {
     Charts,
 }
 
-/// A chart canvas, named after the series it shows.
+/// A chart (the container the chart library draws in), named after the series it shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Chart {
     /// q (solid) and q_d (dashed).
     Position,
     /// q - q_d.
     Error,
+    /// Joint speed qd.
+    Speed,
     /// Joint-side actuator torque.
     Torque,
     /// Motor voltage.
     Voltage,
     /// Motor current.
     Current,
+    /// Motor power V I.
+    Power,
 }
 
 use Axis::{X, Y, Z};
@@ -218,7 +226,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    10,
+    11,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -230,13 +238,14 @@ page_ids!(
         (Control::ExportCsv, "export-csv"),
         (Control::ExportPng, "export-png"),
         (Control::ViewReset, "view-reset"),
+        (Control::DhFrames, "dh-frames"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    37,
+    38,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -275,6 +284,7 @@ page_ids!(
         (Output::Backend, "backend"),
         (Output::ErrorBanner, "error-banner"),
         (Output::PhiWarning, "phi-warning"),
+        (Output::ChartStatus, "chart-status"),
     ]
 );
 
@@ -297,13 +307,15 @@ page_ids!(
 page_ids!(
     Chart,
     "chart",
-    5,
+    7,
     [
         (Chart::Position, "chart-q"),
         (Chart::Error, "chart-error"),
+        (Chart::Speed, "chart-qd"),
         (Chart::Torque, "chart-u"),
         (Chart::Voltage, "chart-v"),
         (Chart::Current, "chart-i"),
+        (Chart::Power, "chart-p"),
     ]
 );
 
@@ -331,64 +343,5 @@ pub fn all_ids() -> impl Iterator<Item = &'static str> {
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
-mod tests {
-    use super::*;
-    use std::collections::BTreeSet;
-
-    #[test]
-    fn every_id_parses_back_and_no_id_is_used_twice() {
-        fn round_trip<T: PageId + FromStr + PartialEq>(all: &[T]) {
-            for &v in all {
-                assert!(v.id().parse::<T>().ok() == Some(v), "{v:?}");
-            }
-        }
-        round_trip(&Control::ALL);
-        round_trip(&Output::ALL);
-        round_trip(&Region::ALL);
-        round_trip(&Chart::ALL);
-        let mut seen = BTreeSet::new();
-        for id in all_ids() {
-            assert!(
-                seen.insert(id),
-                "{id} is used twice (the core's and the page's ids must differ)"
-            );
-        }
-    }
-
-    #[test]
-    fn every_parametrised_output_is_in_all() {
-        for j in JOINTS {
-            for o in [
-                Output::Q(j),
-                Output::Error(j),
-                Output::R(j),
-                Output::Aq(j),
-                Output::U(j),
-                Output::IkQ(j),
-            ] {
-                assert!(Output::ALL.contains(&o), "{o:?}");
-            }
-        }
-        for a in AXES {
-            assert!(Output::ALL.contains(&Output::Pen(a)));
-            assert!(Output::ALL.contains(&Output::DkPen(a)));
-        }
-    }
-
-    #[test]
-    fn unknown_ids_are_refused_with_their_kind() {
-        let e = "chart-x".parse::<Chart>().unwrap_err();
-        assert_eq!((e.kind, e.id.as_str()), ("chart", "chart-x"));
-        assert!(
-            "wn-1".parse::<Control>().is_err(),
-            "a cell is no page control"
-        );
-        assert!(e.to_string().contains("chart-x"));
-    }
-
-    #[test]
-    fn message_ids_follow_the_control() {
-        assert_eq!(message_id(Cell::Wn(J2)), "wn-2-msg");
-        assert_eq!(message_id(Switch::Vertical), "vertical-msg");
-    }
-}
+#[path = "ids_tests.rs"]
+mod tests;

@@ -9,7 +9,7 @@ use idlab_core::lab::{Button, Switch};
 
 use crate::app::App;
 use crate::gpu::{Backend, Want};
-use crate::ids::{Output, Region};
+use crate::ids::{Control, Output, Region};
 use crate::test_page::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -101,6 +101,72 @@ async fn without_a_view_the_same_loop_runs_the_sheet() {
         "#sim-time {shown} s, lab {t} s"
     );
     drop(app);
+}
+
+/// The view's DH frames checkbox: off at start, the view draws the four frames once ticked and
+/// none once unticked.
+#[wasm_bindgen_test]
+async fn the_dh_frames_checkbox_shows_and_hides_the_frames() {
+    let m = mounted();
+    sized_canvas();
+    let page = m.page.clone();
+    let app = App::start(m, &document(), Want::WebGl2).await;
+    sleep_ms(100).await;
+    assert!(!input(Control::DhFrames).checked());
+    assert_eq!(app.axes_drawn(), Some(0));
+    toggle(Control::DhFrames, true);
+    assert!(page.borrow().dh_frames);
+    sleep_ms(200).await;
+    assert_eq!(app.axes_drawn(), Some(4), "frames 0..3");
+    toggle(Control::DhFrames, false);
+    sleep_ms(200).await;
+    assert_eq!(app.axes_drawn(), Some(0));
+    drop(app);
+}
+
+/// Where the chart bundle cannot load (this test runner serves none), the charts say why, the
+/// PNG export says it failed, and the lab, Clear and the CSV go on.
+#[wasm_bindgen_test]
+async fn without_the_chart_bundle_the_charts_say_why_and_the_page_runs() {
+    let m = mounted();
+    let charts = m.charts.clone();
+    let page = m.page.clone();
+    for _ in 0..100 {
+        if charts.borrow().failure().is_some() {
+            break;
+        }
+        sleep_ms(20).await;
+    }
+    let why = charts.borrow().failure().map(str::to_string);
+    assert!(
+        why.as_deref().is_some_and(|w| w.contains("charts.js")),
+        "{why:?}"
+    );
+    assert!(!charts.borrow().ready());
+    assert!(!element(Output::ChartStatus).has_attribute("hidden"));
+    assert!(
+        text(Output::ChartStatus).contains("unavailable"),
+        "{}",
+        text(Output::ChartStatus)
+    );
+    run(&page, 0.5);
+    click(Control::ChartClear);
+    assert_eq!(
+        page.borrow().lab.session().log().len(),
+        0,
+        "Clear empties the log"
+    );
+    click(Control::ExportPng);
+    assert!(
+        text(Output::SimStatus).contains("Export PNG failed"),
+        "{}",
+        text(Output::SimStatus)
+    );
+    assert!(
+        element(Output::ErrorBanner).has_attribute("hidden"),
+        "no banner"
+    );
+    drop(m);
 }
 
 fn pointer(kind: &str, canvas: &HtmlCanvasElement, x: f32, y: f32) {
