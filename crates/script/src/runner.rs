@@ -111,6 +111,13 @@ impl ScriptRunner {
         self.wn = wn.to_vec();
     }
 
+    /// A call of `control` at the next step, whatever the period (after the front end changed
+    /// the session's controller or reference under the script); `s.memory` is kept.
+    pub fn sample_now(&mut self, session: &Session) {
+        self.next_sample_s = session.t_s();
+        self.last_t_s = session.t_s();
+    }
+
     /// Starts over at the session's time: empty memory, the error cleared, a call at the next
     /// step.
     pub fn reset(&mut self, session: &Session) {

@@ -102,3 +102,24 @@ impl Lab {
         Ok(())
     }
 }
+
+impl Lab {
+    /// The joint PIDs on, holding the joints where they are now (a front end's fallback when
+    /// a controller of its own fails: the arm stays put and the run goes on).
+    pub fn hold_here(&mut self) {
+        let q = self.session.q();
+        let here = [q[0], q[1], q[2]];
+        self.pid_towards(here);
+    }
+
+    /// Puts the sheet's own controller for its mode back into the session (computed torque or
+    /// gravity only with ID on, the PIDs towards their target, nothing new in manual mode),
+    /// after a front end drove the session with a controller of its own.
+    pub fn restore_controller(&mut self) {
+        match self.mode {
+            Mode::InverseDynamics => self.inverse_dynamics_on(),
+            Mode::Pid => self.pid_towards(self.pid_target),
+            Mode::Manual => {}
+        }
+    }
+}
