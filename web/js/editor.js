@@ -1,7 +1,10 @@
 // The page's code editor, the one module that knows it is CodeMirror 6 (bundled offline by
 // `cargo xtask js`; the page imports it from crates/web/src/bundle.rs). It exports
-// `createEditor(host, options)`, which returns a small handle the page drives: text(),
-// setText(text), markError(line, col, message), clearError(), focus(), destroy().
+// `createEditor(host, text)`, which returns a small handle the page drives: text(),
+// setText(text), markError(line, col, message), clearError(), focus(), destroy(). It tells the
+// page by events on `host`: "editor-change" after every edit, "editor-apply" on Ctrl-Enter
+// (Cmd-Enter too). Events rather than callbacks: the page's listeners are registered (and
+// removed) like every other listener of the page.
 //
 // The editor lives in an open shadow root on `host`: there CodeMirror's styles go into a
 // constructed (adopted) style sheet, which the page's Content-Security-Policy
@@ -150,21 +153,18 @@ const theme = EditorView.theme({
   },
 });
 
-/// The editor in `host`: `options.text` to start with, `options.onChange(text)` after every
-/// edit, `options.onApply()` on Ctrl-Enter (or Cmd-Enter).
-export function createEditor(host, options = {}) {
+/// The editor in `host`, starting with `text`.
+export function createEditor(host, text) {
   const root = host.shadowRoot || host.attachShadow({ mode: "open" });
   root.replaceChildren();
-  const onChange = options.onChange || (() => {});
-  const onApply = options.onApply || (() => {});
   const apply = () => {
-    onApply();
+    host.dispatchEvent(new CustomEvent("editor-apply"));
     return true;
   };
   const view = new EditorView({
     parent: root,
     state: EditorState.create({
-      doc: options.text || "",
+      doc: String(text || ""),
       extensions: [
         lineNumbers(),
         highlightActiveLineGutter(),
@@ -187,7 +187,7 @@ export function createEditor(host, options = {}) {
         keymap.of([indentWithTab, ...defaultKeymap, ...historyKeymap]),
         EditorView.contentAttributes.of({ "aria-label": "Control script" }),
         EditorView.updateListener.of((u) => {
-          if (u.docChanged) onChange(u.state.doc.toString());
+          if (u.docChanged) host.dispatchEvent(new CustomEvent("editor-change"));
         }),
       ],
     }),

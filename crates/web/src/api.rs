@@ -8,6 +8,8 @@
 //! idlab.state().error;         // [deg, deg, m]
 //! idlab.loadScenario({ robot: "scara-vertical", reference: { circle: { center: [0.6, 0.2], radius: 0.15, period_s: 4 } } });
 //! idlab.exportLog();           // the CSV text
+//! idlab.setScript("fn control(s) { s.phi }");  document.getElementById("script-apply").click();
+//! idlab.state().script;        // { status: "off" | "running" | "error", message, line, col }
 //! ```
 
 use std::cell::RefCell;
@@ -20,10 +22,20 @@ use wasm_bindgen::prelude::*;
 use crate::dom;
 use crate::outputs;
 use crate::page::Page;
+use crate::script_panel;
 use crate::sheet;
 
 /// Longest step one call may ask for, s of simulated time.
 pub const MAX_STEP_S: f64 = 600.0;
+
+/// `idlab.state().script`.
+#[derive(serde::Serialize)]
+struct ScriptSnapshot<'a> {
+    status: &'static str,
+    message: &'a str,
+    line: Option<usize>,
+    col: Option<usize>,
+}
 
 /// What `idlab.state()` returns.
 #[derive(serde::Serialize)]
@@ -35,6 +47,7 @@ struct Snapshot<'a> {
     cells: &'a Cells,
     trace_points: usize,
     log_rows: usize,
+    script: ScriptSnapshot<'a>,
 }
 
 /// The script handle installed as `window.idlab`.
@@ -58,10 +71,12 @@ fn document() -> Result<web_sys::Document, JsError> {
 impl ScriptApi {
     /// The live values (`t_s`, `q`, `pen`, `error`, `r`, `aq`, `u`, `m`, `c`, `b`, `phi`,
     /// `voltage`, `current`, `id_on`, `pen_touching`) plus `running`, `stopped`, `cells`,
-    /// `trace_points` and `log_rows`.
+    /// `trace_points`, `log_rows` and `script` (`{ status: "off" | "running" | "error",
+    /// message, line, col }`).
     pub fn state(&self) -> Result<JsValue, JsError> {
         let mut page = self.page.borrow_mut();
         let readouts = page.lab.readouts();
+        let status = page.script.status();
         let snapshot = Snapshot {
             readouts,
             running: page.running,
@@ -69,6 +84,12 @@ impl ScriptApi {
             cells: page.lab.cells(),
             trace_points: page.lab.session().trace().len(),
             log_rows: page.lab.session().log().len(),
+            script: ScriptSnapshot {
+                status: status.status.as_str(),
+                message: &status.message,
+                line: status.line,
+                col: status.col,
+            },
         };
         // Plain objects (not Maps), as scripts expect.
         serde::Serialize::serialize(
@@ -89,6 +110,7 @@ impl ScriptApi {
         let mut page = self.page.borrow_mut();
         page.advance(seconds, dom::now_ms);
         outputs::refresh_now(&document, &mut page);
+        script_panel::show(&document, &page);
         match &page.stopped {
             Some(e) => Err(JsError::new(e)),
             None => Ok(()),
@@ -137,6 +159,7 @@ impl ScriptApi {
             .load_scenario(&parsed)
             .map_err(|e| JsError::new(&e.to_string()))?;
         page.stopped = None;
+        page.sheet_changed();
         sheet::show_cells(&document, &page.lab)
             .map_err(|e| JsError::new(&format!("loadScenario: {e}")))?;
         outputs::show_kinematics(&document, &page.lab);
@@ -148,6 +171,20 @@ impl ScriptApi {
     #[wasm_bindgen(js_name = exportLog)]
     pub fn export_log(&self) -> String {
         self.page.borrow().lab.session().log().to_csv()
+    }
+
+    /// Puts `text` into the control script's editor, as if typed (saved, not applied: press
+    /// `#script-apply`, or Ctrl-Enter in the editor).
+    #[wasm_bindgen(js_name = setScript)]
+    pub fn set_script(&self, text: &str) -> Result<(), JsError> {
+        let document = document()?;
+        script_panel::set_text(&document, text)
+            .map_err(|e| JsError::new(&format!("setScript: {e}")))
+    }
+
+    /// The control script's text, as the editor holds it.
+    pub fn script(&self) -> Result<String, JsError> {
+        Ok(script_panel::text(&document()?))
     }
 
     /// Back to rest at q = 0 with the PIDs on.

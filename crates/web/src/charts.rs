@@ -155,18 +155,29 @@ pub fn download(document: &Document, href: &str, name: &str) -> Result<(), Strin
     Ok(())
 }
 
-/// The log as a CSV download. The object URL is revoked once the download has had time to
-/// start ([`OBJECT_URL_LIFE_MS`]); revoking it at once can cancel the download.
+/// The log as a CSV download.
 pub fn download_csv(document: &Document, log: &Log) -> Result<(), String> {
+    download_text(document, &log.to_csv(), "text/csv", "idlab-run.csv")
+}
+
+/// `text` as a download named `name` of type `mime`. The object URL is revoked once the
+/// download has had time to start ([`OBJECT_URL_LIFE_MS`]); revoking it at once can cancel
+/// the download.
+pub fn download_text(
+    document: &Document,
+    text: &str,
+    mime: &str,
+    name: &str,
+) -> Result<(), String> {
     let parts = js_sys::Array::new();
-    parts.push(&log.to_csv().into());
+    parts.push(&text.into());
     let options = web_sys::BlobPropertyBag::new();
-    options.set_type("text/csv");
+    options.set_type(mime);
     let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
-        .map_err(|_| "cannot make the CSV")?;
+        .map_err(|_| format!("cannot make {name}"))?;
     let url = web_sys::Url::create_object_url_with_blob(&blob)
-        .map_err(|_| "cannot make a URL for the CSV")?;
-    let clicked = download(document, &url, "idlab-run.csv");
+        .map_err(|_| format!("cannot make a URL for {name}"))?;
+    let clicked = download(document, &url, name);
     revoke_later(url);
     clicked
 }
@@ -177,7 +188,7 @@ fn revoke_later(url: String) {
         let url = url.clone();
         move || {
             if let Err(e) = web_sys::Url::revoke_object_url(&url) {
-                dom::warn("cannot revoke the CSV's URL", &e);
+                dom::warn("cannot revoke a download's URL", &e);
             }
         }
     };
@@ -190,9 +201,9 @@ fn revoke_later(url: String) {
         callback.unchecked_ref(),
         OBJECT_URL_LIFE_MS,
     ) {
-        dom::warn("cannot schedule the CSV URL's revocation", &e);
+        dom::warn("cannot schedule a download URL's revocation", &e);
         if let Err(e) = web_sys::Url::revoke_object_url(&url) {
-            dom::warn("cannot revoke the CSV's URL", &e);
+            dom::warn("cannot revoke a download's URL", &e);
         }
     }
 }

@@ -70,8 +70,16 @@ pub fn click(document: &Document, page: &mut Page, control: Control) {
                 page.notice = Some(format!("Export PNG failed: {e}."));
             }
         }
-        // Inputs, and the view's button (bound by the runner).
-        Control::Speed | Control::PenColor | Control::ViewReset => {}
+        // Inputs, the view's button (bound by the runner) and the script panel's controls
+        // (bound by script_panel).
+        Control::Speed
+        | Control::PenColor
+        | Control::ViewReset
+        | Control::ScriptApply
+        | Control::ScriptStop
+        | Control::ScriptExamples
+        | Control::ScriptDownload
+        | Control::ScriptUpload => {}
     }
     outputs::refresh_now(document, page);
 }

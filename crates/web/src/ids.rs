@@ -103,7 +103,8 @@ macro_rules! page_ids {
     };
 }
 
-/// A control of the page itself (the clock, the view, the charts), not of the lab's sheet.
+/// A control of the page itself (the clock, the view, the charts, the control script), not of
+/// the lab's sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Control {
     /// Pause / Run.
@@ -126,6 +127,16 @@ pub enum Control {
     ExportPng,
     /// The camera back to its home view.
     ViewReset,
+    /// Apply the editor's script (Ctrl-Enter in the editor too).
+    ScriptApply,
+    /// Stop the script: ID runs the built-in computed torque again.
+    ScriptStop,
+    /// The shipped scripts' menu (a `<select>`).
+    ScriptExamples,
+    /// The script as a `.rhai` download.
+    ScriptDownload,
+    /// A `.rhai` file into the editor (an `<input type="file">`).
+    ScriptUpload,
 }
 
 /// An element the page writes into.
@@ -171,6 +182,8 @@ pub enum Output {
     Backend,
     /// The error banner.
     ErrorBanner,
+    /// The script's status line.
+    ScriptStatus,
 }
 
 /// A structural element of the page.
@@ -192,6 +205,10 @@ pub enum Region {
     PanelManual,
     /// The charts' section.
     Charts,
+    /// The control script panel.
+    PanelScript,
+    /// The code editor's host element.
+    ScriptEditor,
 }
 
 /// A chart canvas, named after the series it shows.
@@ -215,7 +232,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    10,
+    15,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -227,13 +244,18 @@ page_ids!(
         (Control::ExportCsv, "export-csv"),
         (Control::ExportPng, "export-png"),
         (Control::ViewReset, "view-reset"),
+        (Control::ScriptApply, "script-apply"),
+        (Control::ScriptStop, "script-stop"),
+        (Control::ScriptExamples, "script-examples"),
+        (Control::ScriptDownload, "script-download"),
+        (Control::ScriptUpload, "script-upload"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    36,
+    37,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -271,13 +293,14 @@ page_ids!(
         (Output::SimStatus, "sim-status"),
         (Output::Backend, "backend"),
         (Output::ErrorBanner, "error-banner"),
+        (Output::ScriptStatus, "script-status"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    8,
+    10,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -287,6 +310,8 @@ page_ids!(
         (Region::PanelKin, "panel-kin"),
         (Region::PanelManual, "panel-manual"),
         (Region::Charts, "charts"),
+        (Region::PanelScript, "panel-script"),
+        (Region::ScriptEditor, "script-editor"),
     ]
 );
 
@@ -326,65 +351,4 @@ pub fn all_ids() -> impl Iterator<Item = &'static str> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used)]
-mod tests {
-    use super::*;
-    use std::collections::BTreeSet;
-
-    #[test]
-    fn every_id_parses_back_and_no_id_is_used_twice() {
-        fn round_trip<T: PageId + FromStr + PartialEq>(all: &[T]) {
-            for &v in all {
-                assert!(v.id().parse::<T>().ok() == Some(v), "{v:?}");
-            }
-        }
-        round_trip(&Control::ALL);
-        round_trip(&Output::ALL);
-        round_trip(&Region::ALL);
-        round_trip(&Chart::ALL);
-        let mut seen = BTreeSet::new();
-        for id in all_ids() {
-            assert!(
-                seen.insert(id),
-                "{id} is used twice (the core's and the page's ids must differ)"
-            );
-        }
-    }
-
-    #[test]
-    fn every_parametrised_output_is_in_all() {
-        for j in JOINTS {
-            for o in [
-                Output::Q(j),
-                Output::Error(j),
-                Output::R(j),
-                Output::Aq(j),
-                Output::U(j),
-                Output::IkQ(j),
-            ] {
-                assert!(Output::ALL.contains(&o), "{o:?}");
-            }
-        }
-        for a in AXES {
-            assert!(Output::ALL.contains(&Output::Pen(a)));
-            assert!(Output::ALL.contains(&Output::DkPen(a)));
-        }
-    }
-
-    #[test]
-    fn unknown_ids_are_refused_with_their_kind() {
-        let e = "chart-x".parse::<Chart>().unwrap_err();
-        assert_eq!((e.kind, e.id.as_str()), ("chart", "chart-x"));
-        assert!(
-            "wn-1".parse::<Control>().is_err(),
-            "a cell is no page control"
-        );
-        assert!(e.to_string().contains("chart-x"));
-    }
-
-    #[test]
-    fn message_ids_follow_the_control() {
-        assert_eq!(message_id(Cell::Wn(J2)), "wn-2-msg");
-        assert_eq!(message_id(Switch::Vertical), "vertical-msg");
-    }
-}
+mod tests;

@@ -21,12 +21,15 @@
 
 pub mod chart_data;
 pub mod drag;
+pub mod examples;
 pub mod format;
 pub mod frames;
 pub mod gpu;
 pub mod ids;
 pub mod page;
 pub mod scene;
+pub mod script_text;
+pub mod scripted;
 pub mod trace_sync;
 
 #[cfg(target_arch = "wasm32")]
@@ -42,6 +45,8 @@ pub mod controls;
 #[cfg(target_arch = "wasm32")]
 pub mod dom;
 #[cfg(target_arch = "wasm32")]
+pub mod editor;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -50,17 +55,23 @@ pub mod panic;
 #[cfg(target_arch = "wasm32")]
 pub mod runner;
 #[cfg(target_arch = "wasm32")]
+pub mod script_panel;
+#[cfg(target_arch = "wasm32")]
 pub mod sheet;
 #[cfg(target_arch = "wasm32")]
 pub mod view;
 
 #[cfg(test)]
 mod page_check;
+#[cfg(test)]
+mod scripted_tests;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod script_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod test_page;
 #[cfg(all(test, target_arch = "wasm32"))]

@@ -1,10 +1,12 @@
-//! What the page keeps besides the GPU: the lab, the clock, the switches of the page itself and
-//! the frame accounting. Shared as `Rc<RefCell<Page>>` by the runner, the sheet's listeners and
+//! What the page keeps besides the GPU: the lab, the student's script, the clock, the switches
+//! of the page itself and the frame accounting. Shared as `Rc<RefCell<Page>>` by the runner, the sheet's listeners and
 //! the script API (single-threaded).
 
 use idlab_core::lab::Lab;
+use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
+use crate::scripted::Scripted;
 
 /// Slowest and fastest simulation speed, times real time.
 pub const SPEED_RANGE: (f64, f64) = (0.1, 10.0);
@@ -17,6 +19,9 @@ pub const MAX_FRAME_SIM_S: f64 = 0.25;
 pub struct Page {
     /// The lab itself.
     pub lab: Lab,
+    /// The student's control script (the "Control script" panel), driving the lab while
+    /// applied with ID on.
+    pub script: Scripted,
     /// False while paused.
     pub running: bool,
     /// Simulated seconds per real second.
@@ -40,6 +45,7 @@ impl Page {
     pub fn new() -> Page {
         Page {
             lab: Lab::new(),
+            script: Scripted::default(),
             running: true,
             speed: 1.0,
             pending_s: 0.0,
@@ -73,7 +79,7 @@ impl Page {
     pub fn advance(&mut self, duration_s: f64, clock_ms: impl Fn() -> f64) {
         let start = clock_ms();
         let before = self.lab.session().steps();
-        if let Err(e) = self.lab.advance(duration_s) {
+        if let Err(e) = self.script.advance(&mut self.lab, duration_s) {
             self.stopped = Some(e.to_string());
             self.running = false;
         }
@@ -103,9 +109,31 @@ impl Page {
         }
     }
 
+    /// Apply: compiles the script's text; on ID it then drives the joints (see [`Scripted`]).
+    /// A refused script's line and message go to the status; the run goes on.
+    pub fn apply_script(&mut self, text: &str) -> Result<(), ScriptError> {
+        let result = self.script.apply(&mut self.lab, text);
+        self.invalidate();
+        result
+    }
+
+    /// Stop: no script applied; ID runs the built-in computed torque again.
+    pub fn stop_script(&mut self) {
+        self.script.stop(&mut self.lab);
+        self.invalidate();
+    }
+
+    /// After a sheet action changed the lab (a button, a switch, a scenario): the script takes
+    /// or leaves the joints with ID.
+    pub fn sheet_changed(&mut self) {
+        self.script.sync(&mut self.lab);
+        self.invalidate();
+    }
+
     /// Back to rest, the error cleared.
     pub fn reset(&mut self) {
         self.lab.reset();
+        self.script.sync(&mut self.lab);
         self.stopped = None;
         self.notice = None;
         self.pending_s = 0.0;

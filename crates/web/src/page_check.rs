@@ -22,6 +22,10 @@ pub enum ElementKind {
     Slider,
     /// `<input type="color">`.
     ColorPicker,
+    /// `<input type="file">`.
+    FileInput,
+    /// `<select>`.
+    Select,
     /// `<button>`.
     Button,
     /// `<canvas>`.
@@ -39,6 +43,8 @@ impl ElementKind {
             ElementKind::Checkbox => input("checkbox"),
             ElementKind::Slider => input("range"),
             ElementKind::ColorPicker => input("color"),
+            ElementKind::FileInput => input("file"),
+            ElementKind::Select => tag == "select",
             ElementKind::Button => tag == "button",
             ElementKind::Canvas => tag == "canvas",
             ElementKind::Any => true,
@@ -57,6 +63,8 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
         let kind = match c {
             Control::Speed => ElementKind::Slider,
             Control::PenColor => ElementKind::ColorPicker,
+            Control::ScriptExamples => ElementKind::Select,
+            Control::ScriptUpload => ElementKind::FileInput,
             _ => ElementKind::Button,
         };
         (c.id(), kind)

@@ -18,6 +18,7 @@ use crate::frames::Throttle;
 use crate::input::CameraHost;
 use crate::outputs;
 use crate::page::Page;
+use crate::script_panel;
 use crate::view::View;
 
 /// Charts redraw at most this often, ms.
@@ -71,6 +72,7 @@ impl Runner {
         let mut page = self.page.borrow_mut();
         page.tick(dt_s, dom::now_ms);
         outputs::refresh(&self.document, &mut page);
+        script_panel::show(&self.document, &page);
         if !page.charts_frozen && self.charts.due(now_ms) {
             charts::draw_all(&self.document, &page.lab);
         }

@@ -100,6 +100,7 @@ pub fn edit_cell(
 /// and the sheet show the result at once.
 pub fn press(document: &Document, page: &mut Page, button: Button) -> Result<(), CellError> {
     let result = page.lab.press(button);
+    page.sheet_changed();
     if button == Button::IkGo {
         let message = result.as_ref().err().map_or("", |e| e.message.as_str());
         dom::set_text(document, Output::IkMsg, message);
@@ -117,6 +118,7 @@ pub fn set_switch(
     on: bool,
 ) -> Result<(), LabError> {
     let result = page.lab.set_switch(switch, on);
+    page.sheet_changed();
     if let Ok(input) = dom::input(document, switch) {
         input.set_checked(page.lab.switch(switch));
     }
