@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, csp, layers, page, screenshot, tools};
+use crate::{browser_tests, csp, editor_check, layers, page, screenshot, tools};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -98,6 +98,10 @@ fn stages() -> Vec<Stage> {
             "CSP (a planted inline script is blocked)",
             Box::new(csp::planted_inline_script_is_blocked),
         ),
+        (
+            "control script editor (typed into the served page)",
+            Box::new(editor_check::check),
+        ),
     ]
 }
 
@@ -162,6 +166,7 @@ mod tests {
                 "screenshot (WebGL2)",
                 "screenshot (WebGPU)",
                 "CSP (a planted inline script is blocked)",
+                "control script editor (typed into the served page)",
             ]
         );
     }

@@ -20,6 +20,9 @@
 //! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
 //! - `csp`: a copy of the built `dist/` with an inline script planted: it must be blocked and
 //!   reported ([`csp`]; the screenshots check `dist/` itself runs without a violation).
+//! - `editor`: the served `dist/`'s control script panel with CodeMirror: a script typed in
+//!   and applied drives the arm; broken ones mark their line; the text survives a reload
+//!   ([`editor_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -29,6 +32,7 @@ mod bench;
 mod browser_tests;
 mod ci;
 mod csp;
+mod editor_check;
 mod fuzz;
 mod js;
 mod layers;
@@ -54,14 +58,15 @@ fn main() -> ExitCode {
         "layers" => layers::layers(),
         "fuzz" => fuzz::fuzz(&args[1..]),
         "csp" => csp::planted_inline_script_is_blocked(),
+        "editor" => editor_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|editor>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz or csp");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp or editor");
             Err(())
         }
     };

@@ -146,6 +146,41 @@ pub fn wasm_sizes(dir: &Path) -> Vec<(PathBuf, u64, Option<u64>)> {
     out
 }
 
+/// What the browser loads of `dir` (every .wasm, .js and .css under it, sub-folders
+/// included: the JavaScript bundles in `js/`, wasm-bindgen's `snippets/`): the files, their
+/// raw and gzipped (level 9) sizes in bytes, sorted by path.
+pub fn page_files(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                todo.push(path);
+            } else if path
+                .extension()
+                .is_some_and(|e| e == "wasm" || e == "js" || e == "css")
+            {
+                let raw = entry.metadata().map(|m| m.len()).unwrap_or(0);
+                let gz = std::fs::File::open(&path).and_then(gzip_len).unwrap_or(0);
+                out.push((path, raw, gz));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The sum of [`page_files`]: (raw, gzipped) bytes.
+pub fn page_total(dir: &Path) -> (u64, u64) {
+    page_files(dir)
+        .iter()
+        .fold((0, 0), |(r, g), (_, raw, gz)| (r + raw, g + gz))
+}
+
 /// One line of [`report_sizes`].
 fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     let mb = |b: u64| b as f64 / 1_000_000.0;
@@ -160,11 +195,17 @@ fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     }
 }
 
-/// Prints each .wasm in `dir` with its raw and gzipped (level 9) size.
+/// Prints each file the browser loads from `dir` with its raw and gzipped (level 9) size,
+/// and their total.
 fn report_sizes(dir: &Path) {
-    for (path, raw, gz) in wasm_sizes(dir) {
-        eprintln!("{}", size_line(&path, raw, gz));
+    for (path, raw, gz) in page_files(dir) {
+        eprintln!("{}", size_line(&path, raw, Some(gz)));
     }
+    let (raw, gz) = page_total(dir);
+    eprintln!(
+        "{}",
+        size_line(&dir.join("(wasm + js + css)"), raw, Some(gz))
+    );
 }
 
 #[cfg(test)]
@@ -252,6 +293,25 @@ mod tests {
         assert_eq!(*raw, 4000);
         let gz = gz.expect("gzipped size");
         assert!(gz > 4000 && gz < 4100, "noise does not compress: {gz}");
+    }
+
+    #[test]
+    fn the_page_total_counts_wasm_js_and_css_in_every_folder() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-page-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("js")).expect("temp dir");
+        std::fs::write(dir.join("a_bg.wasm"), noise(3000)).expect("write");
+        std::fs::write(dir.join("a.js"), noise(1000)).expect("write");
+        std::fs::write(dir.join("js").join("editor.js"), noise(2000)).expect("write");
+        std::fs::write(dir.join("style.css"), noise(500)).expect("write");
+        std::fs::write(dir.join("index.html"), noise(700)).expect("write");
+        let files = page_files(&dir);
+        let (raw, gz) = page_total(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(files.len(), 4, "{files:?}");
+        assert_eq!(raw, 6500, "the html is not counted");
+        // Noise does not compress: a little more than the raw bytes, 20 bytes of frame each.
+        assert!(gz > raw && gz < raw + 4 * 100, "{gz}");
     }
 
     #[test]

@@ -15,7 +15,9 @@ use crate::serve::serve_dir;
 use crate::tools::{ensure_chromium, CHROMEDRIVER};
 
 mod wire;
-use wire::{agent, capabilities, http, screenshot_png, script_body, script_value, session_id};
+use wire::{
+    agent, capabilities, element_id, http, screenshot_png, script_body, script_value, session_id,
+};
 
 /// How long the page may take to its first frame (or its error banner).
 const FIRST_FRAME_TIMEOUT: Duration = Duration::from_secs(60);
@@ -152,6 +154,41 @@ impl Browser {
         self.script("/execute/async", script)
     }
 
+    /// The element a script (a function body) returns, as a WebDriver reference; this also
+    /// reaches into shadow roots (`return host.shadowRoot.querySelector(...)`).
+    pub fn element_by_script(&self, script: &str) -> Result<String, ()> {
+        let reply = self.command("POST", "/execute/sync", &script_body(script))?;
+        element_id(&reply)
+            .map(str::to_string)
+            .map_err(|msg| eprintln!("xtask: {msg}"))
+    }
+
+    /// The first element matching the CSS selector `css`.
+    pub fn find(&self, css: &str) -> Result<String, ()> {
+        let body = json!({"using": "css selector", "value": css});
+        let reply = self.command("POST", "/element", &body)?;
+        element_id(&reply)
+            .map(str::to_string)
+            .map_err(|msg| eprintln!("xtask: {css}: {msg}"))
+    }
+
+    /// Clicks the element, as a user would (WebDriver scrolls it into view first).
+    pub fn click(&self, element: &str) -> Result<(), ()> {
+        let reply = self.command("POST", &format!("/element/{element}/click"), &json!({}))?;
+        ok_or_say(&reply, "click")
+    }
+
+    /// Types `keys` into the element as key presses (WebDriver's key codes: `\u{E007}` Enter,
+    /// `\u{E009}` Control held until `\u{E000}`).
+    pub fn type_keys(&self, element: &str, keys: &str) -> Result<(), ()> {
+        let reply = self.command(
+            "POST",
+            &format!("/element/{element}/value"),
+            &json!({ "text": keys }),
+        )?;
+        ok_or_say(&reply, "typing")
+    }
+
     /// Waits until the page has drawn its first frame or shows its error banner; Err after
     /// [`FIRST_FRAME_TIMEOUT`] without either.
     pub fn wait_for_start(&self) -> Result<PageStart, ()> {
@@ -207,6 +244,17 @@ impl Browser {
         }
         std::fs::write(out, &png).map_err(|e| eprintln!("xtask: write {}: {e}", out.display()))?;
         Ok(png.len())
+    }
+}
+
+/// Ok for a reply whose value is null (success), else the browser's message.
+fn ok_or_say(reply: &Value, what: &str) -> Result<(), ()> {
+    match reply["value"]["message"].as_str() {
+        Some(m) => {
+            eprintln!("xtask: {what} failed: {m}");
+            Err(())
+        }
+        None => Ok(()),
     }
 }
 

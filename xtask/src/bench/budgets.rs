@@ -1,7 +1,8 @@
 //! The page's budgets: a release `dist/` in headless Chromium, its wasm size, first frame,
 //! frame time and steps per second.
 
-use crate::page::{build, dist, wasm_sizes};
+use super::script::measure_script;
+use crate::page::{build, dist, page_total, wasm_sizes};
 use crate::webdriver::{Browser, PageStart};
 
 /// One backend's page budgets, measured in headless Chromium.
@@ -117,12 +118,15 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         eprintln!("xtask: bench: no .wasm in dist/; run `cargo xtask build`");
         return Err(());
     };
+    let (total_raw, total_gz) = page_total(&dist());
     let backends = ["webgl2", "webgpu"];
     let mut measured = Vec::new();
     for b in backends {
         eprintln!("xtask: bench: measuring the page on {b}");
         measured.push(measure_page(b)?);
     }
+    eprintln!("xtask: bench: timing the shipped computed-torque script in the page");
+    let script = measure_script()?;
     if json {
         for (b, m) in backends.iter().zip(&measured) {
             println!(
@@ -135,6 +139,14 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
                 m.step_speed
             );
         }
+        println!(
+            "{{\"page_bytes\":{total_raw},\"page_gzip_bytes\":{total_gz},\"script_call_us\":{:.2},\"script_ms_per_sim_s_40ms\":{:.2},\"script_ms_per_sim_s_1ms\":{:.2},\"built_in_ms_per_sim_s_40ms\":{:.2},\"built_in_ms_per_sim_s_1ms\":{:.2}}}",
+            script.call_us,
+            script.scripted_ms_per_s[0],
+            script.scripted_ms_per_s[1],
+            script.built_in_ms_per_s[0],
+            script.built_in_ms_per_s[1]
+        );
         return Ok(());
     }
     let mb = |b: u64| format!("{:.2} MB", b as f64 / 1_000_000.0);
@@ -149,6 +161,18 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             "release .wasm, gzip -9".into(),
             gz.map_or_else(|| "?".into(), mb),
             "(the same file)".into(),
+            String::new(),
+        ),
+        (
+            "page wasm+js+css, raw".into(),
+            mb(total_raw),
+            "(the same files)".into(),
+            String::new(),
+        ),
+        (
+            "page wasm+js+css, gzip -9".into(),
+            mb(total_gz),
+            "(the same files)".into(),
             "< 1.5 MB".into(),
         ),
     ];
@@ -162,7 +186,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     row(
         "navigation to first frame",
         &|m| format!("{:.0} ms", m.first_frame_ms),
-        "",
+        "< 2000 ms",
     );
     row(
         "frame interval (mean)",
@@ -196,6 +220,20 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         &|m| format!("{:.1}x real time", m.step_speed),
         "",
     );
+    rows.push((
+        "script control() call (1 ms)".into(),
+        format!("{:.1} us", script.call_us),
+        "(WebGL2 page)".into(),
+        "scripted - built-in".into(),
+    ));
+    for (k, period) in ["40 ms", "1 ms"].into_iter().enumerate() {
+        rows.push((
+            format!("1 sim s at {period}: script"),
+            format!("{:.1} ms", script.scripted_ms_per_s[k]),
+            format!("built-in {:.1} ms", script.built_in_ms_per_s[k]),
+            String::new(),
+        ));
+    }
     let widths = [30, 22, 22, 18];
     let line = |c: [&str; 4]| {
         println!(

@@ -3,6 +3,7 @@
 
 mod budgets;
 mod peer;
+mod script;
 
 use budgets::bench_page;
 use peer::{captured, median_peer, median_rows, print_comparison};

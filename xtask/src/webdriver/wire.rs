@@ -70,6 +70,21 @@ pub fn script_value(reply: &Value) -> Result<&str, String> {
     }
 }
 
+/// The key under which WebDriver sends an element reference.
+pub const ELEMENT_KEY: &str = "element-6066-11e4-a52e-4f735466cecf";
+
+/// The element reference of a reply (find element, or a script that returned an element);
+/// else what to say.
+pub fn element_id(reply: &Value) -> Result<&str, String> {
+    if let Some(id) = reply["value"][ELEMENT_KEY].as_str() {
+        return Ok(id);
+    }
+    match reply["value"]["message"].as_str() {
+        Some(m) => Err(format!("no element: {m}")),
+        None => Err(format!("no element in the reply: {reply}")),
+    }
+}
+
 /// The PNG of a screenshot reply (`value`: base64).
 pub fn screenshot_png(reply: &Value) -> Option<Vec<u8>> {
     BASE64.decode(reply["value"].as_str()?).ok()
@@ -239,6 +254,18 @@ mod tests {
             parse(&http(&agent, "DELETE", &url("/session/1"), &Value::Null).expect("DELETE"));
         assert_eq!(reply["value"]["method"], "DELETE");
         assert_eq!(reply["value"]["body"], "");
+    }
+
+    #[test]
+    fn element_references_are_read_and_errors_said() {
+        let reply = json!({"value": {ELEMENT_KEY: "f.1.2"}});
+        assert_eq!(element_id(&reply), Ok("f.1.2"));
+        let reply = json!({"value": {"error": "no such element", "message": "#x not found"}});
+        assert_eq!(
+            element_id(&reply),
+            Err("no element: #x not found".to_string())
+        );
+        assert!(element_id(&json!({"value": null})).is_err());
     }
 
     #[test]
