@@ -44,13 +44,18 @@ fn plant(html: &str) -> Option<String> {
     Some(format!("{}{PLANTED}{}", &html[..at], &html[at..]))
 }
 
+/// Copies `from` into a fresh `to`, sub-folders included (`js/`, wasm-bindgen's `snippets/`:
+/// without them the page cannot start).
 fn copy_dir(from: &Path, to: &PathBuf) -> std::io::Result<()> {
     let _ = std::fs::remove_dir_all(to);
     std::fs::create_dir_all(to)?;
     for entry in std::fs::read_dir(from)? {
         let entry = entry?;
-        if entry.file_type()?.is_file() {
+        let kind = entry.file_type()?;
+        if kind.is_file() {
             std::fs::copy(entry.path(), to.join(entry.file_name()))?;
+        } else if kind.is_dir() {
+            copy_dir(&entry.path(), &to.join(entry.file_name()))?;
         }
     }
     Ok(())
@@ -60,6 +65,19 @@ fn copy_dir(from: &Path, to: &PathBuf) -> std::io::Result<()> {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_copy_takes_the_sub_folders_too() {
+        let base = std::env::temp_dir().join(format!("idlab-xtask-csp-{}", std::process::id()));
+        let (from, to) = (base.join("from"), base.join("to"));
+        std::fs::create_dir_all(from.join("snippets").join("a")).unwrap();
+        std::fs::write(from.join("index.html"), "x").unwrap();
+        std::fs::write(from.join("snippets").join("a").join("inline0.js"), "y").unwrap();
+        copy_dir(&from, &to).unwrap();
+        let copied = std::fs::read_to_string(to.join("snippets").join("a").join("inline0.js"));
+        let _ = std::fs::remove_dir_all(&base);
+        assert_eq!(copied.unwrap(), "y");
+    }
 
     #[test]
     fn the_planted_script_goes_at_the_end_of_the_head() {

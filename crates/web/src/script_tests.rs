@@ -21,12 +21,14 @@ fn area() -> HtmlTextAreaElement {
     editor::plain(&element(Region::ScriptEditor)).expect("the plain editor")
 }
 
-/// Types `text` into the editor (its value, then an `input` event, as typing does).
+/// Types `text` into the editor (its value, then a bubbling `input` event, as typing does).
 fn type_script(text: &str) {
     let a = area();
     a.set_value(text);
-    a.dispatch_event(&web_sys::Event::new("input").expect("an event"))
-        .expect("dispatched");
+    let init = web_sys::EventInit::new();
+    init.set_bubbles(true);
+    let event = web_sys::Event::new_with_event_init_dict("input", &init).expect("an event");
+    a.dispatch_event(&event).expect("dispatched");
 }
 
 fn key(el: &HtmlTextAreaElement, key: &str, ctrl: bool) -> bool {
