@@ -225,7 +225,12 @@ pub fn check() -> Result<(), ()> {
 
     // Errors during the run.
     for (text, line, word) in RUN_ERRORS {
-        let set = format!("idlab.setScript({}); return '';", json_string(text));
+        // Paused while ID goes on: a script that fails at its first call would otherwise fail
+        // in the next animation frame, before ID's state is read.
+        let set = format!(
+            "idlab.setRunning(false); idlab.setScript({}); return '';",
+            json_string(text)
+        );
         browser.run(&set)?;
         browser.click(&browser.find("#script-apply")?)?;
         id_on(&browser)?;
@@ -234,6 +239,7 @@ pub fn check() -> Result<(), ()> {
         if eval(&browser, "idlab.state().id_on")? != "false" {
             return fail("the PIDs did not take over after a run error".to_string());
         }
+        browser.run("idlab.setRunning(true); return '';")?;
         keeps_running(&browser)?;
     }
 

@@ -77,9 +77,54 @@ pub fn mount_plain(document: &Document, host: &Element, text: &str) -> Result<()
     Ok(())
 }
 
-/// Replaces the textarea with CodeMirror (keeping its text); on failure the textarea stays
-/// and `<body data-editor>` says why.
+/// How long the editor waits for the page's first frame before it loads anyway, ms.
+const FIRST_FRAME_WAIT_MS: i32 = 10_000;
+/// How often it looks, ms.
+const POLL_MS: i32 = 100;
+
+/// Waits `ms` on the event loop.
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(w) = dom::window() {
+            if w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+                .is_ok()
+            {
+                return;
+            }
+        }
+        // No timer: go on at once.
+        if let Err(e) = resolve.call0(&JsValue::NULL) {
+            dom::warn("cannot resolve a wait", &e);
+        }
+    });
+    if let Err(e) = wasm_bindgen_futures::JsFuture::from(promise).await {
+        dom::warn("a wait failed", &e);
+    }
+}
+
+/// Until the page has drawn its first frame (`<body data-first-frame-ms>`) or knows it has
+/// no view (`data-backend="none"`), at most [`FIRST_FRAME_WAIT_MS`]: the editor is not what
+/// the student sees first, so its bundle waits for the 3D view.
+async fn after_first_frame(document: &Document) {
+    let mut waited = 0;
+    while waited < FIRST_FRAME_WAIT_MS {
+        let body = document.body();
+        let drawn = body.as_ref().is_some_and(|b| {
+            b.has_attribute("data-first-frame-ms")
+                || b.get_attribute("data-backend").as_deref() == Some("none")
+        });
+        if drawn {
+            return;
+        }
+        sleep_ms(POLL_MS).await;
+        waited += POLL_MS;
+    }
+}
+
+/// Replaces the textarea with CodeMirror (keeping its text) once the page has drawn its first
+/// frame; on failure the textarea stays and `<body data-editor>` says why.
 pub async fn upgrade(document: Document, host: Element) {
+    after_first_frame(&document).await;
     match load(&host).await {
         Ok(()) => set_body_editor(&document, "codemirror"),
         Err(e) => {

@@ -22,24 +22,25 @@ pub struct ScriptBench {
     pub built_in_ms_per_s: [f64; 2],
 }
 
-/// The JS that times `RUN_S` of ID at `period_ms`, built-in then scripted, and returns
-/// "built-in ms|scripted ms|status".
+/// The JS that times `RUN_S` of ID at `period_ms`, built-in then scripted, each after an
+/// untimed warm-up run of 0.5 s (the browser compiles the engine's code on its first calls),
+/// and returns "built-in ms|scripted ms|status".
 fn timing_script(solution: &str, period_ms: u32) -> String {
     let text = serde_json::Value::String(solution.to_string());
     format!(
-        r#"idlab.reset(); idlab.setRunning(false);
+        r#"const id = () => idlab.press("id-toggle");
+const timed = () => {{ idlab.reset(); id(); idlab.step(0.5); id(); idlab.reset(); id();
+  const t0 = performance.now(); idlab.step({RUN_S}); const ms = performance.now() - t0; id(); return ms; }};
+idlab.reset(); idlab.setRunning(false);
 idlab.setCell("control-period", "{period_ms}");
 document.getElementById("script-stop").click();
-idlab.press("id-toggle");
-let t0 = performance.now(); idlab.step({RUN_S}); const builtIn = performance.now() - t0;
-idlab.press("id-toggle");
-idlab.reset();
+const builtIn = timed();
 idlab.setScript({text});
 document.getElementById("script-apply").click();
-idlab.press("id-toggle");
-t0 = performance.now(); idlab.step({RUN_S}); const scripted = performance.now() - t0;
-const status = idlab.state().script.status;
-idlab.press("id-toggle");
+let status = "";
+const scripted = (() => {{ idlab.reset(); id(); idlab.step(0.5); id(); idlab.reset(); id();
+  const t0 = performance.now(); idlab.step({RUN_S}); const ms = performance.now() - t0;
+  status = idlab.state().script.status; id(); return ms; }})();
 return [builtIn, scripted, status].join("|");"#
     )
 }
