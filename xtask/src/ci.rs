@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, charts_check, csp, layers, page, screenshot, tools};
+use crate::{browser_tests, charts_check, csp, editor_check, layers, page, screenshot, tools};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -102,6 +102,10 @@ fn stages() -> Vec<Stage> {
             "charts (legend, hover, zoom on the served page)",
             Box::new(charts_check::charts),
         ),
+        (
+            "control script editor (typed into the served page)",
+            Box::new(editor_check::check),
+        ),
     ]
 }
 
@@ -167,6 +171,7 @@ mod tests {
                 "screenshot (WebGPU)",
                 "CSP (a planted inline script is blocked)",
                 "charts (legend, hover, zoom on the served page)",
+                "control script editor (typed into the served page)",
             ]
         );
     }

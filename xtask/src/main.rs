@@ -22,6 +22,9 @@
 //!   reported ([`csp`]; the screenshots check `dist/` itself runs without a violation).
 //! - `charts`: the built `dist/`'s charts read as a student reads them: legend values, the
 //!   hover readout, zoom and back, Freeze, Clear, PNG, against the run's log ([`charts_check`]).
+//! - `editor`: the served `dist/`'s control script panel with CodeMirror: a script typed in
+//!   and applied drives the arm; broken ones mark their line; the text survives a reload
+//!   ([`editor_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -32,6 +35,7 @@ mod browser_tests;
 mod charts_check;
 mod ci;
 mod csp;
+mod editor_check;
 mod fuzz;
 mod js;
 mod layers;
@@ -58,14 +62,15 @@ fn main() -> ExitCode {
         "fuzz" => fuzz::fuzz(&args[1..]),
         "csp" => csp::planted_inline_script_is_blocked(),
         "charts" => charts_check::charts(),
+        "editor" => editor_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp or charts");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts or editor");
             Err(())
         }
     };

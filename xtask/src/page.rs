@@ -170,6 +170,25 @@ pub fn all_sizes(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
     out
 }
 
+/// What the browser loads of `dir`: the .wasm, .js and .css files of [`all_sizes`] (the
+/// JavaScript bundles in `js/`, wasm-bindgen's `snippets/` included), sorted by path.
+pub fn page_files(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
+    all_sizes(dir)
+        .into_iter()
+        .filter(|(path, _, _)| {
+            path.extension()
+                .is_some_and(|e| e == "wasm" || e == "js" || e == "css")
+        })
+        .collect()
+}
+
+/// The sum of [`page_files`]: (raw, gzipped) bytes.
+pub fn page_total(dir: &Path) -> (u64, u64) {
+    page_files(dir)
+        .iter()
+        .fold((0, 0), |(r, g), (_, raw, gz)| (r + raw, g + gz))
+}
+
 /// One line of [`report_sizes`].
 fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     let mb = |b: u64| b as f64 / 1_000_000.0;
@@ -184,11 +203,17 @@ fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     }
 }
 
-/// Prints each .wasm in `dir` with its raw and gzipped (level 9) size.
+/// Prints each file the browser loads from `dir` with its raw and gzipped (level 9) size,
+/// and their total.
 fn report_sizes(dir: &Path) {
-    for (path, raw, gz) in wasm_sizes(dir) {
-        eprintln!("{}", size_line(&path, raw, gz));
+    for (path, raw, gz) in page_files(dir) {
+        eprintln!("{}", size_line(&path, raw, Some(gz)));
     }
+    let (raw, gz) = page_total(dir);
+    eprintln!(
+        "{}",
+        size_line(&dir.join("(wasm + js + css)"), raw, Some(gz))
+    );
 }
 
 #[cfg(test)]
@@ -298,6 +323,25 @@ mod tests {
         assert_eq!(names, ["index.html", "charts.js"]);
         assert_eq!(sizes[1].1, 3000);
         assert!(sizes[1].2 > 3000, "noise does not compress");
+    }
+
+    #[test]
+    fn the_page_total_counts_wasm_js_and_css_in_every_folder() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-page-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("js")).expect("temp dir");
+        std::fs::write(dir.join("a_bg.wasm"), noise(3000)).expect("write");
+        std::fs::write(dir.join("a.js"), noise(1000)).expect("write");
+        std::fs::write(dir.join("js").join("editor.js"), noise(2000)).expect("write");
+        std::fs::write(dir.join("style.css"), noise(500)).expect("write");
+        std::fs::write(dir.join("index.html"), noise(700)).expect("write");
+        let files = page_files(&dir);
+        let (raw, gz) = page_total(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(files.len(), 4, "{files:?}");
+        assert_eq!(raw, 6500, "the html is not counted");
+        // Noise does not compress: a little more than the raw bytes, 20 bytes of frame each.
+        assert!(gz > raw && gz < raw + 4 * 100, "{gz}");
     }
 
     #[test]

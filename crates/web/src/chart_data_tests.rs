@@ -143,8 +143,9 @@ fn columns_lie_end_to_end_in_one_buffer() {
 
 #[test]
 fn only_the_newest_samples_are_shown_and_filling_again_does_not_allocate() {
-    // The PIDs log every 10 ms: 25 s is 2500 samples.
-    let lab = moved_lab(25.0);
+    // The lab logs once per script period (40 ms), as SimTwo's charts sample: 90 s is 2250
+    // samples.
+    let lab = moved_lab(90.0);
     let log = lab.session().log();
     assert!(log.len() > VISIBLE_SAMPLES, "{} rows", log.len());
     let (spec, mut c) = filled(Chart::Voltage, log, &SCARA);

@@ -103,7 +103,8 @@ macro_rules! page_ids {
     };
 }
 
-/// A control of the page itself (the clock, the view, the charts), not of the lab's sheet.
+/// A control of the page itself (the clock, the view, the charts, the control script), not of
+/// the lab's sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Control {
     /// Pause / Run.
@@ -128,6 +129,16 @@ pub enum Control {
     ViewReset,
     /// Draw the robot's DH frames (seed Fig. 6) on the view.
     DhFrames,
+    /// Apply the editor's script (Ctrl-Enter in the editor too).
+    ScriptApply,
+    /// Stop the script: ID runs the built-in computed torque again.
+    ScriptStop,
+    /// The shipped scripts' menu (a `<select>`).
+    ScriptExamples,
+    /// The script as a `.rhai` download.
+    ScriptDownload,
+    /// A `.rhai` file into the editor (an `<input type="file">`).
+    ScriptUpload,
 }
 
 /// An element the page writes into.
@@ -178,6 +189,8 @@ pub enum Output {
     PhiWarning,
     /// Why the charts cannot be drawn (their bundle did not load), hidden otherwise.
     ChartStatus,
+    /// The script's status line.
+    ScriptStatus,
 }
 
 /// A structural element of the page.
@@ -199,6 +212,10 @@ pub enum Region {
     PanelManual,
     /// The charts' section.
     Charts,
+    /// The control script panel.
+    PanelScript,
+    /// The code editor's host element.
+    ScriptEditor,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -226,7 +243,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    11,
+    16,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -239,13 +256,18 @@ page_ids!(
         (Control::ExportPng, "export-png"),
         (Control::ViewReset, "view-reset"),
         (Control::DhFrames, "dh-frames"),
+        (Control::ScriptApply, "script-apply"),
+        (Control::ScriptStop, "script-stop"),
+        (Control::ScriptExamples, "script-examples"),
+        (Control::ScriptDownload, "script-download"),
+        (Control::ScriptUpload, "script-upload"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    38,
+    39,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -285,13 +307,14 @@ page_ids!(
         (Output::ErrorBanner, "error-banner"),
         (Output::PhiWarning, "phi-warning"),
         (Output::ChartStatus, "chart-status"),
+        (Output::ScriptStatus, "script-status"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    8,
+    10,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -301,6 +324,8 @@ page_ids!(
         (Region::PanelKin, "panel-kin"),
         (Region::PanelManual, "panel-manual"),
         (Region::Charts, "charts"),
+        (Region::PanelScript, "panel-script"),
+        (Region::ScriptEditor, "script-editor"),
     ]
 );
 

@@ -22,6 +22,10 @@ pub enum ElementKind {
     Slider,
     /// `<input type="color">`.
     ColorPicker,
+    /// `<input type="file">`.
+    FileInput,
+    /// `<select>`.
+    Select,
     /// `<button>`.
     Button,
     /// `<canvas>`.
@@ -41,6 +45,8 @@ impl ElementKind {
             ElementKind::Checkbox => input("checkbox"),
             ElementKind::Slider => input("range"),
             ElementKind::ColorPicker => input("color"),
+            ElementKind::FileInput => input("file"),
+            ElementKind::Select => tag == "select",
             ElementKind::Button => tag == "button",
             ElementKind::Canvas => tag == "canvas",
             ElementKind::Div => tag == "div",
@@ -61,6 +67,8 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
             Control::Speed => ElementKind::Slider,
             Control::PenColor => ElementKind::ColorPicker,
             Control::DhFrames => ElementKind::Checkbox,
+            Control::ScriptExamples => ElementKind::Select,
+            Control::ScriptUpload => ElementKind::FileInput,
             _ => ElementKind::Button,
         };
         (c.id(), kind)

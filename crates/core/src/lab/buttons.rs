@@ -16,7 +16,7 @@ use core::f64::consts::PI;
 use super::cells::CellError;
 use super::ids::Button;
 use super::readouts::DkResult;
-use super::Lab;
+use super::{script_idle, Lab};
 use crate::algorithm::forward_kinematics;
 use crate::algorithm::scara_ik::Elbow;
 use crate::control::{CommandKind, Controller, Manual};
@@ -117,5 +117,29 @@ impl Lab {
             Button::RotUpSet => self.set_rot_up(),
         }
         Ok(())
+    }
+}
+
+impl Lab {
+    /// ID off and the joint PIDs on, holding the joints where they are now, with no script
+    /// torque (a front end's fallback when a controller of its own fails: the arm stays put,
+    /// the ID button says the script is no longer in control, and the run goes on).
+    pub fn hold_here(&mut self) {
+        let q = self.session.q();
+        let here = [q[0], q[1], q[2]];
+        self.id_on = false;
+        self.session.set_controller(script_idle());
+        self.pid_towards(here);
+    }
+
+    /// Puts the sheet's own controller back into the session after a front end drove it with
+    /// one of its own: computed torque (or phi only) while ID is on, no script torque while
+    /// it is off (the joint PIDs, the engine's axis controllers, are left as they are).
+    pub fn restore_controller(&mut self) {
+        if self.id_on {
+            self.start_inverse_dynamics();
+        } else {
+            self.session.set_controller(script_idle());
+        }
     }
 }

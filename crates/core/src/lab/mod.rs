@@ -357,7 +357,7 @@ impl Lab {
 }
 
 /// The script's torque while ID is off: none (the motors are the PIDs' or at 0 V).
-fn script_idle() -> Controller {
+pub(super) fn script_idle() -> Controller {
     Controller::Manual(Manual::hold(CommandKind::Torque, &[0.0; 3]))
 }
 
