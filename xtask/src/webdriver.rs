@@ -21,6 +21,14 @@ use wire::{
 
 /// How long the page may take to its first frame (or its error banner).
 const FIRST_FRAME_TIMEOUT: Duration = Duration::from_secs(60);
+/// What a page that has not started is doing: the document's state, whether the wasm's API
+/// is there, the body's data attributes and the resources loaded so far with their times.
+const START_DIAGNOSTIC: &str = "return JSON.stringify({ \
+    ready: document.readyState, idlab: typeof window.idlab, \
+    body: document.body ? Object.assign({}, document.body.dataset) : null, \
+    resources: performance.getEntriesByType('resource').map(r => \
+        r.name.split('/').pop() + ' ' + Math.round(r.startTime) + '+' + Math.round(r.duration) + 'ms'), \
+    csp: window.idlabCspViolations || null });";
 
 /// How the served page started.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,6 +62,8 @@ pub struct Browser {
     site_port: u16,
     session: String,
     profile: PathBuf,
+    /// The query of the last [`Browser::open`], for the one reload of [`Browser::wait_for_start`].
+    last_query: std::cell::RefCell<String>,
 }
 
 impl Browser {
@@ -94,6 +104,7 @@ impl Browser {
             site_port,
             session: String::new(),
             profile,
+            last_query: std::cell::RefCell::new(String::new()),
         };
         let caps = capabilities(&browser.profile);
         let url = format!("http://127.0.0.1:{driver_port}/session");
@@ -132,6 +143,7 @@ impl Browser {
 
     /// Navigates to the served page with `query` (e.g. `?backend=webgl2`).
     pub fn open(&self, query: &str) -> Result<(), ()> {
+        *self.last_query.borrow_mut() = query.to_string();
         let url = format!("http://127.0.0.1:{}/{query}", self.site_port);
         self.command("POST", "/url", &json!({ "url": url }))
             .map(|_| ())
@@ -189,9 +201,38 @@ impl Browser {
         ok_or_say(&reply, "typing")
     }
 
-    /// Waits until the page has drawn its first frame or shows its error banner; Err after
-    /// [`FIRST_FRAME_TIMEOUT`] without either.
+    /// Waits until the page has drawn its first frame or shows its error banner; after
+    /// [`FIRST_FRAME_TIMEOUT`] without either, prints what the page was doing and loads it
+    /// once more; Err if the second load does not start either.
     pub fn wait_for_start(&self) -> Result<PageStart, ()> {
+        match self.wait_once()? {
+            Some(start) => Ok(start),
+            None => {
+                // Seen on a loaded two-core machine, about one start in four since the page
+                // grew its script engine and bundles, never reproduced on a quiet one: say
+                // what the page was doing, then load it once more, so a flake is visible in
+                // the log without failing the run, and a page that never starts still fails.
+                eprintln!(
+                    "xtask: the page drew no frame within {} s; its state: {}",
+                    FIRST_FRAME_TIMEOUT.as_secs(),
+                    self.run(START_DIAGNOSTIC).unwrap_or_default()
+                );
+                eprintln!("xtask: loading the page once more");
+                let query = self.last_query.borrow().clone();
+                self.open(&query)?;
+                self.wait_once()?.ok_or_else(|| {
+                    eprintln!(
+                        "xtask: the page drew no frame within {} s again; its state: {}",
+                        FIRST_FRAME_TIMEOUT.as_secs(),
+                        self.run(START_DIAGNOSTIC).unwrap_or_default()
+                    );
+                })
+            }
+        }
+    }
+
+    /// One wait of [`Browser::wait_for_start`]: None when the time ran out.
+    fn wait_once(&self) -> Result<Option<PageStart>, ()> {
         let probe = "const b = document.body; const e = document.getElementById('error-banner'); \
             if (e && !e.hidden) return 'error|' + e.textContent; \
             if (b && b.dataset.firstFrameMs) return 'ready|' + b.dataset.backend + '|' + b.dataset.firstFrameMs; \
@@ -201,20 +242,16 @@ impl Browser {
             let state = self.run(probe)?;
             if let Some(rest) = state.strip_prefix("ready|") {
                 let (backend, ms) = rest.split_once('|').unwrap_or((rest, ""));
-                return Ok(PageStart::Ready {
+                return Ok(Some(PageStart::Ready {
                     backend: backend.to_string(),
                     first_frame_ms: ms.parse().unwrap_or(f64::NAN),
-                });
+                }));
             }
             if let Some(msg) = state.strip_prefix("error|") {
-                return Ok(PageStart::Error(msg.to_string()));
+                return Ok(Some(PageStart::Error(msg.to_string())));
             }
             if started.elapsed() > FIRST_FRAME_TIMEOUT {
-                eprintln!(
-                    "xtask: the page drew no frame within {} s",
-                    FIRST_FRAME_TIMEOUT.as_secs()
-                );
-                return Err(());
+                return Ok(None);
             }
             std::thread::sleep(Duration::from_millis(50));
         }
