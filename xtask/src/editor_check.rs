@@ -1,9 +1,10 @@
 //! `cargo xtask editor`, a stage of `cargo xtask test`: the "Control script" panel of the
 //! served `dist/` in headless Chromium, with the real CodeMirror bundle. A script is typed into
 //! the editor as key presses, applied with Ctrl-Enter, ID is clicked, and the joint errors must
-//! fall below 0.1 deg; broken scripts (a syntax error typed in, then a NaN, a wrong length and
-//! `loop {}`) must mark their line with the message while the simulation keeps running; the
-//! text survives a reload; and the page stays within its Content-Security-Policy throughout.
+//! fall below 0.1 deg; broken scripts (a syntax error typed in, then a NaN, a wrong length,
+//! `loop {}` and a runaway recursion) must mark their line with the message while the
+//! simulation keeps running; the text survives a reload; and the page stays within its
+//! Content-Security-Policy throughout.
 
 use std::time::{Duration, Instant};
 
@@ -35,7 +36,7 @@ const DELETE: &str = "\u{E017}";
 
 /// The script given through `idlab.setScript` that fail during the run: the text, the line
 /// and a word the message must hold.
-const RUN_ERRORS: [(&str, usize, &str); 3] = [
+const RUN_ERRORS: [(&str, usize, &str); 4] = [
     (
         "fn control(s) {\n    if s.t > 0.1 {\n        return [0.0 / 0.0, 0.0, 0.0];\n    }\n    s.phi\n}\n",
         3,
@@ -50,6 +51,11 @@ const RUN_ERRORS: [(&str, usize, &str); 3] = [
         "fn control(s) {\n    let n = 0;\n    loop {\n        n += 1;\n    }\n}\n",
         4,
         "operations",
+    ),
+    (
+        "fn down(k) {\n    down(k + 1)\n}\nfn control(s) {\n    down(0);\n    s.phi\n}\n",
+        2,
+        "recursion",
     ),
 ];
 
