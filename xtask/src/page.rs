@@ -64,12 +64,35 @@ fn externalize_start_script(dist: &Path) -> Result<(), ()> {
     let index = dist.join("index.html");
     let html = std::fs::read_to_string(&index)
         .map_err(|e| eprintln!("xtask: read {}: {e}", index.display()))?;
-    let (html, files) = externalize_inline_scripts(&html);
+    let (html, files) = externalize_inline_scripts(&without_wasm_preload(&html));
     for (name, code) in &files {
         std::fs::write(dist.join(name), code).map_err(|e| eprintln!("xtask: write {name}: {e}"))?;
         eprintln!("xtask: moved an inline script of index.html into {name}");
     }
     std::fs::write(&index, html).map_err(|e| eprintln!("xtask: write index.html: {e}"))
+}
+
+/// `html` without Trunk's `<link rel="preload" ... as="fetch" type="application/wasm">`. In
+/// headless Chromium (156) on the loopback server that preload (crossorigin, with integrity)
+/// sometimes never completes, and the start-up's own fetch of the same file then waits on it
+/// for ever: no first frame and no error, three first loads in four in one measurement, none
+/// in five without it. The start-up script fetches the wasm itself a few ms later anyway.
+pub fn without_wasm_preload(html: &str) -> String {
+    let mut out = String::with_capacity(html.len());
+    let mut rest = html;
+    while let Some(open) = rest.find("<link rel=\"preload\"") {
+        let Some(end) = rest[open..].find('>').map(|k| open + k + 1) else {
+            break;
+        };
+        let tag = &rest[open..end];
+        out.push_str(&rest[..open]);
+        if !(tag.contains("type=\"application/wasm\"") && tag.contains("as=\"fetch\"")) {
+            out.push_str(tag);
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// `html` with every inline `<script ...>code</script>` (no `src`) replaced by
@@ -249,6 +272,17 @@ mod tests {
         assert_eq!(back, data);
         // The repeated text shrinks to almost nothing, the noise not at all.
         assert!(len > 10_000 && len < 10_500, "{len}");
+    }
+
+    #[test]
+    fn the_wasm_preload_goes_and_other_links_stay() {
+        let html = "<head><link rel=\"modulepreload\" href=\"./a.js\"><link rel=\"preload\" href=\"./a_bg.wasm\" crossorigin=\"anonymous\" as=\"fetch\" type=\"application/wasm\"><link rel=\"preload\" href=\"./f.woff2\" as=\"font\"></head>";
+        let out = without_wasm_preload(html);
+        assert_eq!(
+            out,
+            "<head><link rel=\"modulepreload\" href=\"./a.js\"><link rel=\"preload\" href=\"./f.woff2\" as=\"font\"></head>"
+        );
+        assert_eq!(without_wasm_preload(&out), out);
     }
 
     #[test]
