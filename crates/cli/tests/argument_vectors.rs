@@ -281,6 +281,23 @@ fn vector() -> impl Strategy<Value = Vec<String>> {
     .prop_map(|(sub, items)| {
         let mut args = vec![sub.map_or("frobnicate", |s| SUBCOMMANDS[s]).to_string()];
         args.extend(items.into_iter().flatten());
+        // A long run that is allowed (up to the 600 s bound) is work, not a hang: keep it to 2 s
+        // (`compare` runs every experiment for it), and values past the bound as they are.
+        let mut long = false;
+        for a in args.iter_mut() {
+            let (prefix, value) = match a.strip_prefix("--duration=") {
+                Some(v) => ("--duration=", v.to_string()),
+                None if long => ("", a.clone()),
+                None => {
+                    long = a == "--duration";
+                    continue;
+                }
+            };
+            long = false;
+            if value.parse::<f64>().is_ok_and(|d| d > 2.0 && d <= 600.0) {
+                *a = format!("{prefix}2");
+            }
+        }
         // Keep the long runs the vector did not ask for short.
         if sub.is_some_and(|s| s == 0 || s == 2)
             && !args.iter().any(|a| a.starts_with("--duration"))
