@@ -65,26 +65,90 @@ fn frames_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) {
     pos[0] = o;
     for (i, link) in links.iter().enumerate() {
         let [_, st, ct, d] = trig[i];
-        let (sa, ca) = robot.alpha_trig(i);
-        // The rotation part of A_i: [[ct, -st ca, st sa], [st, ct ca, -ct sa], [0, sa, ca]].
-        let (m01, m02, m11, m12) = (-st * ca, st * sa, ct * ca, -ct * sa);
-        let (x, y, z) = (r.column(0), r.column(1), r.column(2));
-        // o_i = o_{i-1} + R_{i-1} (a ct, a st, d).
-        let (act, ast) = (link.a * ct, link.a * st);
-        o += Vector3::new(
-            x[0] * act + y[0] * ast + z[0] * d,
-            x[1] * act + y[1] * ast + z[1] * d,
-            x[2] * act + y[2] * ast + z[2] * d,
-        );
-        // Columns of R_{i-1} Rz(theta) Rx(alpha); the third row of Rz Rx has a zero first entry.
-        #[rustfmt::skip]
-        let next = Matrix3::new(
-            x[0] * ct + y[0] * st, x[0] * m01 + y[0] * m11 + z[0] * sa, x[0] * m02 + y[0] * m12 + z[0] * ca,
-            x[1] * ct + y[1] * st, x[1] * m01 + y[1] * m11 + z[1] * sa, x[1] * m02 + y[1] * m12 + z[1] * ca,
-            x[2] * ct + y[2] * st, x[2] * m01 + y[2] * m11 + z[2] * sa, x[2] * m02 + y[2] * m12 + z[2] * ca,
-        );
-        r = next;
+        o += origin_step(&r, link.a, st, ct, d);
+        r = rotation_step(&r, st, ct, robot.alpha_trig(i));
         rot[i + 1] = r;
         pos[i + 1] = o;
+    }
+}
+
+/// R_{i-1} (a ct, a st, d): o_i - o_{i-1}.
+#[inline(always)]
+fn origin_step(r: &Matrix3<f64>, a: f64, st: f64, ct: f64, d: f64) -> Vector3<f64> {
+    let (x, y, z) = (r.column(0), r.column(1), r.column(2));
+    let (act, ast) = (a * ct, a * st);
+    Vector3::new(
+        x[0] * act + y[0] * ast + z[0] * d,
+        x[1] * act + y[1] * ast + z[1] * d,
+        x[2] * act + y[2] * ast + z[2] * d,
+    )
+}
+
+/// R_i = R_{i-1} Rz(theta) Rx(alpha) for theta's (`st`, `ct`) and alpha's (sin, cos).
+#[inline(always)]
+fn rotation_step(r: &Matrix3<f64>, st: f64, ct: f64, (sa, ca): (f64, f64)) -> Matrix3<f64> {
+    // The rotation part of A_i: [[ct, -st ca, st sa], [st, ct ca, -ct sa], [0, sa, ca]].
+    let (m01, m02, m11, m12) = (-st * ca, st * sa, ct * ca, -ct * sa);
+    let (x, y, z) = (r.column(0), r.column(1), r.column(2));
+    // Columns of R_{i-1} Rz(theta) Rx(alpha); the third row of Rz Rx has a zero first entry.
+    #[rustfmt::skip]
+    let next = Matrix3::new(
+        x[0] * ct + y[0] * st, x[0] * m01 + y[0] * m11 + z[0] * sa, x[0] * m02 + y[0] * m12 + z[0] * ca,
+        x[1] * ct + y[1] * st, x[1] * m01 + y[1] * m11 + z[1] * sa, x[1] * m02 + y[1] * m12 + z[1] * ca,
+        x[2] * ct + y[2] * st, x[2] * m01 + y[2] * m11 + z[2] * sa, x[2] * m02 + y[2] * m12 + z[2] * ca,
+    );
+    next
+}
+
+/// The last frame's origin in frame 0 (`ws.tool_position()` after [`frames`], the same bits)
+/// for `q`, without placing the frames: the pen's point each step. The joints' sines and
+/// cosines land in `ws.joint_trig` (and are reused from there, as in [`frames`]).
+///
+/// # Panics
+/// If `q.len()` differs from the robot's number of joints.
+pub(crate) fn tool_position(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Vector3<f64> {
+    with_len!(robot.dof(), len => tool_position_len(len, robot, ws, q))
+}
+
+#[inline(always)]
+fn tool_position_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Vector3<f64> {
+    let n = len.get();
+    assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
+    joint_trig_len(len, robot, q, &mut ws.joint_trig);
+    let links = &robot.links()[..n];
+    let trig = &ws.joint_trig[..n];
+    let mut r = Matrix3::identity();
+    let mut o = Vector3::zeros();
+    for (i, link) in links.iter().enumerate() {
+        let [_, st, ct, d] = trig[i];
+        o += origin_step(&r, link.a, st, ct, d);
+        // The last frame's rotation is not needed for its origin.
+        if i + 1 < n {
+            r = rotation_step(&r, st, ct, robot.alpha_trig(i));
+        }
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{presets, Orientation};
+
+    #[test]
+    fn the_tool_position_is_the_last_frame_origin_to_the_bit() {
+        for robot in [presets::scara(Orientation::Vertical), presets::puma560()] {
+            let n = robot.dof();
+            let mut ws = Workspace::new(&robot);
+            let mut other = Workspace::new(&robot);
+            for s in 0..20 {
+                let q: alloc::vec::Vec<f64> =
+                    (0..n).map(|k| 0.37 * (s * n + k) as f64 - 1.9).collect();
+                frames(&robot, &mut ws, &q);
+                let p = tool_position(&robot, &mut other, &q);
+                assert_eq!(p, ws.pos[n], "{} at {q:?}", robot.name());
+                assert_eq!(other.joint_trig[..n], ws.joint_trig[..n]);
+            }
+        }
     }
 }

@@ -44,6 +44,7 @@ mod tool_acceleration;
 
 pub use all_terms::all_terms;
 pub(crate) use chain::joint_trig;
+pub(crate) use cholesky::solve_spd;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};
 pub use energy::{kinetic_energy, potential_energy};
@@ -57,7 +58,7 @@ pub use gravity_torque::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;
 pub use kinematics::forward_kinematics;
-pub(crate) use kinematics::frames;
+pub(crate) use kinematics::{frames, tool_position};
 pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
 pub use rnea::{inverse_dynamics, rnea};

@@ -5,7 +5,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
 
-use crate::algorithm::solve_last_mass_matrix;
+use crate::algorithm::{solve_last_mass_matrix, solve_spd};
 use crate::model::{Robot, Workspace};
 
 /// Most projected Gauss-Seidel sweeps of the Coulomb friction impulse.
@@ -21,6 +21,13 @@ pub(super) struct CoulombFriction {
     column: Vec<f64>,
     /// The friction force lambda / dt of the coming step, per joint.
     pub(super) force: Vec<f64>,
+    /// The joints that stuck in the last step (the guess of `stick_as_before`).
+    stuck: Vec<bool>,
+    /// The joints that do not stick in that guess.
+    free: Vec<usize>,
+    /// M^-1 lambda.
+    delta: Vec<f64>,
+    rhs: Vec<f64>,
 }
 
 impl CoulombFriction {
@@ -30,6 +37,10 @@ impl CoulombFriction {
             impulse: vec![0.0; n],
             column: vec![0.0; n],
             force: vec![0.0; n],
+            stuck: vec![false; n],
+            free: Vec::with_capacity(n),
+            delta: vec![0.0; n],
+            rhs: vec![0.0; n],
         }
     }
 
@@ -41,7 +52,9 @@ impl CoulombFriction {
     /// hence no back-EMF braking, and holds exactly.
     ///
     /// Needs the plant's forward dynamics of the first stage in `ws` (its mass matrix factor).
-    /// When every joint can stick, M^-1 is not formed (one solve gives M^-1 lambda).
+    /// When every joint can stick, M^-1 is not formed (one solve gives M^-1 lambda); nor when
+    /// the joints that stuck in the last step stick again and the others slip (one solve of
+    /// the slipping joints' block of M, `stick_as_before`); the sweeps are for the rest.
     pub(super) fn solve(
         &mut self,
         plant: &Robot,
@@ -50,6 +63,15 @@ impl CoulombFriction {
         qdd_0: &mut [f64],
         dt: f64,
     ) {
+        self.find(plant, ws, qd, qdd_0, dt);
+        // The next step's first guess (`stick_as_before`).
+        for (k, link) in plant.links().iter().enumerate() {
+            self.stuck[k] = sticks(self.impulse[k], link.motor.coulomb * dt);
+        }
+    }
+
+    /// [`CoulombFriction::solve`] but for the guess it leaves.
+    fn find(&mut self, plant: &Robot, ws: &Workspace, qd: &[f64], qdd_0: &mut [f64], dt: f64) {
         let n = plant.dof();
         let links = plant.links();
         self.force.fill(0.0);
@@ -81,6 +103,9 @@ impl CoulombFriction {
             }
             return;
         }
+        if self.stick_as_before(plant, qd, qdd_0, ws, dt) {
+            return;
+        }
         for j in 0..n {
             self.column.fill(0.0);
             self.column[j] = 1.0;
@@ -99,6 +124,95 @@ impl CoulombFriction {
                 qdd_0[k] += self.minv[(k, j)] * self.force[j];
             }
         }
+    }
+
+    /// The common case in motion: the joints that stuck in the last step stick again and the
+    /// others slip. With S those, K the rest (lambda_K = -Fc_K dt sign(w_K), w = qd + dt qdd_0
+    /// the speeds without friction; 0 where Fc = 0) and delta = M^-1 lambda the speed change,
+    /// delta_S = -w_S, M_KK delta_K = lambda_K - M_KS delta_S and lambda_S = M_SS delta_S +
+    /// M_SK delta_K. When every |lambda_S| is inside its bound and every slipping joint keeps
+    /// moving the way it was (against its impulse), that is the solution of the box-constrained
+    /// problem the sweeps solve, which has only one (M^-1 is positive definite): one small solve
+    /// instead of forming M^-1 and sweeping. Then `impulse`, `force` and `qdd_0` are as
+    /// [`CoulombFriction::solve`] leaves them and true is returned; otherwise `force` and
+    /// `qdd_0` are untouched.
+    fn stick_as_before(
+        &mut self,
+        plant: &Robot,
+        qd: &[f64],
+        qdd_0: &mut [f64],
+        ws: &Workspace,
+        dt: f64,
+    ) -> bool {
+        let n = plant.dof();
+        let links = plant.links();
+        let (w, delta) = (&mut self.column, &mut self.delta);
+        self.free.clear();
+        for k in 0..n {
+            w[k] = qd[k] + dt * qdd_0[k];
+            let bound = links[k].motor.coulomb * dt;
+            if self.stuck[k] {
+                delta[k] = -w[k];
+                continue;
+            }
+            self.impulse[k] = if bound == 0.0 {
+                0.0
+            } else if w[k] > 0.0 {
+                -bound
+            } else if w[k] < 0.0 {
+                bound
+            } else {
+                return false;
+            };
+            self.free.push(k);
+        }
+        // M_KK delta_K = lambda_K - M_KS delta_S, packed into the scratch matrix.
+        let m = self.free.len();
+        let a = &mut self.minv.as_mut_slice()[..m * m];
+        let rhs = &mut self.rhs[..m];
+        for (r, &k) in self.free.iter().enumerate() {
+            let mut s = self.impulse[k];
+            for j in 0..n {
+                if self.stuck[j] {
+                    s -= ws.m[(k, j)] * delta[j];
+                }
+            }
+            rhs[r] = s;
+            for (c, &j) in self.free.iter().enumerate() {
+                a[r + c * m] = ws.m[(k, j)];
+            }
+        }
+        if m > 0 && !solve_spd(a, rhs) {
+            return false;
+        }
+        for (r, &k) in self.free.iter().enumerate() {
+            delta[k] = rhs[r];
+            let (before, after) = (w[k], w[k] + rhs[r]);
+            // A slipping joint still moving the way it was, by a margin.
+            if self.impulse[k] != 0.0
+                && (after * before <= 0.0 || after.abs() <= TOLERANCE * before.abs())
+            {
+                return false;
+            }
+        }
+        for k in 0..n {
+            if !self.stuck[k] {
+                continue;
+            }
+            let mut lambda = 0.0;
+            for j in 0..n {
+                lambda += ws.m[(k, j)] * delta[j];
+            }
+            if lambda.abs() >= links[k].motor.coulomb * dt * (1.0 - TOLERANCE) {
+                return false;
+            }
+            self.impulse[k] = lambda;
+        }
+        for k in 0..n {
+            self.force[k] = self.impulse[k] / dt;
+            qdd_0[k] += delta[k] / dt;
+        }
+        true
     }
 
     /// Projected Gauss-Seidel sweeps until no impulse changes by more than [`TOLERANCE`] of
@@ -139,10 +253,16 @@ impl CoulombFriction {
     ) {
         for (k, link) in plant.links().iter().enumerate() {
             let bound = link.motor.coulomb * dt;
-            if bound > 0.0 && self.impulse[k].abs() < bound * (1.0 - TOLERANCE) {
+            if sticks(self.impulse[k], bound) {
                 qd[k] = 0.0;
                 q[k] = start_q[k] + 0.5 * dt * start_v[k];
             }
         }
     }
+}
+
+/// Whether a joint with the friction bound `bound` (Fc dt) and the step's `impulse` sticks: the
+/// impulse is inside its bound.
+fn sticks(impulse: f64, bound: f64) -> bool {
+    bound > 0.0 && impulse.abs() < bound * (1.0 - TOLERANCE)
 }

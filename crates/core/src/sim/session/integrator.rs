@@ -3,7 +3,8 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, frames, joint_trig, solve_in_joint_frames, DynamicsError, MotorDamping,
+    forward_kinematics, joint_trig, solve_in_joint_frames, tool_position, DynamicsError,
+    MotorDamping,
 };
 use crate::sim::external_force::add_point_force;
 use crate::sim::SessionError;
@@ -170,8 +171,7 @@ impl Session {
             && self.q[n - 1] >= self.config.pen_contact_m;
         let (plant, ws, q) = (&self.plant, &mut self.plant_ws, &self.q);
         self.pen.update(touching, self.config.trace_spacing_m, || {
-            frames(plant, ws, q);
-            ws.tool_position()
+            tool_position(plant, ws, q)
         });
     }
 }

@@ -25,6 +25,15 @@ impl Session {
     /// An error naming the first joint whose position or speed is not finite or beyond the
     /// divergence bounds.
     pub(super) fn check_state(&self) -> Result<(), SessionError> {
+        // Every step's case first: all within the bounds (a NaN fails the comparison).
+        let within = self
+            .q
+            .iter()
+            .zip(&self.qd)
+            .all(|(q, v)| q.abs() <= DIVERGED_POSITION && v.abs() <= DIVERGED_SPEED);
+        if within {
+            return Ok(());
+        }
         for k in 0..self.q.len() {
             let (q, v) = (self.q[k], self.qd[k]);
             let what = if !q.is_finite() {

@@ -240,7 +240,7 @@ impl Session {
     /// The motor of joint k under the held command at joint speed w: a voltage command goes
     /// through the motor; a torque command is added to the motor's torque, the motor then at
     /// 0 V or at the axis PID's voltage ([`torque_drive`]).
-    #[inline]
+    #[inline(always)]
     fn drive(&self, k: usize, w: f64, dt: f64) -> MotorOutput {
         let motor = &self.plant.links()[k].motor;
         let i_prev = self.motor[k].current;
