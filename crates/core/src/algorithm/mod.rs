@@ -43,7 +43,7 @@ mod spatial;
 mod tool_acceleration;
 
 pub use all_terms::all_terms;
-pub(crate) use chain::joint_trig;
+pub(crate) use chain::{joint_trig, joint_trig_near};
 pub(crate) use cholesky::solve_spd;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};

@@ -119,6 +119,20 @@ impl Session {
         }
     }
 
+    /// The voltages the axes put on the joints now, if they decide them (PID on, or a pulse):
+    /// [`Session::axis_voltage`] for every joint at once, from the session's `axes` at `t_s`.
+    #[inline]
+    pub(super) fn axis_voltages(axes: &Option<AxisControllers>, t_s: f64) -> Option<&[f64]> {
+        let a = axes.as_ref()?;
+        if a.active {
+            Some(&a.volts)
+        } else if t_s + 1e-9 < a.pulse_until_s {
+            Some(&a.pulse)
+        } else {
+            None
+        }
+    }
+
     /// The voltage the axes put on joint k now, if they decide it (PID on, or a pulse).
     #[inline]
     pub(super) fn axis_voltage(&self, k: usize) -> Option<f64> {

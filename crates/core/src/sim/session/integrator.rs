@@ -3,22 +3,26 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, joint_trig, solve_in_joint_frames, tool_position, DynamicsError,
-    MotorDamping,
+    forward_kinematics, joint_trig, joint_trig_near, solve_in_joint_frames, tool_position,
+    DynamicsError, MotorDamping,
 };
+use crate::control::{Command, CommandKind};
+use crate::model::Robot;
 use crate::sim::external_force::add_point_force;
+use crate::sim::motor_drive::{torque_drive, voltage_drive, MotorOutput};
 use crate::sim::SessionError;
 
 /// The integrator's stage buffers, reserved once.
 #[derive(Debug, Clone)]
 pub(super) struct Rk4 {
     stage_q: alloc::vec::Vec<f64>,
-    stage_v: alloc::vec::Vec<f64>,
     k_v: [alloc::vec::Vec<f64>; 4],
     k_a: [alloc::vec::Vec<f64>; 4],
     tau: alloc::vec::Vec<f64>,
     start_q: alloc::vec::Vec<f64>,
     start_v: alloc::vec::Vec<f64>,
+    /// The joints' `[theta, sin, cos, d]` at the step's start.
+    start_trig: alloc::vec::Vec<[f64; 4]>,
 }
 
 impl Rk4 {
@@ -26,18 +30,18 @@ impl Rk4 {
         let zeros = alloc::vec![0.0; n];
         Rk4 {
             stage_q: zeros.clone(),
-            stage_v: zeros.clone(),
             k_v: [zeros.clone(), zeros.clone(), zeros.clone(), zeros.clone()],
             k_a: [zeros.clone(), zeros.clone(), zeros.clone(), zeros.clone()],
             tau: zeros.clone(),
             start_q: zeros.clone(),
             start_v: zeros,
+            start_trig: alloc::vec![[0.0; 4]; n],
         }
     }
 }
 
 impl Session {
-    /// Joint accelerations at (stage_q, stage_v) into k_a[stage].
+    /// Joint accelerations at (stage_q, k_v[stage]) into k_a[stage].
     fn acceleration(&mut self, stage: usize) -> Result<(), DynamicsError> {
         let n = self.plant.dof();
         let dt = self.config.dt_s;
@@ -45,23 +49,30 @@ impl Session {
             // The force's point and Jacobian need the frame-0 kinematics.
             forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
         } else {
-            // The joint-frame solve needs only the joints' sines and cosines (those of the
-            // step's start are still there from the pen or the last stage when q is the same).
-            joint_trig(
-                &self.plant,
-                &self.rk4.stage_q,
-                &mut self.plant_ws.joint_trig,
-            );
+            // The joint-frame solve needs only the joints' sines and cosines: those of the
+            // step's start (still there from the pen or the last stage when q is the same),
+            // then the later stages' from them by the sum formulas.
+            let (q, trig) = (&self.rk4.stage_q, &mut self.plant_ws.joint_trig);
+            if stage == 0 {
+                joint_trig(&self.plant, q, trig);
+                self.rk4.start_trig.copy_from_slice(trig);
+            } else {
+                joint_trig_near(&self.plant, q, &self.rk4.start_trig, trig);
+            }
         }
-        for k in 0..n {
-            self.rk4.tau[k] = self.drive(k, self.rk4.stage_v[k], dt).torque;
-        }
+        drive_torques(
+            &self.plant,
+            (&self.command, Session::axis_voltages(&self.axes, self.t_s)),
+            &self.motor,
+            (&self.rk4.k_v[stage], dt),
+            &mut self.rk4.tau,
+        );
         if let Some(f) = self.force {
             add_point_force(
                 &self.plant,
                 &self.plant_ws,
                 &f,
-                &self.rk4.stage_v,
+                &self.rk4.k_v[stage],
                 &mut self.rk4.tau,
             );
         }
@@ -75,7 +86,7 @@ impl Session {
             solve_in_joint_frames(
                 &self.plant,
                 &mut self.plant_ws,
-                &self.rk4.stage_v,
+                &self.rk4.k_v[stage],
                 &self.rk4.tau,
                 MotorDamping::Excluded,
             )?;
@@ -83,9 +94,15 @@ impl Session {
         }
         if let Some(base) = &mut self.base {
             let r = &mut self.rk4;
-            base.accelerate(stage, &r.stage_q, &r.stage_v, &r.tau, &mut r.k_a[stage], dt)?;
+            base.accelerate(
+                stage,
+                &r.stage_q,
+                &r.k_v[stage],
+                &r.tau,
+                &mut r.k_a[stage],
+                dt,
+            )?;
         }
-        self.rk4.k_v[stage].copy_from_slice(&self.rk4.stage_v);
         Ok(())
     }
 
@@ -105,12 +122,14 @@ impl Session {
                 _ => dt / 2.0,
             };
             let r = &mut self.rk4;
+            // The stage's speeds are its k_v.
             if stage == 0 {
                 r.stage_q.copy_from_slice(&self.q);
-                r.stage_v.copy_from_slice(&self.qd);
+                r.k_v[0].copy_from_slice(&self.qd);
             } else {
-                let (kv, ka) = (&r.k_v[stage - 1][..n], &r.k_a[stage - 1][..n]);
-                let (sq, sv) = (&mut r.stage_q[..n], &mut r.stage_v[..n]);
+                let (done, next) = r.k_v.split_at_mut(stage);
+                let (kv, ka) = (&done[stage - 1][..n], &r.k_a[stage - 1][..n]);
+                let (sq, sv) = (&mut r.stage_q[..n], &mut next[0][..n]);
                 let (q, qd) = (&self.q[..n], &self.qd[..n]);
                 for k in 0..n {
                     sq[k] = q[k] + h * kv[k];
@@ -130,6 +149,13 @@ impl Session {
                     dt,
                 );
             }
+        }
+        if self.force.is_none() {
+            // The start's own values, so that the next step's (and the pen's) come from the
+            // library again, never from a chain of sum formulas.
+            self.plant_ws
+                .joint_trig
+                .copy_from_slice(&self.rk4.start_trig);
         }
         let r = &self.rk4;
         let (kv, ka) = (&r.k_v, &r.k_a);
@@ -173,5 +199,41 @@ impl Session {
         self.pen.update(touching, self.config.trace_spacing_m, || {
             tool_position(plant, ws, q)
         });
+    }
+}
+
+/// The motors' joint torques at joint speeds `w` under `command` (and the axes' voltages when
+/// they decide them), each motor from its last current: [`Session::drive`]'s torque for every
+/// joint, with the command's kind and the axes looked at once.
+#[inline(always)]
+fn drive_torques(
+    plant: &Robot,
+    (command, axes): (&Command, Option<&[f64]>),
+    motor: &[MotorOutput],
+    (w, dt): (&[f64], f64),
+    out: &mut [f64],
+) {
+    let n = out.len();
+    let (links, motor, values, w) = (
+        &plant.links()[..n],
+        &motor[..n],
+        &command.values[..n],
+        &w[..n],
+    );
+    let torque_command = command.kind == CommandKind::Torque;
+    for k in 0..n {
+        let (v, torque) = if torque_command {
+            (0.0, values[k])
+        } else {
+            (values[k], 0.0)
+        };
+        let v = axes.map_or(v, |a| a[k]);
+        let m = &links[k].motor;
+        let i_prev = motor[k].current;
+        out[k] = if torque == 0.0 {
+            voltage_drive(m, v, w[k], i_prev, dt).torque
+        } else {
+            torque_drive(m, torque, v, w[k], i_prev, dt).torque
+        };
     }
 }
