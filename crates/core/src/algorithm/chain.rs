@@ -45,19 +45,32 @@ pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut
     }
 }
 
-/// Largest |theta - theta_0| whose sine and cosine [`joint_trig_near`] finds by the sum
+/// Largest |theta - theta_0| whose sine and cosine [`joint_trig_near_len`] finds by the sum
 /// formulas; its series then leave a truncation error below 1e-20.
 const NEAR: f64 = 1.0 / 32.0;
 
-/// [`joint_trig`] for a q near the one of `from` (its `[theta, sin, cos, d]`, as [`joint_trig`]
-/// leaves them): where theta moved by delta = theta - theta_0 with |delta| <= 1/32, sin and cos
-/// of theta come from the sum formulas with the series of sin delta and cos delta (a few
-/// products instead of a library call, within two units in the last place); a theta already in
-/// `out` keeps its pair, a farther one gets [`crate::math::sin_cos`]. For the stages of an
+/// [`joint_trig_near_len`] for any number of joints (the tests').
+#[cfg(test)]
+pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: &mut [[f64; 4]]) {
+    with_len!(robot.dof(), len => joint_trig_near_len(len, robot, q, from, out))
+}
+
+/// [`joint_trig`] for n = `len` joints and a q near the one of `from` (its `[theta, sin, cos,
+/// d]`, as [`joint_trig`] leaves them): where theta moved by delta = theta - theta_0 with
+/// |delta| <= 1/32, sin and cos of theta come from the sum formulas with the series of sin
+/// delta and cos delta (a few products instead of a library call, within two units in the last
+/// place); a theta already in `out` keeps its pair, a farther one gets [`crate::math::sin_cos`]. For the stages of an
 /// integration step, `from` its start: each value is one short series away from the library's,
 /// never a chain of them.
-pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: &mut [[f64; 4]]) {
-    with_len!(robot.dof(), len => {
+#[inline(always)]
+pub(crate) fn joint_trig_near_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    q: &[f64],
+    from: &[[f64; 4]],
+    out: &mut [[f64; 4]],
+) {
+    {
         let n = len.get();
         let links = &robot.links()[..n];
         let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
@@ -81,7 +94,7 @@ pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: 
             };
             *t = [theta, st, ct, d];
         }
-    })
+    }
 }
 
 /// sin x and cos x for |x| <= 1/32 by their Taylor series to x^7 and x^8 (the next terms are
@@ -89,8 +102,11 @@ pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: 
 #[inline(always)]
 fn small_sin_cos(x: f64) -> (f64, f64) {
     let x2 = x * x;
-    let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0)));
-    let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    // Products by the reciprocals (constants), not divisions.
+    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
+    let c = 1.0
+        - x2 * 0.5
+            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
     (s, c)
 }
 

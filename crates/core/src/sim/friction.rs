@@ -5,7 +5,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
 
-use crate::algorithm::{solve_last_mass_matrix, solve_spd};
+use crate::algorithm::{solve_last_mass_matrix, solve_spd, with_len, Len};
 use crate::model::{Robot, Workspace};
 
 /// Most projected Gauss-Seidel sweeps of the Coulomb friction impulse.
@@ -63,7 +63,7 @@ impl CoulombFriction {
         qdd_0: &mut [f64],
         dt: f64,
     ) {
-        self.find(plant, ws, qd, qdd_0, dt);
+        with_len!(plant.dof(), len => self.find(len, plant, ws, qd, qdd_0, dt));
         // The next step's first guess (`stick_as_before`).
         for (k, link) in plant.links().iter().enumerate() {
             self.stuck[k] = sticks(self.impulse[k], link.motor.coulomb * dt);
@@ -71,8 +71,18 @@ impl CoulombFriction {
     }
 
     /// [`CoulombFriction::solve`] but for the guess it leaves.
-    fn find(&mut self, plant: &Robot, ws: &Workspace, qd: &[f64], qdd_0: &mut [f64], dt: f64) {
-        let n = plant.dof();
+    #[inline(always)]
+    fn find<L: Len>(
+        &mut self,
+        len: L,
+        plant: &Robot,
+        ws: &Workspace,
+        qd: &[f64],
+        qdd_0: &mut [f64],
+        dt: f64,
+    ) {
+        let n = len.get();
+        let mm = &ws.m.as_slice()[..n * n];
         let links = plant.links();
         self.force.fill(0.0);
         if links.iter().all(|l| l.motor.coulomb == 0.0) {
@@ -83,7 +93,7 @@ impl CoulombFriction {
         for k in 0..n {
             let mut lambda = 0.0;
             for j in 0..n {
-                lambda -= ws.m[(k, j)] * (qd[j] + dt * qdd_0[j]);
+                lambda -= mm[k + j * n] * (qd[j] + dt * qdd_0[j]);
             }
             self.impulse[k] = lambda;
             if lambda.abs() >= links[k].motor.coulomb * dt * (1.0 - TOLERANCE) {
@@ -103,7 +113,7 @@ impl CoulombFriction {
             }
             return;
         }
-        if self.stick_as_before(plant, qd, qdd_0, ws, dt) {
+        if self.stick_as_before(len, plant, qd, qdd_0, ws, dt) {
             return;
         }
         for j in 0..n {
@@ -136,26 +146,31 @@ impl CoulombFriction {
     /// instead of forming M^-1 and sweeping. Then `impulse`, `force` and `qdd_0` are as
     /// [`CoulombFriction::solve`] leaves them and true is returned; otherwise `force` and
     /// `qdd_0` are untouched.
-    fn stick_as_before(
+    #[inline(always)]
+    fn stick_as_before<L: Len>(
         &mut self,
+        len: L,
         plant: &Robot,
         qd: &[f64],
         qdd_0: &mut [f64],
         ws: &Workspace,
         dt: f64,
     ) -> bool {
-        let n = plant.dof();
-        let links = plant.links();
-        let (w, delta) = (&mut self.column, &mut self.delta);
+        let n = len.get();
+        let links = &plant.links()[..n];
+        let mm = &ws.m.as_slice()[..n * n];
+        let (qd, qdd_0) = (&qd[..n], &mut qdd_0[..n]);
+        let (w, delta) = (&mut self.column[..n], &mut self.delta[..n]);
+        let (impulse, stuck) = (&mut self.impulse[..n], &self.stuck[..n]);
         self.free.clear();
         for k in 0..n {
             w[k] = qd[k] + dt * qdd_0[k];
             let bound = links[k].motor.coulomb * dt;
-            if self.stuck[k] {
+            if stuck[k] {
                 delta[k] = -w[k];
                 continue;
             }
-            self.impulse[k] = if bound == 0.0 {
+            impulse[k] = if bound == 0.0 {
                 0.0
             } else if w[k] > 0.0 {
                 -bound
@@ -167,49 +182,51 @@ impl CoulombFriction {
             self.free.push(k);
         }
         // M_KK delta_K = lambda_K - M_KS delta_S, packed into the scratch matrix.
-        let m = self.free.len();
+        let free = &self.free[..];
+        let m = free.len();
         let a = &mut self.minv.as_mut_slice()[..m * m];
         let rhs = &mut self.rhs[..m];
-        for (r, &k) in self.free.iter().enumerate() {
-            let mut s = self.impulse[k];
+        for (r, &k) in free.iter().enumerate() {
+            let mut s = impulse[k];
             for j in 0..n {
-                if self.stuck[j] {
-                    s -= ws.m[(k, j)] * delta[j];
+                if stuck[j] {
+                    s -= mm[k + j * n] * delta[j];
                 }
             }
             rhs[r] = s;
-            for (c, &j) in self.free.iter().enumerate() {
-                a[r + c * m] = ws.m[(k, j)];
+            for (c, &j) in free.iter().enumerate() {
+                a[r + c * m] = mm[k + j * n];
             }
         }
         if m > 0 && !solve_spd(a, rhs) {
             return false;
         }
-        for (r, &k) in self.free.iter().enumerate() {
+        for (r, &k) in free.iter().enumerate() {
             delta[k] = rhs[r];
             let (before, after) = (w[k], w[k] + rhs[r]);
             // A slipping joint still moving the way it was, by a margin.
-            if self.impulse[k] != 0.0
+            if impulse[k] != 0.0
                 && (after * before <= 0.0 || after.abs() <= TOLERANCE * before.abs())
             {
                 return false;
             }
         }
         for k in 0..n {
-            if !self.stuck[k] {
+            if !stuck[k] {
                 continue;
             }
             let mut lambda = 0.0;
             for j in 0..n {
-                lambda += ws.m[(k, j)] * delta[j];
+                lambda += mm[k + j * n] * delta[j];
             }
             if lambda.abs() >= links[k].motor.coulomb * dt * (1.0 - TOLERANCE) {
                 return false;
             }
-            self.impulse[k] = lambda;
+            impulse[k] = lambda;
         }
+        let force = &mut self.force[..n];
         for k in 0..n {
-            self.force[k] = self.impulse[k] / dt;
+            force[k] = impulse[k] / dt;
             qdd_0[k] += delta[k] / dt;
         }
         true

@@ -3,9 +3,10 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, joint_trig, joint_trig_near, solve_in_joint_frames, tool_position,
+    forward_kinematics, joint_trig_len, joint_trig_near_len, solve_in_joint_frames, tool_position,
     DynamicsError, MotorDamping,
 };
+use crate::algorithm::{with_len, Len};
 use crate::control::{Command, CommandKind};
 use crate::model::Robot;
 use crate::sim::external_force::add_point_force;
@@ -42,8 +43,9 @@ impl Rk4 {
 
 impl Session {
     /// Joint accelerations at (stage_q, k_v[stage]) into k_a[stage].
-    fn acceleration(&mut self, stage: usize) -> Result<(), DynamicsError> {
-        let n = self.plant.dof();
+    #[inline(always)]
+    fn acceleration<L: Len>(&mut self, len: L, stage: usize) -> Result<(), DynamicsError> {
+        let n = len.get();
         let dt = self.config.dt_s;
         if self.force.is_some() {
             // The force's point and Jacobian need the frame-0 kinematics.
@@ -54,10 +56,10 @@ impl Session {
             // then the later stages' from them by the sum formulas.
             let (q, trig) = (&self.rk4.stage_q, &mut self.plant_ws.joint_trig);
             if stage == 0 {
-                joint_trig(&self.plant, q, trig);
-                self.rk4.start_trig.copy_from_slice(trig);
+                joint_trig_len(len, &self.plant, q, trig);
+                self.rk4.start_trig[..n].copy_from_slice(&trig[..n]);
             } else {
-                joint_trig_near(&self.plant, q, &self.rk4.start_trig, trig);
+                joint_trig_near_len(len, &self.plant, q, &self.rk4.start_trig, trig);
             }
         }
         drive_torques(
@@ -65,7 +67,7 @@ impl Session {
             (&self.command, Session::axis_voltages(&self.axes, self.t_s)),
             &self.motor,
             (&self.rk4.k_v[stage], dt),
-            &mut self.rk4.tau,
+            &mut self.rk4.tau[..n],
         );
         if let Some(f) = self.force {
             add_point_force(
@@ -90,7 +92,7 @@ impl Session {
                 &self.rk4.tau,
                 MotorDamping::Excluded,
             )?;
-            self.rk4.k_a[stage].copy_from_slice(self.plant_ws.qdd.as_slice());
+            self.rk4.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
         }
         if let Some(base) = &mut self.base {
             let r = &mut self.rk4;
@@ -108,12 +110,18 @@ impl Session {
 
     /// One physics step of `config.dt_s`.
     pub(super) fn integrate(&mut self) -> Result<(), SessionError> {
-        let n = self.plant.dof();
+        with_len!(self.plant.dof(), len => self.integrate_len(len))
+    }
+
+    /// [`Session::integrate`] for n = `len` joints (unrolled for small chains).
+    #[inline(always)]
+    fn integrate_len<L: Len>(&mut self, len: L) -> Result<(), SessionError> {
+        let n = len.get();
         let dt = self.config.dt_s;
         let t_s = self.t_s;
         let wrap = |source| SessionError::Dynamics { t_s, source };
-        self.rk4.start_q.copy_from_slice(&self.q);
-        self.rk4.start_v.copy_from_slice(&self.qd);
+        self.rk4.start_q[..n].copy_from_slice(&self.q[..n]);
+        self.rk4.start_v[..n].copy_from_slice(&self.qd[..n]);
         // Classical RK4 on (q, qd) with the command held over the step.
         for stage in 0..4 {
             let h = match stage {
@@ -124,8 +132,8 @@ impl Session {
             let r = &mut self.rk4;
             // The stage's speeds are its k_v.
             if stage == 0 {
-                r.stage_q.copy_from_slice(&self.q);
-                r.k_v[0].copy_from_slice(&self.qd);
+                r.stage_q[..n].copy_from_slice(&self.q[..n]);
+                r.k_v[0][..n].copy_from_slice(&self.qd[..n]);
             } else {
                 let (done, next) = r.k_v.split_at_mut(stage);
                 let (kv, ka) = (&done[stage - 1][..n], &r.k_a[stage - 1][..n]);
@@ -139,7 +147,7 @@ impl Session {
             if let Some(base) = &mut self.base {
                 base.begin_stage(stage, h);
             }
-            self.acceleration(stage).map_err(wrap)?;
+            self.acceleration(len, stage).map_err(wrap)?;
             if stage == 0 {
                 self.friction.solve(
                     &self.plant,
@@ -153,9 +161,7 @@ impl Session {
         if self.force.is_none() {
             // The start's own values, so that the next step's (and the pen's) come from the
             // library again, never from a chain of sum formulas.
-            self.plant_ws
-                .joint_trig
-                .copy_from_slice(&self.rk4.start_trig);
+            self.plant_ws.joint_trig[..n].copy_from_slice(&self.rk4.start_trig[..n]);
         }
         let r = &self.rk4;
         let (kv, ka) = (&r.k_v, &r.k_a);
