@@ -74,11 +74,12 @@ pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
 /// Solves the symmetric positive definite m x m system a x = b in place (b becomes x, a its
 /// factor), a column-major; false (b then unspecified) when a is not positive definite.
 pub(crate) fn solve_spd(a: &mut [f64], b: &mut [f64]) -> bool {
-    let m = b.len();
-    let len = super::small::Dynamic(m);
-    if cholesky_in_place_len(len, &mut a[..m * m]).is_err() {
-        return false;
-    }
-    cholesky_solve_len(len, a, b);
-    true
+    with_len!(b.len(), len => {
+        let m = len.get();
+        if cholesky_in_place_len(len, &mut a[..m * m]).is_err() {
+            return false;
+        }
+        cholesky_solve_len(len, a, b);
+        true
+    })
 }
