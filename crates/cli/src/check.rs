@@ -4,7 +4,8 @@
 use std::fmt::Write;
 
 use clap::Args;
-use idlab_script::check::{all_passed, run_guide, CheckResult, GuideScripts, Source};
+use idlab_script::check::{all_passed, run_guide_with, CheckResult, GuideScripts, Source};
+use idlab_script::guide::Guide;
 use serde::Serialize;
 
 use crate::{InputError, Report};
@@ -18,8 +19,10 @@ Runs the guide's experiments with the script as the controller (wn = 5) and grad
 e(0.5 s)/e(0) within 0.03 of (1 + wn t) e^(-wn t)), 3e the vertical SCARA on SimTwo's plant \
 against the joint PIDs (joint 1), and with --gravity-script step 4 (gravity only: holds a pose, \
 gives way to a push, stays where pushed, in both orientations). Prints a markdown table, or JSON \
-with --json. Exit status 0 when every check passes, 1 when one fails, 2 when a script does not \
-compile (FILE:LINE:COL: what).")]
+with --json. --guide FILE grades with a guide file's checks, order and thresholds instead of the \
+shipped guide's (assets/guides/simtwo-lab.json). Exit status 0 when every check passes, 1 when \
+one fails, 2 when a script does not compile (FILE:LINE:COL: what) or the guide file is refused \
+(the field's path and what is wrong).")]
 pub struct CheckArgs {
     /// The student's inverse-dynamics script (steps 2 and 3).
     #[arg(long, value_name = "FILE")]
@@ -27,6 +30,10 @@ pub struct CheckArgs {
     /// The student's gravity-only script (step 4); without it step 4 is not graded.
     #[arg(long, value_name = "FILE")]
     gravity_script: Option<String>,
+    /// A guide file (docs/file-formats.md): which checks, in which order, with which
+    /// thresholds; without it, the shipped guide (the seed's Appendix C).
+    #[arg(long, value_name = "FILE")]
+    guide: Option<String>,
     /// Prints JSON (one object) instead of the markdown table.
     #[arg(long)]
     json: bool,
@@ -117,6 +124,9 @@ fn markdown(script: &str, gravity: Option<&str>, results: &[CheckResult]) -> Str
         }
     );
     match gravity {
+        _ if !results.iter().any(|r| r.step == "4") && gravity.is_some() => {
+            let _ = writeln!(out, "Step 4 (gravity only): the guide has no such check.");
+        }
         Some(g) => {
             let _ = writeln!(out, "Step 4 (gravity only) graded on {g}.");
         }
@@ -145,7 +155,12 @@ pub fn run(a: &CheckArgs) -> Result<Report, InputError> {
         },
         gravity: gravity.as_ref().map(|(name, text)| Source { name, text }),
     };
-    let results = run_guide(&scripts).map_err(|e| InputError(e.to_string()))?;
+    let guide = match &a.guide {
+        Some(file) => Guide::from_json(&read("--guide", file)?)
+            .map_err(|e| InputError(format!("--guide {file}: {e}")))?,
+        None => Guide::lab(),
+    };
+    let results = run_guide_with(&guide, &scripts).map_err(|e| InputError(e.to_string()))?;
     let stdout = if a.json {
         let out = Output {
             script: &a.script,

@@ -14,7 +14,8 @@
 //! - [`ScriptRunner`]: drives a [`idlab_core::Session`] with the script as its controller, at
 //!   the built-in controllers' timing (a sample at t = 0, then every control period,
 //!   zero-order hold), so that the log and the metrics are those of a built-in run.
-//! - [`check`]: the lab guide's experiments graded on a script, from the sessions' own logs.
+//! - [`check`]: the lab guide's experiments graded on a script, from the sessions' own logs;
+//!   [`guide`]: the guide itself (its steps, texts and checks with thresholds), from a file.
 //!
 //! ```
 //! use idlab_core::lab::scenario::Scenario;
@@ -31,6 +32,7 @@ mod api;
 mod calls;
 pub mod check;
 mod error;
+pub mod guide;
 pub mod linalg;
 mod runner;
 mod script;

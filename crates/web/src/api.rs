@@ -10,6 +10,7 @@
 //! idlab.exportLog();           // the CSV text
 //! idlab.setScript("fn control(s) { s.phi }");  document.getElementById("script-apply").click();
 //! idlab.state().script;        // { status: "off" | "running" | "error", message, line, col }
+//! idlab.setGuideStep(2);  idlab.state().guide[1].checks;  // [{ id, name, passed, value, threshold, ... }]
 //! ```
 
 use std::cell::RefCell;
@@ -21,6 +22,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::dom;
 use crate::format::without_position;
+use crate::guide_panel;
 use crate::outputs;
 use crate::page::Page;
 use crate::script_panel;
@@ -49,6 +51,7 @@ struct Snapshot<'a> {
     trace_points: usize,
     log_rows: usize,
     script: ScriptSnapshot<'a>,
+    guide: Vec<guide_panel::StepSnapshot>,
 }
 
 /// The script handle installed as `window.idlab`.
@@ -72,8 +75,10 @@ fn document() -> Result<web_sys::Document, JsError> {
 impl ScriptApi {
     /// The live values (`t_s`, `q`, `pen`, `error`, `r`, `aq`, `u`, `m`, `c`, `b`, `phi`,
     /// `voltage`, `current`, `id_on`, `pids_on`, `phi_mismatch`, `pen_touching`) plus
-    /// `running`, `stopped`, `cells`, `trace_points`, `log_rows` and `script` (`{ status:
-    /// "off" | "running" | "error", message, line, col }`).
+    /// `running`, `stopped`, `cells`, `trace_points`, `log_rows`, `script` (`{ status:
+    /// "off" | "running" | "error", message, line, col }`) and `guide` (the lab guide's steps
+    /// `{ title, current, checks: [{ id, name, passed, value, threshold, comparison, unit,
+    /// note }] }`, value null until measured).
     pub fn state(&self) -> Result<JsValue, JsError> {
         let mut page = self.page.borrow_mut();
         let readouts = page.lab.readouts();
@@ -91,6 +96,7 @@ impl ScriptApi {
                 line: status.line,
                 col: status.col,
             },
+            guide: guide_panel::snapshot(&page),
         };
         // Plain objects (not Maps), as scripts expect.
         serde::Serialize::serialize(
@@ -112,6 +118,7 @@ impl ScriptApi {
         page.advance(seconds, dom::now_ms);
         outputs::refresh_now(&document, &mut page);
         script_panel::show(&document, &page);
+        guide_panel::show(&document, &page);
         match &page.stopped {
             Some(e) => Err(JsError::new(e)),
             None => Ok(()),
@@ -201,6 +208,36 @@ impl ScriptApi {
     /// Back to rest at q = 0 with the PIDs on.
     pub fn reset(&self) {
         self.page.borrow_mut().reset();
+    }
+
+    /// The lab guide's current step, 1-based.
+    #[wasm_bindgen(js_name = guideStep)]
+    pub fn guide_step(&self) -> usize {
+        guide_panel::step(&self.page.borrow()) + 1
+    }
+
+    /// Makes step `n` (1-based) of the lab guide current; throws past the last step.
+    #[wasm_bindgen(js_name = setGuideStep)]
+    pub fn set_guide_step(&self, n: usize) -> Result<(), JsError> {
+        let document = document()?;
+        guide_panel::set_step(&document, &mut self.page.borrow_mut(), n.wrapping_sub(1))
+            .map_err(|e| JsError::new(&format!("setGuideStep: {e}")))
+    }
+
+    /// Loads a lab guide (its JSON text, or an object), as `#guide-upload` does; throws with
+    /// the field's path if refused (the guide shown stays).
+    #[wasm_bindgen(js_name = loadGuide)]
+    pub fn load_guide(&self, guide: JsValue) -> Result<(), JsError> {
+        let text = match guide.as_string() {
+            Some(t) => t,
+            None => js_sys::JSON::stringify(&guide)
+                .ok()
+                .and_then(|t| t.as_string())
+                .ok_or_else(|| JsError::new("loadGuide: neither JSON text nor an object"))?,
+        };
+        let document = document()?;
+        guide_panel::load(&document, &mut self.page.borrow_mut(), "loadGuide", &text)
+            .map_err(|e| JsError::new(&e))
     }
 
     /// Main-thread milliseconds per animation frame so far (stepping, sheet, charts and

@@ -139,6 +139,8 @@ pub enum Control {
     ScriptDownload,
     /// A `.rhai` file into the editor (an `<input type="file">`).
     ScriptUpload,
+    /// An instructor's guide file (an `<input type="file">`).
+    GuideUpload,
 }
 
 /// An element the page writes into.
@@ -191,6 +193,14 @@ pub enum Output {
     ChartStatus,
     /// The script's status line.
     ScriptStatus,
+    /// The guide's title.
+    GuideTitle,
+    /// The current step's "what to do".
+    GuideDo,
+    /// The current step's "what to watch".
+    GuideWatch,
+    /// The guide's status line (a refused guide file's message).
+    GuideStatus,
 }
 
 /// A structural element of the page.
@@ -216,6 +226,12 @@ pub enum Region {
     PanelScript,
     /// The code editor's host element.
     ScriptEditor,
+    /// The lab guide panel.
+    Guide,
+    /// The guide's steps (one button each, made from the guide).
+    GuideSteps,
+    /// The current step's checks (one row each, made from the guide).
+    GuideChecks,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -243,7 +259,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    16,
+    17,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -261,13 +277,14 @@ page_ids!(
         (Control::ScriptExamples, "script-examples"),
         (Control::ScriptDownload, "script-download"),
         (Control::ScriptUpload, "script-upload"),
+        (Control::GuideUpload, "guide-upload"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    39,
+    43,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -308,13 +325,17 @@ page_ids!(
         (Output::PhiWarning, "phi-warning"),
         (Output::ChartStatus, "chart-status"),
         (Output::ScriptStatus, "script-status"),
+        (Output::GuideTitle, "guide-title"),
+        (Output::GuideDo, "guide-do"),
+        (Output::GuideWatch, "guide-watch"),
+        (Output::GuideStatus, "guide-status"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    10,
+    13,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -326,6 +347,9 @@ page_ids!(
         (Region::Charts, "charts"),
         (Region::PanelScript, "panel-script"),
         (Region::ScriptEditor, "script-editor"),
+        (Region::Guide, "guide"),
+        (Region::GuideSteps, "guide-steps"),
+        (Region::GuideChecks, "guide-checks"),
     ]
 );
 

@@ -8,7 +8,8 @@
 //!
 //! Natively this crate is its pure part, tested with `cargo test`: the page ids ([`ids`]), the
 //! clock ([`page`], [`frames`]), the scene and its trace ([`scene`], [`trace_sync`]), the drag
-//! geometry ([`drag`]), the chart data ([`chart_data`]) and number formats ([`format`]). What
+//! geometry ([`drag`]), the chart data ([`chart_data`]), number formats ([`format`]) and the lab
+//! guide's live checks ([`guide_live`]). What
 //! touches the browser is compiled for `wasm32` only:
 //!
 //! - [`app`]: start-up, the `App` handle, destroy;
@@ -17,7 +18,7 @@
 //! - [`sheet`], [`outputs`], [`controls`]: the lab's controls, what the page shows, the page's
 //!   own controls; [`charts`]: the charts (the uPlot bundle, fed one buffer per chart) and the
 //!   exports; [`input`]: pointer and wheel on the view;
-//! - [`api`]: `window.idlab`; [`panic`]: the error banner;
+//! - [`api`]: `window.idlab`; [`panic`]: the error banner; [`guide_panel`]: the lab guide;
 //! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
 
 pub mod chart_data;
@@ -26,6 +27,7 @@ pub mod examples;
 pub mod format;
 pub mod frames;
 pub mod gpu;
+pub mod guide_live;
 pub mod ids;
 pub mod page;
 pub mod scene;
@@ -48,6 +50,8 @@ pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod editor;
 #[cfg(target_arch = "wasm32")]
+pub mod guide_panel;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -69,6 +73,8 @@ mod scripted_tests;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod guide_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
 #[cfg(all(test, target_arch = "wasm32"))]

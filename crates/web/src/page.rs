@@ -6,6 +6,7 @@ use idlab_core::lab::Lab;
 use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
+use crate::guide_live::LiveGuide;
 use crate::scripted::Scripted;
 
 /// Slowest and fastest simulation speed, times real time.
@@ -22,6 +23,8 @@ pub struct Page {
     /// The student's control script (the "Control script" panel), driving the lab while
     /// applied with ID on.
     pub script: Scripted,
+    /// The lab guide and its live checks, read on this lab's own log.
+    pub guide: LiveGuide,
     /// False while paused.
     pub running: bool,
     /// Simulated seconds per real second.
@@ -48,6 +51,7 @@ impl Page {
         Page {
             lab: Lab::new(),
             script: Scripted::default(),
+            guide: LiveGuide::default(),
             running: true,
             speed: 1.0,
             pending_s: 0.0,
@@ -82,10 +86,12 @@ impl Page {
     pub fn advance(&mut self, duration_s: f64, clock_ms: impl Fn() -> f64) {
         let start = clock_ms();
         let before = self.lab.session().steps();
+        self.guide.observe(&self.lab, &self.script);
         if let Err(e) = self.script.advance(&mut self.lab, duration_s) {
             self.stopped = Some(e.to_string());
             self.running = false;
         }
+        self.guide.after(&self.lab, &self.script);
         let steps = self.lab.session().steps().saturating_sub(before);
         self.frames.on_steps(steps, clock_ms() - start);
     }
@@ -154,6 +160,7 @@ impl Page {
 
     /// The sheet must be redrawn at the next refresh (something changed besides time).
     pub fn invalidate(&mut self) {
+        self.guide.observe(&self.lab, &self.script);
         self.shown_t_s = None;
     }
 

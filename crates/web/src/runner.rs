@@ -81,6 +81,7 @@ impl Runner {
         page.tick(dt_s, dom::now_ms);
         outputs::refresh(&self.document, &mut page);
         script_panel::show(&self.document, &page);
+        crate::guide_panel::show(&self.document, &page);
         if !page.charts_frozen && self.chart_throttle.due(now_ms) {
             self.charts.borrow_mut().update(&page.lab);
         }

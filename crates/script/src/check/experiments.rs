@@ -3,13 +3,13 @@
 use idlab_core::lab::scenario::{
     ControllerKind, ControllerSpec, ReferenceSpec, RobotPreset, Scenario,
 };
-use idlab_core::sim::metrics::metrics;
 use idlab_core::sim::{ForceKind, PointForce};
 use idlab_core::Session;
 use nalgebra::Vector3;
 
-use super::measure::{band_entry, errors, joints, q_at, sheet, short, transient};
-use super::{CheckResult, Comparison, Source};
+use super::measure::{samples, short};
+use super::reading::{self, Reading};
+use super::{Measured, Source};
 use crate::runner::{RunError, ScriptRunner};
 use crate::script::Script;
 
@@ -98,120 +98,62 @@ fn completed(run: &Result<(Session, Option<String>), String>) -> Result<&Session
     }
 }
 
-fn orientation_name(robot: RobotPreset) -> &'static str {
-    match robot {
-        RobotPreset::ScaraHorizontal => "horizontal",
-        RobotPreset::ScaraVertical => "vertical",
+/// The readings of a run that went to its end, or the run's error for each.
+fn read<const N: usize>(
+    run: &Result<(Session, Option<String>), String>,
+    f: impl FnOnce(&Session) -> [Option<Reading>; N],
+) -> [Reading; N] {
+    match completed(run) {
+        Ok(session) => f(session).map(|r| {
+            r.unwrap_or_else(|| Reading::failed(String::from("the run ended before its time")))
+        }),
+        Err(e) => core::array::from_fn(|_| Reading::failed(e.clone())),
     }
 }
 
 /// Steps 2 and 3: the set point at 40 ms, the transient at 1 ms, the PID comparison.
-pub(super) fn inverse_dynamics(source: &Source) -> Vec<CheckResult> {
+pub(super) fn inverse_dynamics(source: &Source) -> Vec<Measured> {
     let mut out = Vec::new();
-    for (robot, band_step, transient_step) in [
-        (RobotPreset::ScaraHorizontal, ("2c", "2c-set-point"), "2d"),
-        (RobotPreset::ScaraVertical, ("3c", "3c-set-point"), "3d"),
+    for (robot, ids) in [
+        (
+            RobotPreset::ScaraHorizontal,
+            ["2c-set-point", "2d-overshoot", "2d-critical-damping"],
+        ),
+        (
+            RobotPreset::ScaraVertical,
+            ["3c-set-point", "3d-overshoot", "3d-critical-damping"],
+        ),
     ] {
-        let name = orientation_name(robot);
         let s = scenario(robot, true, 0.04, SET_POINT_S);
         let r = run_scenario(source, &s);
-        let (measured, note) = match completed(&r) {
-            Ok(session) => {
-                let model = session.model();
-                let tail = errors(session)
-                    .into_iter()
-                    .filter(|(t, ..)| *t >= SET_POINT_S - BAND_HELD_S - 1e-9)
-                    .flat_map(|(_, e, _)| {
-                        (0..e.len())
-                            .map(|k| sheet(model, k, e[k]).abs())
-                            .collect::<Vec<_>>()
-                    })
-                    .fold(0.0, f64::max);
-                let (entry, last) = band_entry(session, BAND);
-                let since = match entry {
-                    Some(t) => format!("below {BAND} from t = {} s", short(t)),
-                    None => String::from("outside the band at the end"),
-                };
-                (
-                    Ok(tail),
-                    format!("{since}; e at the end {}", joints(model, &last)),
-                )
+        let [band] = read(&r, |session| {
+            [reading::set_point(
+                session.model(),
+                &samples(session, 0.0),
+                0.04,
+            )]
+        });
+        out.push(Measured::new(ids[0], band));
+        let s = scenario(robot, true, FAST_PERIOD_S, TRANSIENT_RUN_S);
+        let r = run_scenario(source, &s);
+        let [overshoot, damping] = read(&r, |session| {
+            let pair =
+                reading::transient_pair(&samples(session, 0.0), &[DEFAULT_WN; 3], FAST_PERIOD_S);
+            match pair {
+                Some((o, d)) => [Some(o), Some(d)],
+                None => [None, None],
             }
-            Err(e) => (Err(e), String::new()),
-        };
-        out.push(CheckResult::new(
-            band_step.0,
-            band_step.1,
-            format!(
-                "{name} set point, exact model, 40 ms: |e| < {BAND} deg within {SET_POINT_S} s \
-                 (largest |e| over its last {BAND_HELD_S} s)"
-            ),
-            measured,
-            (Comparison::Below, BAND, "deg"),
-            note,
-        ));
-        out.extend(transient_checks(source, robot, transient_step));
+        });
+        out.push(Measured::new(ids[1], overshoot));
+        out.push(Measured::new(ids[2], damping));
     }
     out.push(against_pid(source));
     out
 }
 
-/// 2d / 3d: critically damped at a 1 ms period.
-fn transient_checks(source: &Source, robot: RobotPreset, step: &'static str) -> Vec<CheckResult> {
-    let name = orientation_name(robot);
-    let s = scenario(robot, true, FAST_PERIOD_S, TRANSIENT_RUN_S);
-    let r = run_scenario(source, &s);
-    let measured = completed(&r)
-        .and_then(|session| transient(session, &[DEFAULT_WN; 3], TRANSIENT_T_S, MOVED));
-    let w = DEFAULT_WN * TRANSIENT_T_S;
-    let expected = (1.0 + w) * (-w).exp();
-    let (overshoot, deviation, note) = match measured {
-        Ok((o, d, ratios)) => {
-            let shown: Vec<String> = ratios
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.is_finite())
-                .map(|(k, r)| format!("joint {}: {}", k + 1, short(*r)))
-                .collect();
-            (
-                Ok(o),
-                Ok(d),
-                format!("e({TRANSIENT_T_S} s)/e(0): {}", shown.join(", ")),
-            )
-        }
-        Err(e) => (Err(e.clone()), Err(e), String::new()),
-    };
-    let (overshoot_id, ratio_id) = match step {
-        "2d" => ("2d-overshoot", "2d-critical-damping"),
-        _ => ("3d-overshoot", "3d-critical-damping"),
-    };
-    vec![
-        CheckResult::new(
-            step,
-            overshoot_id,
-            format!("{name}, exact model, 1 ms: no overshoot beyond {OVERSHOOT_PCT} % of e(0)"),
-            overshoot,
-            (Comparison::AtMost, OVERSHOOT_PCT, "%"),
-            String::from("largest -e(t)/e(0) over the joints that move"),
-        ),
-        CheckResult::new(
-            step,
-            ratio_id,
-            format!(
-                "{name}, exact model, 1 ms: e({TRANSIENT_T_S} s)/e(0) within {RATIO_TOLERANCE} \
-                 of (1 + wn t) e^(-wn t) = {} (wn = {DEFAULT_WN})",
-                short(expected)
-            ),
-            deviation,
-            (Comparison::AtMost, RATIO_TOLERANCE, ""),
-            note,
-        ),
-    ]
-}
-
 /// 3e: on SimTwo's plant, vertical, the script's joint 1 ends nearer its set point than the
 /// joint PIDs' (which gravity pulls off it).
-fn against_pid(source: &Source) -> CheckResult {
+fn against_pid(source: &Source) -> Measured {
     let s = scenario(RobotPreset::ScaraVertical, false, 0.04, PID_RUN_S);
     let pid = Scenario {
         controller: ControllerSpec {
@@ -225,10 +167,14 @@ fn against_pid(source: &Source) -> CheckResult {
         .map_err(|e| e.to_string())
         .and_then(|session| match session.error() {
             Some(e) => Err(format!("the PID run stopped: {e}")),
-            None => Ok(metrics(&session).final_error[0].to_degrees().abs()),
+            None => reading::e1_after_run(&samples(&session, 0.0), pid.sample_period_s())
+                .ok_or_else(|| String::from("the PID run ended before its time")),
         });
     let r = run_scenario(source, &s);
-    let script_e1 = completed(&r).map(|session| metrics(session).final_error[0].to_degrees().abs());
+    let [script_e1] = read(&r, |session| {
+        [reading::e1_after_run(&samples(session, 0.0), 0.04)
+            .map(|e1| Reading::value(e1, String::new()))]
+    });
     let (threshold, note) = match &pid_e1 {
         Ok(p) => (
             *p,
@@ -236,24 +182,41 @@ fn against_pid(source: &Source) -> CheckResult {
         ),
         Err(e) => (f64::NAN, e.clone()),
     };
-    CheckResult::new(
-        "3e",
-        "3e-beats-pid",
-        format!(
-            "vertical, SimTwo's plant (g = 9.81, friction), 40 ms: |e1| after {PID_RUN_S} s \
-             below the joint PIDs'"
-        ),
-        script_e1,
-        (Comparison::Below, threshold, "deg"),
-        note,
-    )
+    let reading = Reading {
+        note: if script_e1.measured.is_ok() {
+            note
+        } else {
+            script_e1.note.clone()
+        },
+        ..script_e1
+    };
+    Measured {
+        threshold: Some(threshold),
+        ..Measured::new("3e-beats-pid", reading)
+    }
 }
 
 /// Step 4: the gravity-only script holds a pose, gives way to a push and stays there.
-pub(super) fn gravity_only(source: &Source) -> Vec<CheckResult> {
+pub(super) fn gravity_only(source: &Source) -> Vec<Measured> {
     let mut out = Vec::new();
-    for robot in [RobotPreset::ScaraHorizontal, RobotPreset::ScaraVertical] {
-        let name = orientation_name(robot);
+    for (robot, ids) in [
+        (
+            RobotPreset::ScaraHorizontal,
+            [
+                "4-horizontal-holds",
+                "4-horizontal-gives-way",
+                "4-horizontal-stays",
+            ],
+        ),
+        (
+            RobotPreset::ScaraVertical,
+            [
+                "4-vertical-holds",
+                "4-vertical-gives-way",
+                "4-vertical-stays",
+            ],
+        ),
+    ] {
         let s = Scenario {
             reference: ReferenceSpec::Joint(POSE.to_vec()),
             q0: POSE.to_vec(),
@@ -273,82 +236,18 @@ pub(super) fn gravity_only(source: &Source) -> Vec<CheckResult> {
             session.set_force(None);
             runner.run_for(session, SETTLE_S + STAY_S)
         });
-        let measures = completed(&r).and_then(|session| {
-            let model = session.model();
-            let hold = errors(session)
-                .into_iter()
-                .filter(|(t, ..)| *t <= HOLD_S + 1e-9)
-                .flat_map(|(_, _, q)| {
-                    (0..q.len())
-                        .map(|k| sheet(model, k, q[k] - POSE[k]).abs())
-                        .collect::<Vec<_>>()
-                })
-                .fold(0.0, f64::max);
-            let t_settled = HOLD_S + PUSH_S + SETTLE_S;
-            let settled = q_at(session, t_settled)
-                .ok_or_else(|| format!("no sample at t = {t_settled} s"))?;
-            let end = errors(session)
-                .last()
-                .map(|(.., q)| q.clone())
-                .ok_or_else(|| String::from("the run logged nothing"))?;
-            let revolute = |q: &[f64], from: &[f64]| {
-                (0..q.len())
-                    .filter(|&k| model.links()[k].joint == idlab_core::JointKind::Revolute)
-                    .map(|k| (q[k] - from[k]).to_degrees().abs())
-                    .fold(0.0, f64::max)
-            };
-            let moved = revolute(&settled, &POSE);
-            let drift = (0..end.len())
-                .map(|k| sheet(model, k, end[k] - settled[k]).abs())
-                .fold(0.0, f64::max);
-            let delta: Vec<f64> = (0..end.len()).map(|k| settled[k] - POSE[k]).collect();
-            Ok((hold, moved, drift, joints(model, &delta)))
+        let readings = read(&r, |session| {
+            let push = (HOLD_S, HOLD_S + PUSH_S);
+            reading::gravity_only(
+                session.model(),
+                &samples(session, 0.0),
+                (HOLD_S, Some(push)),
+                0.04,
+            )
         });
-        let (hold, moved, drift, pushed) = match measures {
-            Ok((h, m, d, p)) => (Ok(h), Ok(m), Ok(d), p),
-            Err(e) => (Err(e.clone()), Err(e.clone()), Err(e), String::new()),
-        };
-        let ids = match robot {
-            RobotPreset::ScaraHorizontal => [
-                "4-horizontal-holds",
-                "4-horizontal-gives-way",
-                "4-horizontal-stays",
-            ],
-            RobotPreset::ScaraVertical => [
-                "4-vertical-holds",
-                "4-vertical-gives-way",
-                "4-vertical-stays",
-            ],
-        };
-        out.push(CheckResult::new(
-            "4",
-            ids[0],
-            format!("gravity only, {name}, SimTwo's plant: holds its pose for {HOLD_S} s"),
-            hold,
-            (Comparison::Below, DRIFT, "deg"),
-            String::from("largest |q - q0| (mm for the pen axis)"),
-        ));
-        out.push(CheckResult::new(
-            "4",
-            ids[1],
-            format!(
-                "gravity only, {name}: a {PUSH_FORCE_N} N push on link 2 for {PUSH_S} s moves it"
-            ),
-            moved,
-            (Comparison::AtLeast, GIVES_WAY_DEG, "deg"),
-            format!("moved by {pushed}, {SETTLE_S} s after the push"),
-        ));
-        out.push(CheckResult::new(
-            "4",
-            ids[2],
-            format!(
-                "gravity only, {name}: stays where it was pushed to (drift over the next \
-                 {STAY_S} s)"
-            ),
-            drift,
-            (Comparison::Below, DRIFT, "deg"),
-            String::from("largest change of q (mm for the pen axis)"),
-        ));
+        for (id, reading) in ids.into_iter().zip(readings) {
+            out.push(Measured::new(id, reading));
+        }
     }
     out
 }

@@ -1,10 +1,12 @@
-//! Measures read from a session's log (its rows are the control samples: t, q, q_d, ...).
+//! Measures read from a session's log (its rows are the control samples: t, q, q_d, ...), from
+//! a time on: the experiments of `idlab check` read their whole run (from t = 0), the page reads
+//! the student's run from the moment it started. Times in a [`Sample`] are from that start.
 
 use idlab_core::sim::LogColumn;
 use idlab_core::{JointKind, Robot, Session};
 
 /// A joint value in the sheet's units: degrees for a revolute joint, mm for a prismatic one.
-pub(super) fn sheet(robot: &Robot, k: usize, value: f64) -> f64 {
+pub fn sheet(robot: &Robot, k: usize, value: f64) -> f64 {
     match robot.links()[k].joint {
         JointKind::Revolute => value.to_degrees(),
         JointKind::Prismatic => value * 1e3,
@@ -12,7 +14,7 @@ pub(super) fn sheet(robot: &Robot, k: usize, value: f64) -> f64 {
 }
 
 /// The unit [`sheet`] gives joint `k`.
-pub(super) fn sheet_unit(robot: &Robot, k: usize) -> &'static str {
+pub fn sheet_unit(robot: &Robot, k: usize) -> &'static str {
     match robot.links()[k].joint {
         JointKind::Revolute => "deg",
         JointKind::Prismatic => "mm",
@@ -20,7 +22,7 @@ pub(super) fn sheet_unit(robot: &Robot, k: usize) -> &'static str {
 }
 
 /// Per joint values (rad or m) in the sheet's units, e.g. "(0.012 deg, -0.3 deg, 0 mm)".
-pub(super) fn joints(robot: &Robot, values: &[f64]) -> String {
+pub fn joints(robot: &Robot, values: &[f64]) -> String {
     let parts: Vec<String> = values
         .iter()
         .enumerate()
@@ -30,7 +32,7 @@ pub(super) fn joints(robot: &Robot, values: &[f64]) -> String {
 }
 
 /// A number with about three significant digits.
-pub(super) fn short(x: f64) -> String {
+pub fn short(x: f64) -> String {
     let a = x.abs();
     if a < 1e-9 || !x.is_finite() {
         // Round-off (the pen axis that a set point at z = 0 never moves) reads as 0.
@@ -47,64 +49,109 @@ pub(super) fn short(x: f64) -> String {
     format!("{x:.decimals$}")
 }
 
-/// The logged rows as (t, q - q_d per joint, q per joint).
-pub(super) fn errors(session: &Session) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
+/// One logged control sample, its time taken from the start of the run it belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Time since the run's start, s.
+    pub t: f64,
+    /// q - q_d per joint, rad or m.
+    pub e: Vec<f64>,
+    /// q per joint, rad or m.
+    pub q: Vec<f64>,
+}
+
+/// The logged rows from time `from_s` on (to a physics step's round-off), their times made
+/// relative to `from_s`.
+pub fn samples(session: &Session, from_s: f64) -> Vec<Sample> {
     let log = session.log();
     let n = session.plant().dof();
     let (cq, cqd) = (log.column(LogColumn::Q), log.column(LogColumn::QDesired));
     log.rows()
-        .map(|r| {
-            let e = (0..n).map(|k| r[cq + k] - r[cqd + k]).collect();
-            (r[0], e, r[cq..cq + n].to_vec())
+        .filter(|r| r[0] >= from_s - 1e-9)
+        .map(|r| Sample {
+            t: r[0] - from_s,
+            e: (0..n).map(|k| r[cq + k] - r[cqd + k]).collect(),
+            q: r[cq..cq + n].to_vec(),
         })
         .collect()
 }
 
-/// The logged q nearest to time `t_s` (within half a period), if any.
-pub(super) fn q_at(session: &Session, t_s: f64) -> Option<Vec<f64>> {
-    let half = session.config().control_period_s / 2.0;
-    errors(session)
-        .into_iter()
-        .find(|(t, ..)| (t - t_s).abs() <= half)
-        .map(|(.., q)| q)
+/// The sample nearest to time `t_s` (within `half` s), if any.
+pub fn at(samples: &[Sample], t_s: f64, half: f64) -> Option<&Sample> {
+    samples.iter().find(|s| (s.t - t_s).abs() <= half)
 }
 
-/// The time from which every joint's |e| stays below `band` (sheet units) to the end of the
-/// log, or `None` when the last sample is outside; with e at the end (rad or m).
-pub(super) fn band_entry(session: &Session, band: f64) -> (Option<f64>, Vec<f64>) {
-    let robot = session.model();
-    let rows = errors(session);
+/// True once the samples reach time `t_s` (within `half` s).
+pub fn reaches(samples: &[Sample], t_s: f64, half: f64) -> bool {
+    samples.last().is_some_and(|s| s.t >= t_s - half)
+}
+
+/// The time from which every joint's |e| stays below `band` (sheet units) to the last sample,
+/// or `None` when the last sample is outside; with e at the last sample (rad or m).
+pub fn band_entry(robot: &Robot, samples: &[Sample], band: f64) -> (Option<f64>, Vec<f64>) {
     let outside = |e: &[f64]| (0..e.len()).any(|k| sheet(robot, k, e[k]).abs() >= band);
     let mut entry = None;
-    for (t, e, _) in rows.iter().rev() {
-        if outside(e) {
+    for s in samples.iter().rev() {
+        if outside(&s.e) {
             break;
         }
-        entry = Some(*t);
+        entry = Some(s.t);
     }
-    let last = rows.last().map(|(_, e, _)| e.clone()).unwrap_or_default();
+    let last = samples.last().map(|s| s.e.clone()).unwrap_or_default();
     (entry, last)
+}
+
+/// The largest |e| of any joint (sheet units) over the samples with `from_s <= t <= to_s`.
+pub fn largest_error(robot: &Robot, samples: &[Sample], from_s: f64, to_s: f64) -> f64 {
+    samples
+        .iter()
+        .filter(|s| s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9)
+        .flat_map(|s| (0..s.e.len()).map(|k| sheet(robot, k, s.e[k]).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The largest |q - `from`| of any joint (sheet units) over the samples with
+/// `from_s <= t <= to_s`.
+pub fn largest_drift(
+    robot: &Robot,
+    samples: &[Sample],
+    from: &[f64],
+    (from_s, to_s): (f64, f64),
+) -> f64 {
+    samples
+        .iter()
+        .filter(|s| s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9)
+        .flat_map(|s| (0..s.q.len()).map(|k| sheet(robot, k, s.q[k] - from[k]).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The largest |q - `from`| of the revolute joints, deg.
+pub fn revolute_move(robot: &Robot, q: &[f64], from: &[f64]) -> f64 {
+    (0..q.len())
+        .filter(|&k| robot.links()[k].joint == JointKind::Revolute)
+        .map(|k| (q[k] - from[k]).to_degrees().abs())
+        .fold(0.0, f64::max)
 }
 
 /// The transient of a set-point run against the critically damped e(t) = (1 + wn t) e^(-wn t)
 /// e(0), over the joints that start away from their set point (|e(0)| > `moved`): the largest
-/// overshoot beyond zero as % of e(0), and the largest |e(t)/e(0) - (1 + wn t) e^(-wn t)| at
-/// `t_s`, with the per-joint ratios.
-pub(super) fn transient(
-    session: &Session,
+/// overshoot beyond zero as % of e(0) over the samples up to `until_s`, and the largest
+/// |e(t)/e(0) - (1 + wn t) e^(-wn t)| at `t_s` (the sample within `half` of it), with the
+/// per-joint ratios. e(0) is the first sample's, which must be at the run's start.
+pub fn transient(
+    samples: &[Sample],
     wn: &[f64],
-    t_s: f64,
+    (t_s, until_s, half): (f64, f64, f64),
     moved: f64,
 ) -> Result<(f64, f64, Vec<f64>), String> {
-    let rows = errors(session);
-    let Some((t0, e0, _)) = rows.first() else {
+    let Some(first) = samples.first() else {
         return Err(String::from("the run logged nothing"));
     };
-    if t0.abs() > 1e-9 {
-        return Err(format!("the log starts at t = {t0} s, not 0"));
+    if first.t.abs() > 1e-9 {
+        return Err(format!("the log starts at t = {} s, not 0", first.t));
     }
-    let half = session.config().control_period_s / 2.0;
-    let Some((_, e_t, _)) = rows.iter().find(|(t, ..)| (t - t_s).abs() <= half) else {
+    let e0 = &first.e;
+    let Some(e_t) = at(samples, t_s, half).map(|s| &s.e) else {
         return Err(format!("the run stopped before t = {t_s} s"));
     };
     let joints: Vec<usize> = (0..e0.len()).filter(|&k| e0[k].abs() > moved).collect();
@@ -112,9 +159,9 @@ pub(super) fn transient(
         return Err(String::from("no joint starts away from its set point"));
     }
     let mut overshoot: f64 = 0.0;
-    for (_, e, _) in &rows {
+    for s in samples.iter().filter(|s| s.t <= until_s + 1e-9) {
         for &k in &joints {
-            overshoot = overshoot.max(-e[k] / e0[k] * 100.0);
+            overshoot = overshoot.max(-s.e[k] / e0[k] * 100.0);
         }
     }
     let mut deviation: f64 = 0.0;
@@ -126,4 +173,15 @@ pub(super) fn transient(
         deviation = deviation.max((ratios[k] - expected).abs());
     }
     Ok((overshoot, deviation, ratios))
+}
+
+/// e(0.5 s)/e(0) per joint as the note shows it: "joint 1: 0.287, joint 2: 0.291".
+pub fn ratios_note(t_s: f64, ratios: &[f64]) -> String {
+    let shown: Vec<String> = ratios
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.is_finite())
+        .map(|(k, r)| format!("joint {}: {}", k + 1, short(*r)))
+        .collect();
+    format!("e({t_s} s)/e(0): {}", shown.join(", "))
 }

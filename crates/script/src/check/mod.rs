@@ -11,12 +11,21 @@
 //!
 //! The gravity-only checks (step 4) take a script of their own ([`GuideScripts::gravity`]): the
 //! guide's step 4 changes the inner loop to u = phi(q).
+//!
+//! Which checks, in which order, with which thresholds: a [`Guide`] (a guide file, or
+//! [`Guide::lab`], the seed's). Every number comes from [`reading`], which the page also runs on
+//! the student's own run in its log.
 
+pub mod catalogue;
 mod experiments;
-mod measure;
+pub mod measure;
+pub mod reading;
 
 use crate::error::ScriptError;
+use crate::guide::Guide;
 use crate::script::Script;
+use catalogue::Measure;
+use reading::Reading;
 
 pub use experiments::{
     BAND, BAND_HELD_S, DEFAULT_WN, DRIFT, FAST_PERIOD_S, GIVES_WAY_DEG, HOLD_S, MOVED,
@@ -63,7 +72,11 @@ impl Comparison {
         }
     }
 
-    fn holds(self, measured: f64, threshold: f64) -> bool {
+    /// True when `measured` passes against `threshold` (a non-finite value never does).
+    pub fn holds(self, measured: f64, threshold: f64) -> bool {
+        if !(measured.is_finite() && threshold.is_finite()) {
+            return false;
+        }
         match self {
             Comparison::Below => measured < threshold,
             Comparison::AtMost => measured <= threshold,
@@ -95,45 +108,101 @@ pub struct CheckResult {
     pub note: String,
 }
 
+/// One check's reading from an experiment, with the threshold it measured (3e: the joint
+/// PIDs' |e1|), before grading.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    /// The check's id ([`catalogue::MEASURES`]).
+    pub id: &'static str,
+    /// Its number and note.
+    pub reading: Reading,
+    /// A threshold measured by the experiment itself, if the check has one.
+    pub threshold: Option<f64>,
+}
+
+impl Measured {
+    fn new(id: &'static str, reading: Reading) -> Measured {
+        Measured {
+            id,
+            reading,
+            threshold: None,
+        }
+    }
+}
+
 impl CheckResult {
-    fn new(
-        step: &'static str,
-        id: &'static str,
-        name: String,
-        measured: Result<f64, String>,
-        (comparison, threshold, unit): (Comparison, f64, &'static str),
-        note: String,
+    /// Grades a reading: `threshold` (the guide's, else the measured one, else the check's
+    /// default) and `name` (the guide's, else the check's own for that threshold).
+    pub fn grade(
+        measure: &Measure,
+        name: Option<&str>,
+        threshold: f64,
+        reading: Reading,
     ) -> CheckResult {
-        let (measured, note) = match measured {
-            Ok(v) => (Some(v), note),
+        let (measured, note) = match reading.measured {
+            Ok(v) => (Some(v), reading.note),
             Err(why) => (None, why),
         };
         CheckResult {
-            step,
-            id,
-            name,
-            passed: measured.is_some_and(|m| m.is_finite() && comparison.holds(m, threshold)),
+            step: measure.step,
+            id: measure.id,
+            name: name.map_or_else(|| measure.name(threshold), str::to_string),
+            passed: measured.is_some_and(|m| measure.comparison.holds(m, threshold)),
             measured,
             threshold,
-            comparison,
-            unit,
+            comparison: measure.comparison,
+            unit: measure.unit,
             note,
         }
     }
 }
 
-/// Runs the guide's experiments on the scripts: one result per check, in the guide's order.
-/// A script that does not compile is an error before any run; a run that stops (a script error
-/// or a divergence) fails the checks it feeds, with the error as their note.
+/// Runs the seed's guide ([`Guide::lab`]) on the scripts: one result per check, in the guide's
+/// order. A script that does not compile is an error before any run; a run that stops (a
+/// script error or a divergence) fails the checks it feeds, with the error as their note.
 pub fn run_guide(scripts: &GuideScripts) -> Result<Vec<CheckResult>, ScriptError> {
+    run_guide_with(&Guide::lab(), scripts)
+}
+
+/// Runs `guide`'s checks on the scripts, with its thresholds and names, in its order. The
+/// gravity-only checks are left out without a gravity script.
+pub fn run_guide_with(
+    guide: &Guide,
+    scripts: &GuideScripts,
+) -> Result<Vec<CheckResult>, ScriptError> {
     let control = scripts.control;
     Script::compile(control.name, control.text)?;
     if let Some(g) = scripts.gravity {
         Script::compile(g.name, g.text)?;
     }
-    let mut results = experiments::inverse_dynamics(&control);
-    if let Some(g) = scripts.gravity {
-        results.extend(experiments::gravity_only(&g));
+    let wanted: Vec<&Measure> = guide.checks().map(|(_, c)| c.measure()).collect();
+    let mut measured = Vec::new();
+    if wanted.iter().any(|m| !m.kind.gravity_only()) {
+        measured.extend(experiments::inverse_dynamics(&control));
+    }
+    if let Some(g) = scripts
+        .gravity
+        .filter(|_| wanted.iter().any(|m| m.kind.gravity_only()))
+    {
+        measured.extend(experiments::gravity_only(&g));
+    }
+    let mut results = Vec::new();
+    for (_, check) in guide.checks() {
+        let measure = check.measure();
+        let Some(m) = measured.iter().find(|m| m.id == measure.id) else {
+            continue;
+        };
+        let threshold = check
+            .threshold
+            .or(m.threshold)
+            .or(measure.threshold)
+            .unwrap_or(f64::NAN);
+        results.push(CheckResult::grade(
+            measure,
+            check.name.as_deref(),
+            threshold,
+            m.reading.clone(),
+        ));
     }
     Ok(results)
 }

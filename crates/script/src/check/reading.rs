@@ -1,0 +1,160 @@
+//! What each check reads from a run's samples ([`Sample`], times from the run's start): the one
+//! place a check's number is computed. `idlab check`'s experiments read their whole run; the
+//! page reads the student's run in its log as it goes. `None`: the run is not long enough yet
+//! (the page waits; an experiment that ran to its end reports it as stopped early).
+
+use idlab_core::Robot;
+
+use super::experiments::{
+    BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S, TRANSIENT_RUN_S,
+    TRANSIENT_T_S,
+};
+use super::measure::{
+    at, band_entry, joints, largest_drift, largest_error, ratios_note, revolute_move, short,
+    transient, Sample,
+};
+
+/// One check's number, or why there is none, and what else the run showed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reading {
+    /// The measured value, or why it could not be measured.
+    pub measured: Result<f64, String>,
+    /// Per joint values, times, or what the student should do.
+    pub note: String,
+}
+
+impl Reading {
+    /// A reading with a value.
+    pub fn value(v: f64, note: String) -> Reading {
+        Reading {
+            measured: Ok(v),
+            note,
+        }
+    }
+
+    /// A reading without a value.
+    pub fn failed(why: String) -> Reading {
+        Reading {
+            measured: Err(why),
+            note: String::new(),
+        }
+    }
+}
+
+/// The last sample at or before `t_s`, if the run has reached `t_s` (its last sample within a
+/// control period `period_s` of it).
+pub fn reached(samples: &[Sample], t_s: f64, period_s: f64) -> Option<&Sample> {
+    let last = samples.last()?;
+    if last.t + period_s < t_s - 1e-9 {
+        return None;
+    }
+    samples.iter().rev().find(|s| s.t <= t_s + 1e-9)
+}
+
+/// 2c / 3c: the largest |e| over the last [`BAND_HELD_S`] of the first [`SET_POINT_S`].
+pub fn set_point(robot: &Robot, samples: &[Sample], period_s: f64) -> Option<Reading> {
+    reached(samples, SET_POINT_S, period_s)?;
+    let run: Vec<Sample> = samples
+        .iter()
+        .filter(|s| s.t <= SET_POINT_S + 1e-9)
+        .cloned()
+        .collect();
+    let tail = largest_error(robot, &run, SET_POINT_S - BAND_HELD_S, SET_POINT_S);
+    let (entry, last) = band_entry(robot, &run, BAND);
+    let since = match entry {
+        Some(t) => format!("below {BAND} from t = {} s", short(t)),
+        None => String::from("outside the band at the end"),
+    };
+    Some(Reading::value(
+        tail,
+        format!("{since}; e at the end {}", joints(robot, &last)),
+    ))
+}
+
+/// 2d / 3d: (overshoot, critical damping) over the first [`TRANSIENT_RUN_S`], e(0) the first
+/// sample's.
+pub fn transient_pair(samples: &[Sample], wn: &[f64], period_s: f64) -> Option<(Reading, Reading)> {
+    reached(samples, TRANSIENT_RUN_S, period_s)?;
+    let timing = (TRANSIENT_T_S, TRANSIENT_RUN_S, period_s / 2.0);
+    Some(match transient(samples, wn, timing, MOVED) {
+        Ok((o, d, ratios)) => (
+            Reading::value(
+                o,
+                String::from("largest -e(t)/e(0) over the joints that move"),
+            ),
+            Reading::value(d, ratios_note(TRANSIENT_T_S, &ratios)),
+        ),
+        Err(e) => (Reading::failed(e.clone()), Reading::failed(e)),
+    })
+}
+
+/// 3e: |e1| after [`PID_RUN_S`], deg (the last sample at or before it).
+pub fn e1_after_run(samples: &[Sample], period_s: f64) -> Option<f64> {
+    reached(samples, PID_RUN_S, period_s).map(|s| s.e[0].to_degrees().abs())
+}
+
+/// When a push acted on the arm, s from the run's start: (start, end).
+pub type Push = (f64, f64);
+
+/// Step 4 on a gravity-only run from the pose of its first sample: (holds, gives way, stays).
+/// Holds: the largest drift over the first `hold_s` (no push in it). Gives way: how far the
+/// push moved the revolute joints, [`SETTLE_S`] after it ended. Stays: the drift from then
+/// to [`STAY_S`] later (the last sample by then).
+pub fn gravity_only(
+    robot: &Robot,
+    samples: &[Sample],
+    (hold_s, push): (f64, Option<Push>),
+    period_s: f64,
+) -> [Option<Reading>; 3] {
+    let Some(first) = samples.first() else {
+        return [None, None, None];
+    };
+    let pose = first.q.clone();
+    let half = period_s / 2.0;
+    let hold = reached(samples, hold_s, period_s).map(|_| match push {
+        Some((p0, _)) if p0 < hold_s - 1e-9 => Reading::failed(format!(
+            "pushed at t = {} s, before the pose had held {hold_s} s",
+            short(p0)
+        )),
+        _ => Reading::value(
+            largest_drift(robot, samples, &pose, (0.0, hold_s)),
+            String::from("largest |q - q0| (mm for the pen axis)"),
+        ),
+    });
+    let Some((_, p1)) = push else {
+        return [hold, None, None];
+    };
+    let t_settled = p1 + SETTLE_S;
+    let settled = reached(samples, t_settled, period_s).map(|_| {
+        at(samples, t_settled, half)
+            .map(|s| s.q.clone())
+            .ok_or_else(|| format!("no sample at t = {} s", short(t_settled)))
+    });
+    let gives_way = settled.as_ref().map(|q| match q {
+        Ok(q) => {
+            let delta: Vec<f64> = (0..q.len()).map(|k| q[k] - pose[k]).collect();
+            Reading::value(
+                revolute_move(robot, q, &pose),
+                format!(
+                    "moved by {}, {SETTLE_S} s after the push",
+                    joints(robot, &delta)
+                ),
+            )
+        }
+        Err(e) => Reading::failed(e.clone()),
+    });
+    let stays = match settled {
+        Some(Ok(q)) => reached(samples, t_settled + STAY_S, period_s).map(|end| {
+            let drift = (0..end.q.len())
+                .map(|k| super::measure::sheet(robot, k, end.q[k] - q[k]).abs())
+                .fold(0.0, f64::max);
+            Reading::value(
+                drift,
+                String::from("largest change of q (mm for the pen axis)"),
+            )
+        }),
+        Some(Err(e)) => Some(Reading::failed(e)),
+        None => None,
+    };
+    [hold, gives_way, stays]
+}

@@ -1,0 +1,176 @@
+//! The live guide on the page's own lab (no browser): the shipped solution, run through the
+//! four steps as a student does, turns every check green; the starting point leaves step 2
+//! red with its value; progress survives a save and restore.
+
+use super::*;
+use crate::examples;
+use crate::page::Page;
+use idlab_core::lab::{Axis, Button, Cell, Switch};
+use idlab_core::sim::{ForceKind, PointForce};
+use nalgebra::Vector3;
+
+fn clock() -> f64 {
+    0.0
+}
+
+fn script(id: &str) -> &'static str {
+    examples::find(id, false).unwrap().text
+}
+
+fn press(p: &mut Page, b: Button) {
+    p.lab.press(b).unwrap();
+    p.sheet_changed();
+}
+
+fn cell(p: &mut Page, c: Cell, text: &str) {
+    p.lab.set_cell(c, text).unwrap();
+    p.sheet_changed();
+}
+
+fn switch(p: &mut Page, s: Switch, on: bool) {
+    p.lab.set_switch(s, on).unwrap();
+    p.sheet_changed();
+}
+
+/// RotUp to `deg` and Vertical to match; then the hinge comes to rest.
+fn orient(p: &mut Page, deg: &str, vertical: bool) {
+    cell(p, Cell::RotUp, deg);
+    press(p, Button::RotUpSet);
+    switch(p, Switch::Vertical, vertical);
+    p.advance(6.0, clock);
+}
+
+/// The states of the checks whose id starts with `prefix`.
+fn states<'a>(p: &'a Page, prefix: &str) -> Vec<(&'static str, &'a CheckState)> {
+    p.guide
+        .guide()
+        .checks()
+        .map(|(_, c)| c.measure.id)
+        .zip(p.guide.states())
+        .filter(|(id, _)| id.starts_with(prefix))
+        .collect()
+}
+
+fn assert_passed(p: &Page, prefix: &str) {
+    let s = states(p, prefix);
+    assert!(!s.is_empty(), "{prefix}");
+    for (id, st) in s {
+        assert!(st.passed, "{id}: {st:?}");
+        assert!(st.value.is_some() && st.threshold.is_some(), "{id}: {st:?}");
+    }
+}
+
+/// Steps 2 and 3 with `text` as the script (friction off: the model knows none).
+fn id_steps(p: &mut Page, text: &str) {
+    switch(p, Switch::Friction, false);
+    p.apply_script(text).unwrap();
+    p.guide.set_step(1).unwrap();
+    orient(p, "0", false);
+    press(p, Button::IdToggle);
+    p.advance(10.5, clock);
+    press(p, Button::IdToggle);
+}
+
+/// A push across link 2 at its end, `seconds` long.
+fn push(p: &mut Page, seconds: f64) {
+    let q = p.lab.session().q().to_vec();
+    let a = q[0] + q[1];
+    p.lab.session_mut().set_force(Some(PointForce {
+        link: 1,
+        point: Vector3::zeros(),
+        kind: ForceKind::Constant(Vector3::new(-a.sin(), a.cos(), 0.0) * 1.5),
+    }));
+    p.advance(seconds, clock);
+    p.lab.session_mut().set_force(None);
+}
+
+#[test]
+fn the_solution_run_through_the_four_steps_turns_every_check_green() {
+    let mut p = Page::new();
+    id_steps(&mut p, script("computed_torque"));
+    assert_passed(&p, "2");
+    // Step 3: vertical; the script, then the joint PIDs to the same point for contrast.
+    p.guide.set_step(2).unwrap();
+    orient(&mut p, "90", true);
+    press(&mut p, Button::IdToggle);
+    p.advance(10.5, clock);
+    press(&mut p, Button::IdToggle);
+    for (axis, v) in [(Axis::X, "0.6"), (Axis::Y, "0.4"), (Axis::Z, "0")] {
+        cell(&mut p, Cell::Ik(axis), v);
+    }
+    press(&mut p, Button::IkGo);
+    p.advance(5.5, clock);
+    assert_passed(&p, "3");
+    // Step 4: the gravity-only script, horizontal then vertical, pushed once.
+    p.apply_script(script("gravity")).unwrap();
+    p.guide.set_step(3).unwrap();
+    for (deg, vertical) in [("0", false), ("90", true)] {
+        orient(&mut p, deg, vertical);
+        press(&mut p, Button::IdToggle);
+        p.advance(1.2, clock);
+        push(&mut p, 0.5);
+        p.advance(3.0, clock);
+        press(&mut p, Button::IdToggle);
+    }
+    assert_passed(&p, "4");
+    assert!(p.guide.states().iter().all(|s| s.passed));
+}
+
+#[test]
+fn the_starting_point_leaves_step_2_red_with_its_value() {
+    let mut p = Page::new();
+    id_steps(&mut p, script("starting_point"));
+    let s = states(&p, "2c-set-point");
+    let (_, st) = s[0];
+    assert!(!st.passed, "{st:?}");
+    let v = st.value.unwrap();
+    assert!(v > 1.0, "zero torque leaves the arm far off: {v}");
+    assert_eq!(st.threshold, Some(0.1));
+}
+
+#[test]
+fn checks_wait_for_their_step_and_orientation() {
+    let mut p = Page::new();
+    switch(&mut p, Switch::Friction, false);
+    p.apply_script(script("computed_torque")).unwrap();
+    // Step 1 is current: nothing is read.
+    press(&mut p, Button::IdToggle);
+    p.advance(10.5, clock);
+    assert!(p.guide.states().iter().all(|s| s.value.is_none()));
+    // Step 3 in the horizontal orientation: not its run either.
+    press(&mut p, Button::IdToggle);
+    p.guide.set_step(2).unwrap();
+    press(&mut p, Button::IdToggle);
+    p.advance(10.5, clock);
+    assert!(p.guide.states().iter().all(|s| s.value.is_none()));
+    assert!(p.guide.set_step(4).is_err(), "four steps");
+}
+
+#[test]
+fn progress_survives_a_save_and_restore_of_the_same_guide_only() {
+    let mut p = Page::new();
+    id_steps(&mut p, script("computed_torque"));
+    let saved = p.guide.save();
+    let mut fresh = LiveGuide::default();
+    fresh.restore(&saved);
+    assert_eq!(fresh.step(), 1);
+    for (a, b) in p.guide.states().iter().zip(fresh.states()) {
+        assert_eq!(a.passed, b.passed);
+        if a.passed {
+            assert_eq!(a.value, b.value);
+        }
+    }
+    let mut other = LiveGuide::new(
+        Guide::from_json(
+            r#"{"title": "other", "steps": [{"title": "a", "do": "b", "watch": ""}]}"#,
+        )
+        .unwrap(),
+    );
+    other.restore(&saved);
+    assert_eq!(other.step(), 0);
+    for damaged in ["", "idlab guide progress 1\n", &saved.replace('1', "x")] {
+        let mut g = LiveGuide::default();
+        g.restore(damaged);
+        assert!(g.states().iter().all(|s| !s.passed), "{damaged}");
+    }
+}
