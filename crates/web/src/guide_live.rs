@@ -23,7 +23,7 @@ use idlab_core::Orientation;
 use idlab_script::check::catalogue::Kind;
 use idlab_script::check::measure::{samples, short, Sample};
 use idlab_script::check::reading::{self, Push, Reading};
-use idlab_script::check::{HOLD_S, PID_RUN_S};
+use idlab_script::check::{HOLD_S, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S};
 use idlab_script::guide::Guide;
 
 use crate::scripted::Scripted;
@@ -56,8 +56,9 @@ pub struct Regime {
     pub period_s: f64,
 }
 
-/// The hinge counts as at rest within this of its reference, rad (0.2 deg).
-const HINGE_REST_RAD: f64 = 0.0035;
+/// The hinge counts as turned within this of its reference, rad (2 deg: its PID has no
+/// integral, so gravity may leave an offset).
+const HINGE_REST_RAD: f64 = 0.035;
 
 impl Regime {
     /// The lab's regime now.
@@ -109,6 +110,8 @@ struct Run {
     start_s: f64,
     /// Pushes (the drag's force) seen during the run, s from its start.
     pushes: Vec<Push>,
+    /// When it was last read, s from its start (NEG_INFINITY before).
+    read_at: f64,
 }
 
 /// The guide on the page, with its live checks.
@@ -133,6 +136,10 @@ impl Default for LiveGuide {
         LiveGuide::new(Guide::lab())
     }
 }
+
+/// A run is read this long past the last time a check needs, s (a frame or an advance may
+/// overshoot it).
+const LATE_S: f64 = 1.0;
 
 /// How close two targets must be to count as the same, rad or m.
 const SAME_TARGET: f64 = 1e-6;
@@ -227,6 +234,7 @@ impl LiveGuide {
                 regime,
                 start_s: t,
                 pushes: Vec::new(),
+                read_at: f64::NEG_INFINITY,
             });
             self.force_since = None;
         }
@@ -277,6 +285,25 @@ impl LiveGuide {
         let Some(orientation) = run.regime.orientation else {
             return;
         };
+        // Past the times any check reads, a run has nothing new to say (the log is not
+        // copied again every frame).
+        let Some(current) = self.run.as_mut() else {
+            return;
+        };
+        let last_read = current.read_at;
+        current.read_at = lab.session().t_s() - run.start_s;
+        let push = current.pushes.last().copied();
+        let pushed_lately =
+            push.is_some_and(|(_, end)| last_read <= end + SETTLE_S + STAY_S + LATE_S);
+        let wanted = match run.regime.drive {
+            Drive::Script => last_read <= SET_POINT_S + LATE_S || pushed_lately,
+            Drive::Pid => last_read <= PID_RUN_S + LATE_S,
+            Drive::Gravity => last_read <= HOLD_S + LATE_S || pushed_lately,
+            Drive::Other => false,
+        };
+        if !wanted {
+            return;
+        }
         let all = samples(lab.session(), run.start_s);
         let robot = lab.session().model();
         let period = run.regime.period_s;
@@ -287,7 +314,6 @@ impl LiveGuide {
                 self.pid_e1 = Some((run.regime.target, e1));
             }
         }
-        let push = self.run.as_ref().and_then(|r| r.pushes.last().copied());
         let step = self.step;
         let checks: Vec<(usize, Kind, Orientation)> = self
             .guide

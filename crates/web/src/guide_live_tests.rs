@@ -60,9 +60,11 @@ fn assert_passed(p: &Page, prefix: &str) {
     }
 }
 
-/// Steps 2 and 3 with `text` as the script (friction off: the model knows none).
+/// Step 2 with `text` as the script, as the guide says: friction off (the model knows none),
+/// a 1 ms control period (the continuous transient).
 fn id_steps(p: &mut Page, text: &str) {
     switch(p, Switch::Friction, false);
+    cell(p, Cell::ControlPeriod, "1");
     p.apply_script(text).unwrap();
     p.guide.set_step(1).unwrap();
     orient(p, "0", false);
@@ -126,6 +128,22 @@ fn the_starting_point_leaves_step_2_red_with_its_value() {
     let v = st.value.unwrap();
     assert!(v > 1.0, "zero torque leaves the arm far off: {v}");
     assert_eq!(st.threshold, Some(0.1));
+}
+
+#[test]
+fn at_simtwos_40_ms_the_transient_is_measured_and_not_critically_damped() {
+    let mut p = Page::new();
+    switch(&mut p, Switch::Friction, false);
+    p.apply_script(script("computed_torque")).unwrap();
+    p.guide.set_step(1).unwrap();
+    press(&mut p, Button::IdToggle);
+    p.advance(10.5, clock);
+    let s = states(&p, "2");
+    let by = |id: &str| s.iter().find(|(i, _)| *i == id).unwrap().1.clone();
+    assert!(by("2c-set-point").passed, "{:?}", by("2c-set-point"));
+    let damping = by("2d-critical-damping");
+    assert!(!damping.passed && damping.value.unwrap() > 0.1, "{damping:?}");
+    assert!(damping.note.contains("e(0.5 s)/e(0)"), "{damping:?}");
 }
 
 #[test]

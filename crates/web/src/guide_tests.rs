@@ -93,9 +93,11 @@ fn row(id: &str) -> (String, String) {
     (tr.class_name(), value)
 }
 
-/// Steps 2 with the script `text`, friction off (the model knows none).
+/// Step 2 with the script `text`, as the guide says: friction off (the model knows none), a
+/// 1 ms control period.
 fn step_2(text: &str) {
     toggle(Switch::Friction, false);
+    cell("control-period", "1");
     apply(text);
     call("setGuideStep", &[2.into()]);
     orient("0", false);

@@ -76,14 +76,10 @@ pub fn samples(session: &Session, from_s: f64) -> Vec<Sample> {
         .collect()
 }
 
-/// The sample nearest to time `t_s` (within `half` s), if any.
+/// The first sample within `half` s of time `t_s` (half a control period: the one nearest),
+/// if any.
 pub fn at(samples: &[Sample], t_s: f64, half: f64) -> Option<&Sample> {
-    samples.iter().find(|s| (s.t - t_s).abs() <= half)
-}
-
-/// True once the samples reach time `t_s` (within `half` s).
-pub fn reaches(samples: &[Sample], t_s: f64, half: f64) -> bool {
-    samples.last().is_some_and(|s| s.t >= t_s - half)
+    samples.iter().find(|s| (s.t - t_s).abs() <= half + 1e-9)
 }
 
 /// The time from which every joint's |e| stays below `band` (sheet units) to the last sample,
@@ -136,7 +132,7 @@ pub fn revolute_move(robot: &Robot, q: &[f64], from: &[f64]) -> f64 {
 /// The transient of a set-point run against the critically damped e(t) = (1 + wn t) e^(-wn t)
 /// e(0), over the joints that start away from their set point (|e(0)| > `moved`): the largest
 /// overshoot beyond zero as % of e(0) over the samples up to `until_s`, and the largest
-/// |e(t)/e(0) - (1 + wn t) e^(-wn t)| at `t_s` (the sample within `half` of it), with the
+/// |e(t)/e(0) - (1 + wn t) e^(-wn t)| at `t_s` (at the time of the sample within `half` of it), with the
 /// per-joint ratios. e(0) is the first sample's, which must be at the run's start.
 pub fn transient(
     samples: &[Sample],
@@ -151,7 +147,7 @@ pub fn transient(
         return Err(format!("the log starts at t = {} s, not 0", first.t));
     }
     let e0 = &first.e;
-    let Some(e_t) = at(samples, t_s, half).map(|s| &s.e) else {
+    let Some((t_k, e_t)) = at(samples, t_s, half).map(|s| (s.t, &s.e)) else {
         return Err(format!("the run stopped before t = {t_s} s"));
     };
     let joints: Vec<usize> = (0..e0.len()).filter(|&k| e0[k].abs() > moved).collect();
@@ -167,7 +163,8 @@ pub fn transient(
     let mut deviation: f64 = 0.0;
     let mut ratios = vec![f64::NAN; e0.len()];
     for &k in &joints {
-        let w = wn[k] * t_s;
+        // At the sample's own time (t_s itself at a period that divides it).
+        let w = wn[k] * t_k;
         let expected = (1.0 + w) * (-w).exp();
         ratios[k] = e_t[k] / e0[k];
         deviation = deviation.max((ratios[k] - expected).abs());
