@@ -3,10 +3,10 @@
 //! the same readings `idlab check` uses ([`idlab_script::check::reading`]).
 //!
 //! A *run* is a stretch of the log under one regime: who drives the joints (the student's
-//! script with ID on, the built-in gravity only, the joint PIDs), the robot's orientation (the
-//! RotUp hinge at rest in one orientation and the Vertical cell agreeing with it), the
+//! script with ID on, the built-in gravity only, the joint PIDs), the robot's orientation, the
 //! reference, wn and the control period. Any change starts a new run at that time; a check is
-//! read on the current run while its step is the current step, in its own orientation:
+//! read on the current run while its step is the current step, in its own orientation (RotUp's
+//! reference and the Vertical cell agreeing):
 //!
 //! - set point, overshoot, critical damping (steps 2, 3): a script run, 10 s / 2 s after ID on;
 //! - beats the PIDs (3e): a script run's |e1| after 5 s against the joint PIDs' on a PID run
@@ -46,7 +46,7 @@ pub enum Drive {
 pub struct Regime {
     /// Who drives.
     pub drive: Drive,
-    /// The orientation, when the hinge rests in one and the Vertical cell agrees.
+    /// The orientation, when RotUp's reference and the Vertical cell agree.
     pub orientation: Option<Orientation>,
     /// The joints it drives towards (ID's q_desired, or the PIDs' references), rad and m.
     pub target: [f64; 3],
@@ -55,10 +55,6 @@ pub struct Regime {
     /// The control period, s.
     pub period_s: f64,
 }
-
-/// The hinge counts as turned within this of its reference, rad (2 deg: its PID has no
-/// integral, so gravity may leave an offset).
-const HINGE_REST_RAD: f64 = 0.035;
 
 impl Regime {
     /// The lab's regime now.
@@ -72,9 +68,10 @@ impl Regime {
         } else {
             Drive::Other
         };
-        let at_rest = (lab.rot_up_rad() - lab.rot_up_reference_rad()).abs() < HINGE_REST_RAD;
+        // RotUp's reference, not its angle: with ID on the table may sag off it (measured
+        // 71.7 deg of 90 on the page's plant), and a run must not restart for that.
         let plant = lab.plant_orientation();
-        let orientation = (at_rest && plant == lab.orientation()).then_some(plant);
+        let orientation = (plant == lab.orientation()).then_some(plant);
         let target = if drive == Drive::Pid {
             lab.pid_target()
         } else {

@@ -68,7 +68,7 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
             Control::PenColor => ElementKind::ColorPicker,
             Control::DhFrames => ElementKind::Checkbox,
             Control::ScriptExamples => ElementKind::Select,
-            Control::ScriptUpload => ElementKind::FileInput,
+            Control::ScriptUpload | Control::GuideUpload => ElementKind::FileInput,
             _ => ElementKind::Button,
         };
         (c.id(), kind)

@@ -229,8 +229,8 @@ impl Measure {
         let t = threshold;
         match self.kind {
             SetPoint => format!(
-                "your script: |e| < {t} deg (mm for the pen) over the last {BAND_HELD_S} s \
-                 of the first {SET_POINT_S} s after ID on"
+                "your script: |e1|, |e2| < {t} deg over the last {BAND_HELD_S} s of the first \
+                 {SET_POINT_S} s after ID on"
             ),
             Overshoot => format!("the transient does not overshoot: at most {t} % of e(0)"),
             CriticalDamping => format!(

@@ -17,7 +17,7 @@ use crate::script::Script;
 pub const DEFAULT_WN: f64 = 5.0;
 /// Length of the set-point runs at 40 ms, s.
 pub const SET_POINT_S: f64 = 10.0;
-/// The set point's band, deg for the revolute joints (mm for the pen axis).
+/// The set point's band, deg, for the revolute joints.
 pub const BAND: f64 = 0.1;
 /// The band must hold over the run's last this many seconds.
 pub const BAND_HELD_S: f64 = 1.0;

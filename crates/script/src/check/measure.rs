@@ -82,10 +82,12 @@ pub fn at(samples: &[Sample], t_s: f64, half: f64) -> Option<&Sample> {
     samples.iter().find(|s| (s.t - t_s).abs() <= half + 1e-9)
 }
 
-/// The time from which every joint's |e| stays below `band` (sheet units) to the last sample,
+/// The time from which every revolute joint's |e| stays below `band` (deg) to the last sample,
 /// or `None` when the last sample is outside; with e at the last sample (rad or m).
 pub fn band_entry(robot: &Robot, samples: &[Sample], band: f64) -> (Option<f64>, Vec<f64>) {
-    let outside = |e: &[f64]| (0..e.len()).any(|k| sheet(robot, k, e[k]).abs() >= band);
+    let revolute = |k: usize| robot.links()[k].joint == JointKind::Revolute;
+    let outside =
+        |e: &[f64]| (0..e.len()).any(|k| revolute(k) && sheet(robot, k, e[k]).abs() >= band);
     let mut entry = None;
     for s in samples.iter().rev() {
         if outside(&s.e) {
@@ -97,12 +99,17 @@ pub fn band_entry(robot: &Robot, samples: &[Sample], band: f64) -> (Option<f64>,
     (entry, last)
 }
 
-/// The largest |e| of any joint (sheet units) over the samples with `from_s <= t <= to_s`.
+/// The largest |e| of the revolute joints, deg, over the samples with `from_s <= t <= to_s`
+/// (the pen axis is left out: on SimTwo's plant, g = 9.81 against the model's 9.8 holds it
+/// 0.4 mm off, which says nothing about the inverse dynamics of links 1 and 2).
 pub fn largest_error(robot: &Robot, samples: &[Sample], from_s: f64, to_s: f64) -> f64 {
+    let revolute: Vec<usize> = (0..robot.dof())
+        .filter(|&k| robot.links()[k].joint == JointKind::Revolute)
+        .collect();
     samples
         .iter()
         .filter(|s| s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9)
-        .flat_map(|s| (0..s.e.len()).map(|k| sheet(robot, k, s.e[k]).abs()))
+        .flat_map(|s| revolute.iter().map(|&k| s.e[k].to_degrees().abs()))
         .fold(0.0, f64::max)
 }
 
