@@ -219,8 +219,11 @@ impl ScriptApi {
     /// Makes step `n` (1-based) of the lab guide current; throws past the last step.
     #[wasm_bindgen(js_name = setGuideStep)]
     pub fn set_guide_step(&self, n: usize) -> Result<(), JsError> {
+        let Some(k) = n.checked_sub(1) else {
+            return Err(JsError::new("setGuideStep: steps count from 1, got 0"));
+        };
         let document = document()?;
-        guide_panel::set_step(&document, &mut self.page.borrow_mut(), n.wrapping_sub(1))
+        guide_panel::set_step(&document, &mut self.page.borrow_mut(), k)
             .map_err(|e| JsError::new(&format!("setGuideStep: {e}")))
     }
 

@@ -199,7 +199,7 @@ impl LiveGuide {
             return Err(format!(
                 "the guide has steps 1 to {}, not {}",
                 self.guide.steps.len(),
-                n + 1
+                n.saturating_add(1)
             ));
         }
         if n != self.step {
