@@ -7,7 +7,7 @@
 use idlab_core::lab::Switch;
 use idlab_core::sim::{ForceKind, PointForce};
 use nalgebra::Vector3;
-use wasm_bindgen::JsValue;
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 
 use crate::examples;
@@ -175,7 +175,11 @@ fn the_solution_through_the_four_steps_turns_every_check_green() {
         .expect("a selector");
     assert_eq!(buttons.length(), 4);
     for i in 1..4 {
-        let b = buttons.item(i).expect("a button");
+        let b: web_sys::Element = buttons
+            .item(i)
+            .expect("a button")
+            .dyn_into()
+            .expect("an element");
         let text = b.text_content().unwrap_or_default();
         assert!(
             text.contains('/') && b.class_name().contains("done"),
