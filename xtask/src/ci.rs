@@ -3,7 +3,10 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, charts_check, csp, editor_check, layers, page, screenshot, tools};
+use crate::{
+    browser_tests, charts_check, csp, editor_check, equations_check, layers, page, screenshot,
+    tools,
+};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -106,6 +109,10 @@ fn stages() -> Vec<Stage> {
             "control script editor (typed into the served page)",
             Box::new(editor_check::check),
         ),
+        (
+            "equations (KaTeX, its fonts, closed forms vs the live panel)",
+            Box::new(equations_check::check),
+        ),
     ]
 }
 
@@ -172,6 +179,7 @@ mod tests {
                 "CSP (a planted inline script is blocked)",
                 "charts (legend, hover, zoom on the served page)",
                 "control script editor (typed into the served page)",
+                "equations (KaTeX, its fonts, closed forms vs the live panel)",
             ]
         );
     }

@@ -127,6 +127,8 @@ pub fn bundle() -> Result<(), ()> {
             return Err(());
         }
     }
+    // KaTeX's stylesheet and the fonts the equations use (xtask/src/katex_fonts.rs).
+    crate::katex_fonts::write(&root().join(PROJECT), &out)?;
     // Each bundle, and the stylesheet esbuild writes beside an entry that imports CSS.
     let mut outputs: Vec<PathBuf> = std::fs::read_dir(&out)
         .map(|d| d.flatten().map(|e| e.path()).collect())

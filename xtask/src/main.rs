@@ -25,6 +25,9 @@
 //! - `editor`: the served `dist/`'s control script panel with CodeMirror: a script typed in
 //!   and applied drives the arm; broken ones mark their line; the text survives a reload
 //!   ([`editor_check`]).
+//! - `equations`: the served `dist/`'s "Equations" panel with KaTeX: every formula typeset,
+//!   its fonts loaded from the page's own origin, the closed forms' values equal to the live
+//!   panel's M, C, phi, B in both orientations ([`equations_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -36,8 +39,10 @@ mod charts_check;
 mod ci;
 mod csp;
 mod editor_check;
+mod equations_check;
 mod fuzz;
 mod js;
+mod katex_fonts;
 mod layers;
 mod page;
 mod screenshot;
@@ -63,14 +68,15 @@ fn main() -> ExitCode {
         "csp" => csp::planted_inline_script_is_blocked(),
         "charts" => charts_check::charts(),
         "editor" => editor_check::check(),
+        "equations" => equations_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts or editor");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor or equations");
             Err(())
         }
     };

@@ -193,14 +193,19 @@ pub fn all_sizes(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
     out
 }
 
-/// What the browser loads of `dir`: the .wasm, .js and .css files of [`all_sizes`] (the
-/// JavaScript bundles in `js/`, wasm-bindgen's `snippets/` included), sorted by path.
+/// The extensions of what the browser loads: code, styles and the fonts they name (KaTeX's
+/// woff2 files in `js/fonts/`, for the "Equations" panel).
+pub const PAGE_EXTENSIONS: [&str; 4] = ["wasm", "js", "css", "woff2"];
+
+/// What the browser loads of `dir`: the [`PAGE_EXTENSIONS`] files of [`all_sizes`] (the
+/// JavaScript bundles in `js/`, their fonts, wasm-bindgen's `snippets/` included), sorted by
+/// path.
 pub fn page_files(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
     all_sizes(dir)
         .into_iter()
         .filter(|(path, _, _)| {
             path.extension()
-                .is_some_and(|e| e == "wasm" || e == "js" || e == "css")
+                .is_some_and(|e| PAGE_EXTENSIONS.iter().any(|x| e == *x))
         })
         .collect()
 }
@@ -235,7 +240,7 @@ fn report_sizes(dir: &Path) {
     let (raw, gz) = page_total(dir);
     eprintln!(
         "{}",
-        size_line(&dir.join("(wasm + js + css)"), raw, Some(gz))
+        size_line(&dir.join("(wasm + js + css + fonts)"), raw, Some(gz))
     );
 }
 
@@ -360,7 +365,7 @@ mod tests {
     }
 
     #[test]
-    fn the_page_total_counts_wasm_js_and_css_in_every_folder() {
+    fn the_page_total_counts_wasm_js_css_and_fonts_in_every_folder() {
         let dir = std::env::temp_dir().join(format!("idlab-xtask-page-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(dir.join("js")).expect("temp dir");
@@ -369,13 +374,19 @@ mod tests {
         std::fs::write(dir.join("js").join("editor.js"), noise(2000)).expect("write");
         std::fs::write(dir.join("style.css"), noise(500)).expect("write");
         std::fs::write(dir.join("index.html"), noise(700)).expect("write");
+        std::fs::create_dir_all(dir.join("js").join("fonts")).expect("temp dir");
+        std::fs::write(dir.join("js").join("fonts").join("f.woff2"), noise(400)).expect("write");
+        std::fs::write(dir.join("js").join("fonts").join("f.ttf"), noise(900)).expect("write");
         let files = page_files(&dir);
         let (raw, gz) = page_total(&dir);
         let _ = std::fs::remove_dir_all(&dir);
-        assert_eq!(files.len(), 4, "{files:?}");
-        assert_eq!(raw, 6500, "the html is not counted");
+        assert_eq!(files.len(), 5, "{files:?}");
+        assert_eq!(
+            raw, 6900,
+            "the html and a font the CSS does not name are not counted"
+        );
         // Noise does not compress: a little more than the raw bytes, 20 bytes of frame each.
-        assert!(gz > raw && gz < raw + 4 * 100, "{gz}");
+        assert!(gz > raw && gz < raw + 5 * 100, "{gz}");
     }
 
     #[test]

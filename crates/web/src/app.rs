@@ -11,6 +11,7 @@ use web_sys::Document;
 
 use crate::charts::{Charts, SharedCharts};
 use crate::dom::{self, Listeners};
+use crate::equations::Equations;
 use crate::gpu::{self, Backend, Want};
 use crate::ids::{Control, Output, Region};
 use crate::input;
@@ -27,6 +28,8 @@ pub struct Mounted {
     pub page: Rc<RefCell<Page>>,
     /// The charts (loading their bundle, drawn, or saying why not).
     pub charts: SharedCharts,
+    /// The "Equations" panel (its numbers on a timer of their own).
+    pub equations: Equations,
     listeners: Listeners,
 }
 
@@ -40,9 +43,11 @@ pub fn mount(document: &Document) -> Result<Mounted, String> {
     controls::bind(document, &page, &charts, &mut listeners)?;
     script_panel::bind(document, &page, &mut listeners)?;
     api::install(page.clone())?;
+    let equations = Equations::start(document, &page)?;
     Ok(Mounted {
         page,
         charts,
+        equations,
         listeners,
     })
 }
@@ -55,6 +60,7 @@ pub struct App {
     runner: Rc<RefCell<Runner>>,
     frame_loop: Option<FrameLoop>,
     listeners: Option<Listeners>,
+    equations: Option<Equations>,
 }
 
 /// Says which backend draws the view (or "none") in `#backend` and `<body data-backend>`.
@@ -72,6 +78,7 @@ impl App {
         let Mounted {
             page,
             charts,
+            equations,
             mut listeners,
         } = mounted;
         let view = match dom::canvas(document, Region::View) {
@@ -112,6 +119,7 @@ impl App {
             runner,
             frame_loop: Some(frame_loop),
             listeners: Some(listeners),
+            equations: Some(equations),
         }
     }
 
@@ -182,6 +190,7 @@ impl App {
     pub fn destroy(&mut self) {
         self.frame_loop = None;
         self.listeners = None;
+        self.equations = None;
     }
 }
 

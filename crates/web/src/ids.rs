@@ -216,6 +216,8 @@ pub enum Region {
     PanelScript,
     /// The code editor's host element.
     ScriptEditor,
+    /// The "Equations" panel: M, C, phi and B in closed form beside the core's numbers.
+    Equations,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -314,7 +316,7 @@ page_ids!(
 page_ids!(
     Region,
     "region",
-    10,
+    11,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -326,6 +328,7 @@ page_ids!(
         (Region::Charts, "charts"),
         (Region::PanelScript, "panel-script"),
         (Region::ScriptEditor, "script-editor"),
+        (Region::Equations, "equations"),
     ]
 );
 

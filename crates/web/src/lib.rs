@@ -21,7 +21,9 @@
 //! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
 
 pub mod chart_data;
+pub mod closed_form;
 pub mod drag;
+pub mod equations_tex;
 pub mod examples;
 pub mod format;
 pub mod frames;
@@ -48,6 +50,8 @@ pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod editor;
 #[cfg(target_arch = "wasm32")]
+pub mod equations;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -69,6 +73,8 @@ mod scripted_tests;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod equations_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
 #[cfg(all(test, target_arch = "wasm32"))]

@@ -164,13 +164,13 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             String::new(),
         ),
         (
-            "page wasm+js+css, raw".into(),
+            "page wasm+js+css+woff2, raw".into(),
             mb(total_raw),
             "(the same files)".into(),
             String::new(),
         ),
         (
-            "page wasm+js+css, gzip -9".into(),
+            "page wasm+js+css+woff2, gzip -9".into(),
             mb(total_gz),
             "(the same files)".into(),
             "< 1.5 MB".into(),
@@ -193,6 +193,21 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
                 String::new(),
             ));
         }
+    }
+    // The fonts the bundles' stylesheets name (KaTeX's, for the "Equations" panel), together.
+    let fonts: Vec<_> = files
+        .iter()
+        .filter(|(p, _, _)| p.parent().is_some_and(|d| d.ends_with("fonts")))
+        .collect();
+    if !fonts.is_empty() {
+        let raw: u64 = fonts.iter().map(|f| f.1).sum();
+        let gz: u64 = fonts.iter().map(|f| f.2).sum();
+        rows.push((
+            format!("js/fonts/ ({} files), raw / gzip -9", fonts.len()),
+            format!("{:.1} / {:.1} KB", raw as f64 / 1000.0, gz as f64 / 1000.0),
+            "(the same files)".into(),
+            String::new(),
+        ));
     }
     let total_gz: u64 = files.iter().map(|f| f.2).sum();
     rows.push((

@@ -1,0 +1,217 @@
+//! `cargo xtask equations`: the "Equations" panel of the served `dist/` in headless Chromium,
+//! with the real KaTeX bundle. KaTeX must typeset every formula (after the first frame); every
+//! font the formulas use must be loaded, and every font the page loads must come from the
+//! page's own origin (and be one of those shipped, `xtask/src/katex_fonts.rs`); with ID
+//! driving the arm, every entry's closed-form value must equal the live panel's `#mat-M`,
+//! `#mat-C`, `#vec-phi`, `#mat-B` to the digits shown, horizontal and then vertical (the phi
+//! block shown follows the Vertical cell); and the page stays within its
+//! Content-Security-Policy throughout.
+
+use std::time::{Duration, Instant};
+
+use crate::katex_fonts::FACES;
+use crate::webdriver::{Browser, PageStart};
+
+/// How long KaTeX may take to load and typeset, after the first frame.
+const TYPESET_TIMEOUT: Duration = Duration::from_secs(30);
+/// Longer than the panel's refresh (250 ms in crates/web/src/equations.rs): the numbers are
+/// rewritten within it.
+const REFRESH_WAIT: Duration = Duration::from_millis(700);
+
+fn fail<T>(what: String) -> Result<T, ()> {
+    eprintln!("xtask: equations: {what}");
+    Err(())
+}
+
+fn eval(browser: &Browser, expr: &str) -> Result<String, ()> {
+    browser.run(&format!("return String({expr});"))
+}
+
+/// Waits for `<body data-equations="katex">`.
+fn wait_for_katex(browser: &Browser) -> Result<(), ()> {
+    let started = Instant::now();
+    loop {
+        let state = eval(browser, "document.body.dataset.equations")?;
+        if state == "katex" {
+            return Ok(());
+        }
+        if state.starts_with("text:") || started.elapsed() > TYPESET_TIMEOUT {
+            return fail(format!("KaTeX did not typeset: data-equations = {state:?}"));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Every formula typeset by KaTeX (none left as text or refused): their count.
+const TYPESET_PROBE: &str = "const all = [...document.querySelectorAll('#equations .eq-tex')]; \
+    const bad = all.filter(e => e.dataset.typeset !== 'katex' || !e.querySelector('.katex-html')); \
+    return all.length + '|' + bad.map(e => e.dataset.tex + ' (' + (e.title || 'not typeset') + ')').join('; ');";
+
+/// After the fonts settle: the KaTeX faces the formulas use (family, style, weight from the
+/// computed style of every glyph's element) that are not loaded, the font files fetched, and
+/// any resource fetched from another origin.
+const FONT_PROBE: &str = "const done = arguments[arguments.length - 1]; \
+    document.fonts.ready.then(() => { \
+      const used = new Set(); \
+      for (const el of document.querySelectorAll('#equations .katex-html *')) { \
+        if (!el.childNodes.length || ![...el.childNodes].some(n => n.nodeType === 3 && n.textContent.trim())) continue; \
+        const cs = getComputedStyle(el); \
+        const family = cs.fontFamily.split(',')[0].trim().replace(/\"/g, ''); \
+        if (family.startsWith('KaTeX_')) used.add(family + '|' + cs.fontStyle + '|' + (cs.fontWeight === '700' || cs.fontWeight === 'bold' ? '700' : '400')); \
+      } \
+      const faces = [...document.fonts]; \
+      const missing = [...used].filter(u => { const [f, s, w] = u.split('|'); \
+        return !faces.some(x => x.family.replace(/\"/g, '') === f && x.style === s && String(x.weight) === w && x.status === 'loaded'); }); \
+      const res = performance.getEntriesByType('resource').map(r => r.name); \
+      const fonts = res.filter(n => /\\.(woff2?|ttf|otf)(\\?|$)/.test(n)); \
+      const foreign = res.filter(n => new URL(n).origin !== location.origin); \
+      done(JSON.stringify({ used: [...used], missing, fonts, foreign })); \
+    });";
+
+/// With the clock paused: every entry's closed value and core value against the live panel's
+/// cell, as "key closed/core/live" for each mismatch; and the count compared.
+const VALUE_PROBE: &str = "const tables = { M: 'mat-M', C: 'mat-C', phi: 'vec-phi', B: 'mat-B' }; \
+    const bad = []; let n = 0; \
+    for (const span of document.querySelectorAll('#equations .eq-closed')) { \
+      const key = span.dataset.term; const parts = key.split('-'); \
+      const cells = [...document.getElementById(tables[parts[0]]).querySelectorAll('td')].map(td => td.textContent); \
+      const cols = parts.length === 3 ? 3 : 1; \
+      const live = cells[(Number(parts[1]) - 1) * cols + (parts.length === 3 ? Number(parts[2]) - 1 : 0)]; \
+      const core = document.querySelector('#equations .eq-core[data-term=\"' + key + '\"]').textContent; \
+      n += 1; \
+      if (span.textContent !== live || core !== live) bad.push(key + ' ' + span.textContent + '/' + core + '/' + live); \
+    } \
+    const shown = [...document.querySelectorAll('#equations figure[data-vertical]')].filter(f => !f.hidden).map(f => f.dataset.vertical); \
+    return n + '|' + shown.join(',') + '|' + bad.join('; ');";
+
+/// Runs the value probe: Err unless all 30 entries agree and the phi block shown is `vertical`'s.
+fn values_agree(browser: &Browser, vertical: bool, what: &str) -> Result<(), ()> {
+    std::thread::sleep(REFRESH_WAIT);
+    let out = browser.run(VALUE_PROBE)?;
+    let mut parts = out.splitn(3, '|');
+    let (n, shown, bad) = (
+        parts.next().unwrap_or(""),
+        parts.next().unwrap_or(""),
+        parts.next().unwrap_or(""),
+    );
+    if n != "30" || !bad.is_empty() {
+        return fail(format!(
+            "{what}: {n} entries compared, mismatches (closed/core/live): {bad}"
+        ));
+    }
+    if shown != vertical.to_string() {
+        return fail(format!("{what}: the phi blocks shown are {shown:?}"));
+    }
+    // C(q, qd) is zero at rest: its largest entry says the arm moves.
+    let moving = eval(
+        browser,
+        "Math.max(...[...document.querySelectorAll('#mat-C td')].map(t => Math.abs(Number(t.textContent))))",
+    )?;
+    eprintln!(
+        "xtask: equations: {what}: 30 entries agree with the live panel (|C| up to {moving})"
+    );
+    match moving.parse::<f64>() {
+        Ok(v) if v > 1e-3 => Ok(()),
+        _ => fail(format!("{what}: the arm does not move (|C| = {moving})")),
+    }
+}
+
+/// `cargo xtask equations`: the checks above, on the built `dist/`.
+pub fn check() -> Result<(), ()> {
+    let browser = Browser::start()?;
+    browser.open("?backend=webgl2")?;
+    if let PageStart::Error(message) = browser.wait_for_start()? {
+        return fail(format!("the page shows its error banner: {message}"));
+    }
+    wait_for_katex(&browser)?;
+    let typeset = browser.run(TYPESET_PROBE)?;
+    let (count, bad) = typeset.split_once('|').unwrap_or((&typeset, ""));
+    if !bad.is_empty() || count == "0" {
+        return fail(format!("{count} formulas, not typeset: {bad}"));
+    }
+    let fonts = browser.run_async(FONT_PROBE)?;
+    let fonts: serde_json::Value =
+        serde_json::from_str(&fonts).map_err(|e| eprintln!("xtask: equations: {fonts}: {e}"))?;
+    let list = |k: &str| -> Vec<String> {
+        fonts[k]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_str().map(String::from))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let (used, missing, files, foreign) = (
+        list("used"),
+        list("missing"),
+        list("fonts"),
+        list("foreign"),
+    );
+    eprintln!(
+        "xtask: equations: {count} formulas typeset; faces used {used:?}; fonts fetched {files:?}"
+    );
+    if !missing.is_empty() {
+        return fail(format!(
+            "faces used but not loaded (ship them in katex_fonts::FACES): {missing:?}"
+        ));
+    }
+    if !foreign.is_empty() {
+        return fail(format!("resources from another origin: {foreign:?}"));
+    }
+    let unshipped: Vec<&String> = files
+        .iter()
+        .filter(|f| {
+            !FACES
+                .iter()
+                .any(|face| f.ends_with(&format!("js/fonts/{face}.woff2")))
+        })
+        .collect();
+    if files.is_empty() || !unshipped.is_empty() {
+        return fail(format!(
+            "fonts fetched {files:?}; not from js/fonts/ as shipped: {unshipped:?}"
+        ));
+    }
+
+    // ID drives the arm to the set point; paused mid-transient, the values must agree.
+    if eval(&browser, "document.getElementById('vertical').checked")? == "true" {
+        browser.click(&browser.find("#vertical")?)?;
+    }
+    browser.run("idlab.setRunning(false); return '';")?;
+    browser.click(&browser.find("#id-toggle")?)?;
+    if eval(&browser, "idlab.state().id_on")? != "true" {
+        return fail("ID did not turn on".to_string());
+    }
+    browser.run("idlab.step(0.3); return '';")?;
+    values_agree(&browser, false, "horizontal phi")?;
+    browser.click(&browser.find("#vertical")?)?;
+    browser.run("idlab.step(0.2); return '';")?;
+    values_agree(&browser, true, "vertical phi")?;
+
+    let violations = browser.csp_violations()?;
+    if !violations.is_empty() {
+        return fail(format!("CSP violations: {violations:?}"));
+    }
+    eprintln!("xtask: equations: typeset, fonts from this origin, values agree; no CSP violation");
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_probes_name_the_panels_classes_and_the_live_tables() {
+        for class in ["eq-tex", "eq-closed", "eq-core"] {
+            assert!(
+                [TYPESET_PROBE, VALUE_PROBE]
+                    .iter()
+                    .any(|p| p.contains(class)),
+                "{class}"
+            );
+        }
+        for table in ["mat-M", "mat-C", "vec-phi", "mat-B"] {
+            assert!(VALUE_PROBE.contains(table), "{table}");
+        }
+    }
+}
