@@ -131,7 +131,12 @@ pub fn bundle() -> Result<(), ()> {
     crate::katex_fonts::write(&root().join(PROJECT), &out)?;
     // Each bundle, and the stylesheet esbuild writes beside an entry that imports CSS.
     let mut outputs: Vec<PathBuf> = std::fs::read_dir(&out)
-        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.is_file())
+                .collect()
+        })
         .unwrap_or_default();
     outputs.sort();
     for path in &outputs {
