@@ -6,9 +6,9 @@
 //! to the same digits as the live panel. The phi shown follows the Vertical cell.
 //!
 //! The panel is built at mount with each formula's TeX source as plain text; KaTeX
-//! (`web/js/math.js`, [`BUNDLE`]) is imported after the page's first frame and typesets every
-//! formula once. The numbers are plain spans, rewritten every [`REFRESH_MS`] (not every frame,
-//! and never re-typeset). Without the bundle (the wasm-bindgen test runner serves none) the
+//! (`web/js/math.js`, [`crate::equations_typeset`]) is imported after the first frame and
+//! typesets every formula once. The numbers are plain spans, rewritten every [`REFRESH_MS`]
+//! (not every frame, and never re-typeset). Without the bundle (the wasm-bindgen test runner serves none) the
 //! TeX stays as text and the numbers still run; `<body data-equations>` says which:
 //! "text", "katex", or "text: why".
 
@@ -26,10 +26,8 @@ use crate::format::fixed;
 use crate::ids::Region;
 use crate::outputs::{MATRIX_DECIMALS, VECTOR_DECIMALS};
 use crate::page::Page;
-use crate::{bundle, dom};
+use crate::{dom, equations_typeset};
 
-/// The typesetting bundle (`web/js/math.js`).
-pub const BUNDLE: &str = "math.js";
 /// How often the numbers are rewritten, ms.
 pub const REFRESH_MS: i32 = 250;
 /// `<body data-equations>`: how the formulas are drawn.
@@ -42,8 +40,6 @@ pub const CORE_CLASS: &str = "eq-core";
 pub const TEX_CLASS: &str = "eq-tex";
 /// Class on an entry whose two values differ at the digits shown.
 const DIFFERS_CLASS: &str = "eq-differs";
-/// How long the typesetting waits for the page's first frame before going ahead, ms.
-const FIRST_FRAME_WAIT_MS: f64 = 10_000.0;
 
 /// Decimals of a term's entries, as the live panel shows them.
 pub fn decimals(term: Term) -> usize {
@@ -68,6 +64,8 @@ struct Inner {
     entries: Vec<Entry>,
     /// The two phi blocks: (vertical, element).
     phi_blocks: Vec<(bool, Element)>,
+    /// Every formula's element (its TeX in `data-tex`), for the typesetting.
+    formulas: Vec<Element>,
     status: Element,
     ws: Option<(String, Workspace)>,
 }
@@ -103,9 +101,10 @@ fn append(parent: &Element, child: &Element) -> Result<(), String> {
         .map_err(|e| format!("cannot build the equations panel: {e:?}"))
 }
 
-fn formula(document: &Document, tex: &str) -> Result<Element, String> {
+fn formula(document: &Document, tex: &str, all: &mut Vec<Element>) -> Result<Element, String> {
     let el = make(document, "div", TEX_CLASS, Some(tex))?;
     dom::set_attribute(&el, "data-tex", Some(tex));
+    all.push(el.clone());
     Ok(el)
 }
 
@@ -158,7 +157,8 @@ fn build(document: &Document, page: Weak<RefCell<Page>>) -> Result<Inner, String
         ),
     )?;
     append(&host, &intro)?;
-    append(&host, &formula(document, MOTION_TEX)?)?;
+    let mut formulas = Vec::new();
+    append(&host, &formula(document, MOTION_TEX, &mut formulas)?)?;
     let mut entries = Vec::new();
     let mut phi_blocks = Vec::new();
     for term in Term::ALL {
@@ -171,7 +171,7 @@ fn build(document: &Document, page: Weak<RefCell<Page>>) -> Result<Inner, String
                 &make(document, "figcaption", "", Some(block.caption))?,
             )?;
             for tex in block.tex {
-                append(&figure, &formula(document, tex)?)?;
+                append(&figure, &formula(document, tex, &mut formulas)?)?;
             }
             if let Some(vertical) = block.vertical {
                 dom::set_attribute(&figure, "data-vertical", Some(&vertical.to_string()));
@@ -190,6 +190,7 @@ fn build(document: &Document, page: Weak<RefCell<Page>>) -> Result<Inner, String
         page,
         entries,
         phi_blocks,
+        formulas,
         status,
         ws: None,
     })
@@ -282,7 +283,8 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> [[f64; 3]; 3] {
     [0, 1, 2].map(|r| [0, 1, 2].map(|c| at(r, c)))
 }
 
-fn set_state(document: &Document, what: &str) {
+/// Says how the formulas are drawn on `<body data-equations>`.
+pub(crate) fn set_state(document: &Document, what: &str) {
     if let Some(body) = document.body() {
         dom::set_attribute(&body, STATE_ATTR, Some(what));
     }
@@ -299,9 +301,9 @@ impl Equations {
             inner,
         };
         equations.refresh();
-        let (doc, weak) = (document.clone(), Rc::downgrade(&equations.inner));
+        let (doc, formulas) = (document.clone(), equations.inner.borrow().formulas.clone());
         wasm_bindgen_futures::spawn_local(async move {
-            typeset_after_first_frame(&doc, weak).await;
+            equations_typeset::after_first_frame(&doc, &formulas).await;
         });
         Ok(equations)
     }
@@ -351,67 +353,4 @@ impl Drop for Equations {
             window.clear_interval_with_handle(id);
         }
     }
-}
-
-/// A promise that resolves after `ms` (0: the next task).
-async fn sleep(ms: i32) {
-    let promise = js_sys::Promise::new(&mut |resolve, _| {
-        if let Some(w) = dom::window() {
-            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
-        }
-    });
-    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
-}
-
-/// Waits until the page has drawn its first frame (`<body data-first-frame-ms>`) or knows it
-/// has no view (`data-backend="none"`), at most [`FIRST_FRAME_WAIT_MS`], so that KaTeX's
-/// download and parse do not delay the first frame.
-async fn wait_for_first_frame(document: &Document) {
-    let start = dom::now_ms();
-    while dom::now_ms() - start < FIRST_FRAME_WAIT_MS {
-        let drawn = document.body().is_some_and(|b| {
-            b.has_attribute("data-first-frame-ms")
-                || b.get_attribute("data-backend").as_deref() == Some("none")
-        });
-        if drawn {
-            break;
-        }
-        sleep(100).await;
-    }
-}
-
-/// Imports KaTeX and typesets every formula of the panel once.
-async fn typeset_after_first_frame(document: &Document, inner: Weak<RefCell<Inner>>) {
-    wait_for_first_frame(document).await;
-    if inner.upgrade().is_none() {
-        return;
-    }
-    let typeset = match bundle::import(BUNDLE).await {
-        Ok(module) => bundle::function(&module, "typeset"),
-        Err(e) => Err(e),
-    };
-    let typeset = match typeset {
-        Ok(f) => f,
-        Err(why) => {
-            set_state(document, &format!("text: {why}"));
-            return;
-        }
-    };
-    let Ok(host) = dom::element(document, Region::Equations) else {
-        return;
-    };
-    let Ok(list) = host.query_selector_all(&format!(".{TEX_CLASS}")) else {
-        return;
-    };
-    for k in 0..list.length() {
-        let Some(el) = list.item(k) else { continue };
-        let tex = el
-            .dyn_ref::<Element>()
-            .and_then(|e| e.get_attribute("data-tex"))
-            .unwrap_or_default();
-        if let Err(e) = typeset.call2(&JsValue::NULL, &el, &JsValue::from_str(&tex)) {
-            dom::warn("cannot typeset a formula", &e);
-        }
-    }
-    set_state(document, "katex");
 }

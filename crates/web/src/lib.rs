@@ -52,6 +52,8 @@ pub mod editor;
 #[cfg(target_arch = "wasm32")]
 pub mod equations;
 #[cfg(target_arch = "wasm32")]
+pub mod equations_typeset;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;

@@ -1,0 +1,67 @@
+//! The "Equations" panel's typesetting: after the page's first frame, KaTeX's bundle
+//! (`web/js/math.js`) is imported and draws every formula of the panel once; without it the
+//! TeX source stays as text and `<body data-equations>` says why.
+
+use wasm_bindgen::JsValue;
+use web_sys::{Document, Element};
+
+use crate::equations::set_state;
+use crate::{bundle, dom};
+
+/// The typesetting bundle (`web/js/math.js`).
+pub const BUNDLE: &str = "math.js";
+/// How long the typesetting waits for the page's first frame before going ahead, ms.
+const FIRST_FRAME_WAIT_MS: f64 = 10_000.0;
+/// How often it looks, ms.
+const POLL_MS: i32 = 100;
+
+/// A promise that resolves after `ms` (0: the next task).
+async fn sleep(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(w) = dom::window() {
+            let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
+/// Waits until the page has drawn its first frame (`<body data-first-frame-ms>`) or knows it
+/// has no view (`data-backend="none"`), at most [`FIRST_FRAME_WAIT_MS`], so that KaTeX's
+/// download and parse do not delay the first frame.
+async fn wait_for_first_frame(document: &Document) {
+    let start = dom::now_ms();
+    while dom::now_ms() - start < FIRST_FRAME_WAIT_MS {
+        let drawn = document.body().is_some_and(|b| {
+            b.has_attribute("data-first-frame-ms")
+                || b.get_attribute("data-backend").as_deref() == Some("none")
+        });
+        if drawn {
+            break;
+        }
+        sleep(POLL_MS).await;
+    }
+}
+
+/// Imports KaTeX after the first frame and typesets each of `formulas` (its TeX in
+/// `data-tex`) once.
+pub async fn after_first_frame(document: &Document, formulas: &[Element]) {
+    wait_for_first_frame(document).await;
+    let typeset = match bundle::import(BUNDLE).await {
+        Ok(module) => bundle::function(&module, "typeset"),
+        Err(e) => Err(e),
+    };
+    let typeset = match typeset {
+        Ok(f) => f,
+        Err(why) => {
+            set_state(document, &format!("text: {why}"));
+            return;
+        }
+    };
+    for el in formulas {
+        let tex = el.get_attribute("data-tex").unwrap_or_default();
+        if let Err(e) = typeset.call2(&JsValue::NULL, el, &JsValue::from_str(&tex)) {
+            dom::warn("cannot typeset a formula", &e);
+        }
+    }
+    set_state(document, "katex");
+}
