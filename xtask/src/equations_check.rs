@@ -60,8 +60,9 @@ const FONT_PROBE: &str = "const done = arguments[arguments.length - 1]; \
         if (family.startsWith('KaTeX_')) used.add(family + '|' + cs.fontStyle + '|' + (cs.fontWeight === '700' || cs.fontWeight === 'bold' ? '700' : '400')); \
       } \
       const faces = [...document.fonts]; \
+      const weight = (w) => (w === 'normal' ? '400' : w === 'bold' ? '700' : String(w)); \
       const missing = [...used].filter(u => { const [f, s, w] = u.split('|'); \
-        return !faces.some(x => x.family.replace(/\"/g, '') === f && x.style === s && String(x.weight) === w && x.status === 'loaded'); }); \
+        return !faces.some(x => x.family.replace(/\"/g, '') === f && x.style === s && weight(x.weight) === w && x.status === 'loaded'); }); \
       const res = performance.getEntriesByType('resource').map(r => r.name); \
       const fonts = res.filter(n => /\\.(woff2?|ttf|otf)(\\?|$)/.test(n)); \
       const foreign = res.filter(n => new URL(n).origin !== location.origin); \
