@@ -5,6 +5,8 @@
 //! it equals the live panel's too. (The KaTeX typesetting and its fonts are checked on the
 //! served page by `cargo xtask equations`; this runner serves no bundle.)
 
+#![allow(clippy::unwrap_used)]
+
 use idlab_core::lab::{Button, Switch};
 use wasm_bindgen_test::*;
 use web_sys::Element;
