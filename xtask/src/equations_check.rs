@@ -183,7 +183,8 @@ pub fn check() -> Result<(), ()> {
     if eval(&browser, "idlab.state().id_on")? != "true" {
         return fail("ID did not turn on".to_string());
     }
-    browser.run("idlab.step(0.3); return '';")?;
+    // 1 s in: q2 near -90 deg (C ~ sin q2 is not small), both joints still moving.
+    browser.run("idlab.step(1.0); return '';")?;
     values_agree(&browser, false, "horizontal phi")?;
     browser.click(&browser.find("#vertical")?)?;
     browser.run("idlab.step(0.2); return '';")?;

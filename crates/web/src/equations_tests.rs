@@ -92,7 +92,8 @@ fn closed_forms_equal_the_live_panel_while_the_arm_moves_in_both_orientations() 
         .unwrap()
         .is_some());
     click(Button::IdToggle);
-    run(&m.page, 0.3);
+    // 1 s in: q2 near its -90 deg (so h ~ sin q2 is not small) and both joints still moving.
+    run(&m.page, 1.0);
     refresh_both(&m);
     {
         let page = m.page.borrow();
