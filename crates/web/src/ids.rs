@@ -232,6 +232,8 @@ pub enum Region {
     GuideSteps,
     /// The current step's checks (one row each, made from the guide).
     GuideChecks,
+    /// The "Equations" panel: M, C, phi and B in closed form beside the core's numbers.
+    Equations,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -335,7 +337,7 @@ page_ids!(
 page_ids!(
     Region,
     "region",
-    13,
+    14,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -350,6 +352,7 @@ page_ids!(
         (Region::Guide, "guide"),
         (Region::GuideSteps, "guide-steps"),
         (Region::GuideChecks, "guide-checks"),
+        (Region::Equations, "equations"),
     ]
 );
 

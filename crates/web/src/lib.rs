@@ -22,7 +22,9 @@
 //! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
 
 pub mod chart_data;
+pub mod closed_form;
 pub mod drag;
+pub mod equations_tex;
 pub mod examples;
 pub mod format;
 pub mod frames;
@@ -52,6 +54,10 @@ pub mod editor;
 #[cfg(target_arch = "wasm32")]
 pub mod guide_panel;
 #[cfg(target_arch = "wasm32")]
+pub mod equations;
+#[cfg(target_arch = "wasm32")]
+pub mod equations_typeset;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -75,6 +81,8 @@ mod scripted_tests;
 mod browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod guide_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod equations_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
