@@ -120,10 +120,24 @@ pub struct Frame<'a> {
     /// Coordinate frames drawn as red, green, blue axes over the scene (the robot's DH
     /// frames on request); empty for none.
     pub axes: &'a [Axes],
+    /// A second arm drawn translucent over the scene (the page's ghost run), and its trace.
+    pub ghost: Option<GhostFrame<'a>>,
     /// Orbit camera.
     pub camera: Camera,
     /// Clear colour behind the scene (sRGB).
     pub background: Rgba,
+}
+
+/// The ghost run's arm and trace: bodies drawn alpha-blended (their colour's alpha, below 1 for
+/// a translucent arm), depth-tested against the scene but not hiding what is behind them.
+#[derive(Debug, Clone, Copy)]
+pub struct GhostFrame<'a> {
+    /// Its links, housings and pen (not picked).
+    pub bodies: &'a [Body],
+    /// Its pen trace, oldest first (appended, as [`Frame::trace`]).
+    pub trace: &'a [TracePoint],
+    /// Changes whenever the ghost's trace is cleared or rewritten.
+    pub trace_generation: u64,
 }
 
 impl Frame<'_> {

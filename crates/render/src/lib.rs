@@ -21,7 +21,7 @@
 //!     [0.9, 0.4, 0.1, 1.0]);
 //! let frame = Frame {
 //!     table: Table::lab(-0.1), bodies: &[link], rot_up_rad: 0.0, trace: &[], trace_generation: 0,
-//!     trace_dot_m: 0.004, axes: &[], camera: Camera::home(0.0), background: [0.1, 0.1, 0.1, 1.0],
+//!     trace_dot_m: 0.004, axes: &[], ghost: None, camera: Camera::home(0.0), background: [0.1, 0.1, 0.1, 1.0],
 //! };
 //! let viewport = Viewport { width: 800, height: 600 };
 //! let pixel = frame.project(&Point3::new(0.3, 0.0, 0.0), viewport).unwrap();
@@ -41,7 +41,8 @@ pub use camera::{
     Camera, Viewport, MAX_DISTANCE_M, MAX_PITCH_RAD, MIN_DISTANCE_M, ORBIT_RAD_PER_PX,
 };
 pub use frame::{
-    pose_origin, srgb_to_linear, world_from_lab, Body, Frame, Rgba, Shape, Table, TracePoint,
+    pose_origin, srgb_to_linear, world_from_lab, Body, Frame, GhostFrame, Rgba, Shape, Table,
+    TracePoint,
 };
 pub use pick::{ray_obb, Pick};
 pub use renderer::{

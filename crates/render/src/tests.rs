@@ -29,6 +29,7 @@ fn frame<'a>(bodies: &'a [Body], rot_up_rad: f32) -> Frame<'a> {
         trace_generation: 0,
         trace_dot_m: 0.004,
         axes: &[],
+        ghost: None,
         camera: Camera::home(rot_up_rad),
         background: [0.0, 0.0, 0.0, 1.0],
     }

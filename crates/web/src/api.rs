@@ -21,6 +21,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::dom;
 use crate::format::without_position;
+use crate::ghost_panel;
 use crate::outputs;
 use crate::page::Page;
 use crate::script_panel;
@@ -38,6 +39,17 @@ struct ScriptSnapshot<'a> {
     col: Option<usize>,
 }
 
+/// `idlab.state().ghost`: the ghost run's controller (`#compare-with`'s value, null for none),
+/// why it cannot run, and both runs' metrics over the ghost's run.
+#[derive(serde::Serialize)]
+struct GhostSnapshot<'a> {
+    controller: Option<String>,
+    label: Option<String>,
+    error: Option<&'a str>,
+    #[serde(flatten)]
+    compared: Option<crate::ghost::Compared>,
+}
+
 /// What `idlab.state()` returns.
 #[derive(serde::Serialize)]
 struct Snapshot<'a> {
@@ -49,6 +61,7 @@ struct Snapshot<'a> {
     trace_points: usize,
     log_rows: usize,
     script: ScriptSnapshot<'a>,
+    ghost: GhostSnapshot<'a>,
 }
 
 /// The script handle installed as `window.idlab`.
@@ -91,6 +104,12 @@ impl ScriptApi {
                 line: status.line,
                 col: status.col,
             },
+            ghost: GhostSnapshot {
+                controller: page.ghost.controller().map(|c| c.value()),
+                label: page.ghost.controller().map(|c| c.label()),
+                error: page.ghost.error(),
+                compared: page.ghost.compared(&page.lab),
+            },
         };
         // Plain objects (not Maps), as scripts expect.
         serde::Serialize::serialize(
@@ -112,6 +131,7 @@ impl ScriptApi {
         page.advance(seconds, dom::now_ms);
         outputs::refresh_now(&document, &mut page);
         script_panel::show(&document, &page);
+        ghost_panel::show(&document, &page);
         match &page.stopped {
             Some(e) => Err(JsError::new(e)),
             None => Ok(()),
@@ -196,6 +216,22 @@ impl ScriptApi {
     /// The control script's text, as the editor holds it.
     pub fn script(&self) -> Result<String, JsError> {
         Ok(script_panel::text(&document()?))
+    }
+
+    /// Chooses the ghost run's controller as `#compare-with` does: `"none"`, `"pid"`,
+    /// `"computed-torque"` or `"example:<id>"` of a shipped script; with `script` text, that
+    /// script (named `value`) instead. Throws for an unknown value.
+    #[wasm_bindgen(js_name = compareWith)]
+    pub fn compare_with(&self, value: &str, script: Option<String>) -> Result<(), JsError> {
+        let document = document()?;
+        let mut page = self.page.borrow_mut();
+        match script {
+            Some(text) => {
+                ghost_panel::choose_script(&document, &mut page, value, &text);
+                Ok(())
+            }
+            None => ghost_panel::choose(&document, &mut page, value).map_err(|e| JsError::new(&e)),
+        }
     }
 
     /// Back to rest at q = 0 with the PIDs on.

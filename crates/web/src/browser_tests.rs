@@ -21,15 +21,15 @@ use crate::test_page::sleep_ms;
 wasm_bindgen_test_configure!(run_in_browser);
 
 /// Read-back size; a row of 320 RGBA pixels is 1280 bytes, a multiple of wgpu's 256.
-const WIDTH: u32 = 320;
-const HEIGHT: u32 = 240;
+pub(crate) const WIDTH: u32 = 320;
+pub(crate) const HEIGHT: u32 = 240;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Largest linear-light residual of a pixel from the nearest shade of the expected colour.
 const SHADE_TOL: f32 = 0.06;
 
 /// Draws `scenes` one after the other with one renderer on the backend `want` into an
 /// offscreen texture and returns the RGBA bytes of the last.
-async fn render_pixels(scenes: &[&Scene], want: Want) -> (Backend, Vec<u8>) {
+pub(crate) async fn render_pixels(scenes: &[&Scene], want: Want) -> (Backend, Vec<u8>) {
     let document = web_sys::window()
         .and_then(|w| w.document())
         .expect("a document");

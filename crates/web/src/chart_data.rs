@@ -22,8 +22,10 @@ pub struct Series {
     pub label: String,
     /// Joint index (0-based), for its colour.
     pub joint: usize,
-    /// Drawn dashed (the desired q).
+    /// Drawn dashed (the desired q, the ghost run's errors).
     pub dashed: bool,
+    /// The ghost run's (gaps without one): filled by [`Columns::fill_ghost`].
+    pub ghost: bool,
 }
 
 impl Series {
@@ -115,6 +117,18 @@ impl ChartSpec {
                     label: format!("{name}{} ({})", joint + 1, unit(chart, kind)),
                     joint,
                     dashed,
+                    ghost: false,
+                });
+            }
+        }
+        // The ghost run's errors over the main run's, dashed.
+        if chart == Chart::Error {
+            for (joint, &kind) in kinds.iter().enumerate() {
+                series.push(Series {
+                    label: format!("ghost e{} ({})", joint + 1, unit(chart, kind)),
+                    joint,
+                    dashed: true,
+                    ghost: true,
                 });
             }
         }
@@ -188,9 +202,43 @@ impl Columns {
             let row = log.row(first + r);
             self.values[r] = row[t];
             for (s, series) in spec.series.iter().enumerate() {
-                if series.joint < n {
+                if series.joint < n && !series.ghost {
                     let v = raw(spec.chart, log, row, series);
                     self.values[(s + 1) * rows + r] = display(spec.chart, kinds[series.joint], v);
+                }
+            }
+        }
+        self.gaps = self.values.iter().any(|v| !v.is_finite());
+    }
+
+    /// After [`Columns::fill`]: the ghost series from the ghost run's `log`, whose t = 0 is
+    /// the main run's `t0_s`: at each main row, the ghost's newest sample at or before that
+    /// time (a gap before the ghost started or past its last sample).
+    pub fn fill_ghost(&mut self, spec: &ChartSpec, ghost: Option<(&Log, f64)>, kinds: &[JointKind]) {
+        let rows = self.rows;
+        let Some((log, t0_s)) = ghost else {
+            return;
+        };
+        let n = kinds.len().min(log.width().saturating_sub(4) / 6);
+        let (tc, q, qd) = (
+            log.column(LogColumn::Time),
+            log.column(LogColumn::Q),
+            log.column(LogColumn::QDesired),
+        );
+        let len = log.len();
+        let last_t = if len > 0 { log.row(len - 1)[tc] } else { f64::NEG_INFINITY };
+        for r in 0..rows {
+            let t = self.values[r] - t0_s;
+            // The newest ghost row at or before t (1 us of slack for the clocks' round-off).
+            let after = partition(len, |k| log.row(k)[tc] <= t + 1e-6);
+            if after == 0 || t > last_t + 1e-6 {
+                continue;
+            }
+            let row = log.row(after - 1);
+            for (s, series) in spec.series.iter().enumerate() {
+                if series.ghost && series.joint < n {
+                    let e = row[q + series.joint] - row[qd + series.joint];
+                    self.values[(s + 1) * rows + r] = display(spec.chart, kinds[series.joint], e);
                 }
             }
         }
@@ -218,6 +266,20 @@ impl Columns {
     pub fn has_gaps(&self) -> bool {
         self.gaps
     }
+}
+
+/// The first index in 0..len where `below` is false (it holds before, fails after).
+fn partition(len: usize, below: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (0, len);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if below(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 #[cfg(test)]

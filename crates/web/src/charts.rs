@@ -176,15 +176,17 @@ impl Charts {
         }
     }
 
-    /// Redraws every chart from the newest rows of the lab's log.
-    pub fn update(&mut self, lab: &Lab) {
+    /// Redraws every chart from the newest rows of the lab's log, and the ghost run's
+    /// errors over them.
+    pub fn update(&mut self, lab: &Lab, ghost: &crate::ghost::Ghost) {
         let State::Ready { charts, .. } = &mut self.state else {
             return;
         };
         let kinds = kinds(lab);
         let log = lab.session().log();
+        let ghost = ghost.session().map(|s| s.log()).zip(ghost.t0_s());
         for live in charts.iter_mut() {
-            live.update(log, &kinds);
+            live.update(log, ghost, &kinds);
         }
     }
 
@@ -207,8 +209,9 @@ impl Charts {
 }
 
 impl Live {
-    fn update(&mut self, log: &Log, kinds: &[JointKind]) {
+    fn update(&mut self, log: &Log, ghost: Option<(&Log, f64)>, kinds: &[JointKind]) {
         self.columns.fill(&self.spec, log, kinds);
+        self.columns.fill_ghost(&self.spec, ghost, kinds);
         let values = self.columns.as_slice();
         if values.len() > self.buffer.length() as usize {
             self.buffer = Float64Array::new_with_length(values.len() as u32);

@@ -57,7 +57,7 @@ pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, contro
         }
         Control::ChartClear => {
             page.lab.session_mut().clear_log();
-            charts.borrow_mut().update(&page.lab);
+            charts.borrow_mut().update(&page.lab, &page.ghost);
         }
         Control::ExportCsv => {
             if let Err(e) = charts::download_csv(document, page.lab.session().log()) {

@@ -139,6 +139,11 @@ pub enum Control {
     ScriptDownload,
     /// A `.rhai` file into the editor (an `<input type="file">`).
     ScriptUpload,
+    /// The ghost run's controller (a `<select>`: none, the joint PIDs, the built-in computed
+    /// torque, a shipped script, an uploaded one).
+    CompareWith,
+    /// A `.rhai` file as the ghost run's controller (an `<input type="file">`).
+    CompareUpload,
 }
 
 /// An element the page writes into.
@@ -191,6 +196,8 @@ pub enum Output {
     ChartStatus,
     /// The script's status line.
     ScriptStatus,
+    /// The ghost run's metrics beside the page's run (a table), or why there is none.
+    CompareMetrics,
 }
 
 /// A structural element of the page.
@@ -216,6 +223,8 @@ pub enum Region {
     PanelScript,
     /// The code editor's host element.
     ScriptEditor,
+    /// The ghost run's panel ("Compare with").
+    PanelCompare,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -243,7 +252,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    16,
+    18,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -261,13 +270,15 @@ page_ids!(
         (Control::ScriptExamples, "script-examples"),
         (Control::ScriptDownload, "script-download"),
         (Control::ScriptUpload, "script-upload"),
+        (Control::CompareWith, "compare-with"),
+        (Control::CompareUpload, "compare-upload"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    39,
+    40,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -308,13 +319,14 @@ page_ids!(
         (Output::PhiWarning, "phi-warning"),
         (Output::ChartStatus, "chart-status"),
         (Output::ScriptStatus, "script-status"),
+        (Output::CompareMetrics, "compare-metrics"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    10,
+    11,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -326,6 +338,7 @@ page_ids!(
         (Region::Charts, "charts"),
         (Region::PanelScript, "panel-script"),
         (Region::ScriptEditor, "script-editor"),
+        (Region::PanelCompare, "panel-compare"),
     ]
 );
 

@@ -25,6 +25,9 @@ pub mod drag;
 pub mod examples;
 pub mod format;
 pub mod frames;
+pub mod ghost;
+pub mod ghost_scene;
+pub mod ghost_table;
 pub mod gpu;
 pub mod ids;
 pub mod page;
@@ -48,6 +51,8 @@ pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod editor;
 #[cfg(target_arch = "wasm32")]
+pub mod ghost_panel;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -69,6 +74,8 @@ mod scripted_tests;
 
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod ghost_browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
 #[cfg(all(test, target_arch = "wasm32"))]

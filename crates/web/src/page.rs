@@ -6,6 +6,7 @@ use idlab_core::lab::Lab;
 use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
+use crate::ghost::Ghost;
 use crate::scripted::Scripted;
 
 /// Slowest and fastest simulation speed, times real time.
@@ -36,6 +37,8 @@ pub struct Page {
     pub stopped: Option<String>,
     /// A page action that failed (an export), shown in the status line until the next one.
     pub notice: Option<String>,
+    /// The ghost run ("compare with"), stepped with the lab.
+    pub ghost: Ghost,
     /// Frames and physics steps, for the budgets (`idlab.frameMs`, `idlab.stepsPerSecond`).
     pub frames: FrameHistory,
     /// Simulated time the sheet last showed, s; None when it must be redrawn.
@@ -55,6 +58,7 @@ impl Page {
             dh_frames: false,
             stopped: None,
             notice: None,
+            ghost: Ghost::default(),
             frames: FrameHistory::default(),
             shown_t_s: None,
         }
@@ -86,6 +90,7 @@ impl Page {
             self.stopped = Some(e.to_string());
             self.running = false;
         }
+        self.ghost.follow(&self.lab);
         let steps = self.lab.session().steps().saturating_sub(before);
         self.frames.on_steps(steps, clock_ms() - start);
     }
@@ -130,6 +135,7 @@ impl Page {
     /// or leaves the joints with ID.
     pub fn sheet_changed(&mut self) {
         self.script.sync(&mut self.lab);
+        self.ghost.follow(&self.lab);
         self.invalidate();
     }
 
@@ -138,6 +144,7 @@ impl Page {
     pub fn reset(&mut self) {
         self.lab.reset();
         self.script.sync(&mut self.lab);
+        self.ghost.restart(&self.lab);
         self.clear_stop();
         self.notice = None;
         self.pending_s = 0.0;

@@ -67,8 +67,8 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
             Control::Speed => ElementKind::Slider,
             Control::PenColor => ElementKind::ColorPicker,
             Control::DhFrames => ElementKind::Checkbox,
-            Control::ScriptExamples => ElementKind::Select,
-            Control::ScriptUpload => ElementKind::FileInput,
+            Control::ScriptExamples | Control::CompareWith => ElementKind::Select,
+            Control::ScriptUpload | Control::CompareUpload => ElementKind::FileInput,
             _ => ElementKind::Button,
         };
         (c.id(), kind)

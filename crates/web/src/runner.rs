@@ -15,6 +15,7 @@ use crate::charts::SharedCharts;
 use crate::dom;
 use crate::drag::Grab;
 use crate::frames::Throttle;
+use crate::ghost_panel;
 use crate::input::CameraHost;
 use crate::outputs;
 use crate::page::Page;
@@ -67,6 +68,7 @@ impl Runner {
         let mut page = self.page.borrow_mut();
         if let Some(view) = &mut self.view {
             view.scene.show_dh_frames = page.dh_frames;
+            view.scene.ghost.sync(&page.ghost);
             view.paint(&page.lab);
         }
         page.frames.on_frame(dom::now_ms() - start);
@@ -81,8 +83,11 @@ impl Runner {
         page.tick(dt_s, dom::now_ms);
         outputs::refresh(&self.document, &mut page);
         script_panel::show(&self.document, &page);
-        if !page.charts_frozen && self.chart_throttle.due(now_ms) {
-            self.charts.borrow_mut().update(&page.lab);
+        if self.chart_throttle.due(now_ms) {
+            ghost_panel::show(&self.document, &page);
+            if !page.charts_frozen {
+                self.charts.borrow_mut().update(&page.lab, &page.ghost);
+            }
         }
     }
 }

@@ -8,6 +8,7 @@ use idlab_core::{forward_kinematics, Robot, Workspace};
 use idlab_render::{Axes, Body, Camera, Frame, Rgba, Table, TracePoint};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
+use crate::ghost_scene::GhostArm;
 use crate::trace_sync::{Synced, TraceFeed, TraceSync};
 
 /// Height of the table's top face in frame 0, m: the pen (a 0.05 m box centred on frame 3)
@@ -90,6 +91,8 @@ pub struct Scene {
     pub trace_dot_m: f32,
     /// How much of the session's trace [`Scene::trace`] holds.
     trace_sync: TraceSync,
+    /// The ghost run's translucent arm and trace ([`crate::ghost`]).
+    pub ghost: GhostArm,
 }
 
 impl Scene {
@@ -109,6 +112,7 @@ impl Scene {
             pen_color: PEN_COLOR,
             trace_dot_m: TRACE_DOT_M,
             trace_sync: TraceSync::default(),
+            ghost: GhostArm::default(),
         };
         scene.set_pose(q);
         scene
@@ -207,6 +211,7 @@ impl Scene {
             } else {
                 &[]
             },
+            ghost: self.ghost.frame(),
             camera: self.camera,
             background: BACKGROUND,
         }

@@ -16,6 +16,7 @@ use idlab_core::{JointKind, Robot, Workspace};
 use crate::{InputError, Report};
 
 mod findings;
+mod scripts;
 
 use findings::findings;
 
@@ -29,7 +30,14 @@ radius 0.15 m, period 4 s; then computed torque on the circle at control periods
 does not know (20% of the pen's 0.1 kg). The plant is SimTwo's (g = 9.81, Coulomb friction \
 0.03 N m), the controllers' model the script's (g = 9.8, no friction); the model-based \
 controllers run every 10 ms, the PID's own period, unless the row says otherwise. Prints a \
-markdown report.")]
+markdown report.
+
+With --script FILE (repeatable) and/or --controller NAME (repeatable) it runs instead one \
+scenario (--scenario FILE, as idlab simulate's, or simulate's defaults; --robot and --duration \
+over it) under each script and each built-in controller, and prints their metrics side by side: \
+final, RMS and max error, settling time, max |u| and saturated time per joint (--json: the \
+runs' metrics as one JSON object). Each run is idlab simulate's with the same settings. A \
+script that does not compile exits 2 with FILE:LINE:COL: what.")]
 pub struct CompareArgs {
     /// Only this robot [default: both].
     #[arg(long, value_parser = PossibleValuesParser::new(["scara-horizontal", "scara-vertical"]))]
@@ -37,6 +45,18 @@ pub struct CompareArgs {
     /// Length of every run, s [default: 5 for the set point, 8 for the circle].
     #[arg(long, allow_hyphen_values = true, value_name = "S")]
     duration: Option<f64>,
+    /// A control script to compare (repeatable): one column of the side-by-side table.
+    #[arg(long, value_name = "FILE")]
+    script: Vec<String>,
+    /// A built-in controller to compare (repeatable): one column of the side-by-side table.
+    #[arg(long, value_name = "NAME", value_parser = PossibleValuesParser::new(["pid", "computed-torque", "gravity", "pd-gravity", "task-space"]))]
+    controller: Vec<String>,
+    /// The scenario of the side-by-side runs (JSON, as idlab simulate's --scenario).
+    #[arg(long, value_name = "FILE")]
+    scenario: Option<String>,
+    /// Prints the side-by-side runs' metrics as one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Default length of the set-point runs, s.
@@ -201,6 +221,9 @@ fn path_mm(row: &Row) -> Option<f64> {
 
 /// Runs the experiments and returns the report.
 pub fn run(a: &CompareArgs) -> Result<Report, InputError> {
+    if scripts::wanted(a) {
+        return scripts::run(a);
+    }
     let robots = match a.robot.as_deref() {
         Some(name) => vec![name
             .parse::<RobotPreset>()

@@ -13,6 +13,7 @@ mod input;
 mod script;
 
 use input::{reference_name, scenario};
+pub(crate) use script::load as load_script;
 
 /// Arguments of `idlab simulate`.
 #[derive(Args, Debug)]
@@ -168,6 +169,23 @@ struct Output {
     error: Option<String>,
 }
 
+/// Runs a session built from `s` under the script (if any) or `s`'s own controller: the
+/// control period and the error that stopped the run, if one did. `idlab compare --script`
+/// runs through here too, so that its numbers are `simulate`'s.
+pub(crate) fn run_session(
+    s: &idlab_core::lab::scenario::Scenario,
+    script: Option<idlab_script::Script>,
+    session: &mut idlab_core::Session,
+) -> (f64, Option<String>) {
+    match script {
+        Some(script) => (s.control_period_s, script::run(script, s, session)),
+        None => {
+            s.run_built(session);
+            (s.sample_period_s(), session.error().map(|e| e.to_string()))
+        }
+    }
+}
+
 /// Runs the command: the JSON summary, and the divergence error if the run stopped early.
 pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     let (s, provenance) = scenario(a)?;
@@ -193,13 +211,7 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
         Some(_) => String::from("script"),
         None => s.controller.kind.name().to_string(),
     };
-    let (control_period_s, error) = match script {
-        Some(script) => (s.control_period_s, script::run(script, &s, &mut session)),
-        None => {
-            s.run_built(&mut session);
-            (s.sample_period_s(), session.error().map(|e| e.to_string()))
-        }
-    };
+    let (control_period_s, error) = run_session(&s, script, &mut session);
     let m = metrics(&session);
     if let Some((file, w)) = csv.as_mut() {
         w.write_all(session.log().to_csv().as_bytes())

@@ -9,7 +9,7 @@ use crate::InputError;
 
 /// The script in `file`, compiled and checked before the run (an error is exit status 2, the
 /// message `FILE:LINE:COL: what`). What the script prints goes to stderr, one line each.
-pub(super) fn load(file: &str) -> Result<Script, InputError> {
+pub(crate) fn load(file: &str) -> Result<Script, InputError> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| InputError(format!("--script {file}: cannot read the file: {e}")))?;
     let mut script = Script::compile(file, &text).map_err(|e| InputError(e.to_string()))?;
@@ -20,7 +20,7 @@ pub(super) fn load(file: &str) -> Result<Script, InputError> {
 
 /// Runs the scenario's length with the script as the controller (wn from the scenario's
 /// controller, as the sheet's): the run's error, if it stopped.
-pub(super) fn run(script: Script, s: &Scenario, session: &mut Session) -> Option<String> {
+pub(crate) fn run(script: Script, s: &Scenario, session: &mut Session) -> Option<String> {
     let wn = s
         .controller
         .wn

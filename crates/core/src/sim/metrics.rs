@@ -39,7 +39,15 @@ pub struct Metrics {
 
 /// The metrics of everything the session's log holds.
 pub fn metrics(session: &Session) -> Metrics {
+    metrics_since(session, f64::NEG_INFINITY)
+}
+
+/// The metrics of the log's rows from time `t_from_s` on (a window of a longer run, as the
+/// page's ghost run compares); settling times stay on the session's clock, and `saturated_s`
+/// and `steps` are the whole run's.
+pub fn metrics_since(session: &Session, t_from_s: f64) -> Metrics {
     let log = session.log();
+    let rows_since = || log.rows().filter(move |r| r[0] >= t_from_s);
     let n = session.plant().dof();
     let (cq, cqd, cu, cpen) = (
         log.column(LogColumn::Q),
@@ -47,7 +55,7 @@ pub fn metrics(session: &Session) -> Metrics {
         log.column(LogColumn::U),
         log.column(LogColumn::Pen),
     );
-    let rows = log.len().max(1) as f64;
+    let rows = rows_since().count().max(1) as f64;
     let mut m = Metrics {
         final_error: vec![0.0; n],
         rms_error: vec![0.0; n],
@@ -58,7 +66,7 @@ pub fn metrics(session: &Session) -> Metrics {
         path_rms_error_m: None,
         steps: session.steps(),
     };
-    for row in log.rows() {
+    for row in rows_since() {
         for k in 0..n {
             let e = row[cq + k] - row[cqd + k];
             m.final_error[k] = e;
@@ -71,7 +79,7 @@ pub fn metrics(session: &Session) -> Metrics {
         m.rms_error[k] = sqrt(m.rms_error[k] / rows);
         let band = (SETTLING_FRACTION * m.max_abs_error[k]).max(SETTLING_FLOOR);
         let mut settled = Some(0.0);
-        let mut rows_iter = log.rows().peekable();
+        let mut rows_iter = rows_since().peekable();
         while let Some(row) = rows_iter.next() {
             if (row[cq + k] - row[cqd + k]).abs() > band {
                 // Settled from the next sample on, if there is one.

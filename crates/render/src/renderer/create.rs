@@ -77,18 +77,28 @@ impl Renderer {
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         };
-        let targets = [Some(wgpu::ColorTargetState {
-            format,
-            blend: Some(wgpu::BlendState::REPLACE),
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
+        let target = |blend| {
+            [Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(blend),
+                write_mask: wgpu::ColorWrites::ALL,
+            })]
+        };
+        let targets = target(wgpu::BlendState::REPLACE);
+        let blended = target(wgpu::BlendState::ALPHA_BLENDING);
         let multisample = wgpu::MultisampleState {
             count: sample_count,
             mask: !0,
             alpha_to_coverage_enabled: false,
         };
-        let pipeline =
-            |label, vs, fs, buffers: &[Option<wgpu::VertexBufferLayout<'_>>], cull, over: bool| {
+        // Depth as `depth(over)`, or tested but not written for a translucent pass.
+        let pipeline = |label,
+                        vs,
+                        fs,
+                        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+                        cull,
+                        over: bool,
+                        translucent: bool| {
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                     label: Some(label),
                     layout: Some(&pipeline_layout),
@@ -103,13 +113,16 @@ impl Renderer {
                         cull_mode: cull,
                         ..Default::default()
                     },
-                    depth_stencil: Some(depth(over)),
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        depth_write_enabled: Some(!over && !translucent),
+                        ..depth(over)
+                    }),
                     multisample,
                     fragment: Some(wgpu::FragmentState {
                         module: &shader,
                         entry_point: Some(fs),
                         compilation_options: Default::default(),
-                        targets: &targets,
+                        targets: if translucent { &blended } else { &targets },
                     }),
                     multiview_mask: None,
                     cache: None,
@@ -134,6 +147,16 @@ impl Renderer {
             &solid_buffers,
             Some(wgpu::Face::Back),
             false,
+            false,
+        );
+        let ghost_pipeline = pipeline(
+            "idlab ghost",
+            "vs_solid",
+            "fs_solid",
+            &solid_buffers,
+            Some(wgpu::Face::Back),
+            false,
+            true,
         );
         let axes_pipeline = pipeline(
             "idlab axes",
@@ -142,6 +165,7 @@ impl Renderer {
             &solid_buffers,
             Some(wgpu::Face::Back),
             true,
+            false,
         );
         let trace_pipeline = pipeline(
             "idlab trace",
@@ -160,6 +184,7 @@ impl Renderer {
                 }),
             ],
             None,
+            false,
             false,
         );
 
@@ -210,11 +235,6 @@ impl Renderer {
             "idlab solids",
             INITIAL_SOLIDS * (SOLID_FLOATS as u64) * 4,
         );
-        let trace = Self::vertex_buffer(
-            device,
-            "idlab trace",
-            INITIAL_TRACE * (TRACE_FLOATS as u64) * 4,
-        );
 
         Renderer {
             device: device.clone(),
@@ -224,6 +244,7 @@ impl Renderer {
             solid_pipeline,
             trace_pipeline,
             axes_pipeline,
+            ghost_pipeline,
             globals,
             bind_group,
             mesh_vertices,
@@ -234,10 +255,8 @@ impl Renderer {
             quad_indices,
             solids,
             solids_capacity: INITIAL_SOLIDS,
-            trace,
-            trace_capacity: INITIAL_TRACE,
-            trace_uploaded: 0,
-            trace_generation: u64::MAX,
+            trace: TraceBuffer::new(device, "idlab trace"),
+            ghost_trace: TraceBuffer::new(device, "idlab ghost trace"),
             targets: None,
             viewport: Viewport {
                 width: 0,

@@ -8,6 +8,9 @@ use crate::camera::Viewport;
 use crate::frame::{srgb_to_linear, Body, Frame, Rgba, Shape, TracePoint};
 
 mod create;
+mod trace;
+
+use trace::TraceBuffer;
 
 /// Depth buffer format (WebGPU and WebGL2 both render to it, multisampled too).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
@@ -39,6 +42,7 @@ pub struct Renderer {
     solid_pipeline: wgpu::RenderPipeline,
     trace_pipeline: wgpu::RenderPipeline,
     axes_pipeline: wgpu::RenderPipeline,
+    ghost_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh_vertices: wgpu::Buffer,
@@ -49,10 +53,8 @@ pub struct Renderer {
     quad_indices: wgpu::Buffer,
     solids: wgpu::Buffer,
     solids_capacity: u64,
-    trace: wgpu::Buffer,
-    trace_capacity: u64,
-    trace_uploaded: usize,
-    trace_generation: u64,
+    trace: TraceBuffer,
+    ghost_trace: TraceBuffer,
     targets: Option<Targets>,
     viewport: Viewport,
     scratch: Vec<f32>,
@@ -195,7 +197,19 @@ impl Renderer {
                 bars += 1;
             }
         }
-        let count = u64::from(cubes + cylinders + bars);
+        // The ghost's arm after everything, cubes then cylinders, drawn translucent.
+        let ghost_bodies = frame.ghost.map_or(&[][..], |g| g.bodies);
+        let mut ghost_cubes = 0u32;
+        for b in ghost_bodies.iter().filter(|b| b.shape == Shape::Box) {
+            push_solid(&mut self.scratch, &world_from_lab, b);
+            ghost_cubes += 1;
+        }
+        let mut ghost_cylinders = 0u32;
+        for b in ghost_bodies.iter().filter(|b| b.shape == Shape::Cylinder) {
+            push_solid(&mut self.scratch, &world_from_lab, b);
+            ghost_cylinders += 1;
+        }
+        let count = u64::from(cubes + cylinders + bars + ghost_cubes + ghost_cylinders);
         if count > self.solids_capacity {
             self.solids_capacity = count.next_power_of_two();
             self.solids = Self::vertex_buffer(
@@ -207,7 +221,24 @@ impl Renderer {
         to_bytes(&self.scratch, &mut self.bytes);
         self.queue.write_buffer(&self.solids, 0, &self.bytes);
 
-        self.upload_trace(frame.trace, frame.trace_generation);
+        self.trace.upload(
+            &self.device,
+            &self.queue,
+            frame.trace,
+            frame.trace_generation,
+            &mut self.scratch,
+            &mut self.bytes,
+        );
+        let (ghost_trace, ghost_generation) =
+            frame.ghost.map_or((&[][..], 0), |g| (g.trace, g.trace_generation));
+        self.ghost_trace.upload(
+            &self.device,
+            &self.queue,
+            ghost_trace,
+            ghost_generation,
+            &mut self.scratch,
+            &mut self.bytes,
+        );
 
         // The clear colour bypasses the shader's encoding: linear for sRGB targets, as given
         // (sRGB values) otherwise.
@@ -273,12 +304,31 @@ impl Renderer {
                 pass.set_vertex_buffer(1, self.solids.slice(offset..));
                 pass.draw_indexed(self.cylinder.clone(), 0, 0..cylinders);
             }
-            if self.trace_uploaded > 0 {
-                pass.set_pipeline(&self.trace_pipeline);
-                pass.set_vertex_buffer(0, self.quad.slice(..));
-                pass.set_vertex_buffer(1, self.trace.slice(..));
-                pass.set_index_buffer(self.quad_indices.slice(..), wgpu::IndexFormat::Uint16);
-                pass.draw_indexed(0..6, 0, 0..self.trace_uploaded as u32);
+            for trace in [&self.trace, &self.ghost_trace] {
+                if trace.uploaded > 0 {
+                    pass.set_pipeline(&self.trace_pipeline);
+                    pass.set_vertex_buffer(0, self.quad.slice(..));
+                    pass.set_vertex_buffer(1, trace.buffer.slice(..));
+                    pass.set_index_buffer(self.quad_indices.slice(..), wgpu::IndexFormat::Uint16);
+                    pass.draw_indexed(0..6, 0, 0..trace.uploaded as u32);
+                }
+            }
+            // The ghost: blended over what is drawn, depth-tested but not written.
+            let solid_bytes = (SOLID_FLOATS as u64) * 4;
+            let first_ghost = u64::from(cubes + cylinders + bars);
+            if ghost_cubes + ghost_cylinders > 0 {
+                pass.set_pipeline(&self.ghost_pipeline);
+                pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+                pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint16);
+                if ghost_cubes > 0 {
+                    pass.set_vertex_buffer(1, self.solids.slice(first_ghost * solid_bytes..));
+                    pass.draw_indexed(self.cube.clone(), 0, 0..ghost_cubes);
+                }
+                if ghost_cylinders > 0 {
+                    let offset = (first_ghost + u64::from(ghost_cubes)) * solid_bytes;
+                    pass.set_vertex_buffer(1, self.solids.slice(offset..));
+                    pass.draw_indexed(self.cylinder.clone(), 0, 0..ghost_cylinders);
+                }
             }
             if bars > 0 {
                 let offset = u64::from(cubes + cylinders) * (SOLID_FLOATS as u64) * 4;
@@ -292,44 +342,6 @@ impl Renderer {
         self.queue.submit([encoder.finish()]);
     }
 
-    /// Uploads only the trace points added since the last frame; everything after a clear.
-    fn upload_trace(&mut self, trace: &[TracePoint], generation: u64) {
-        let rewrite = generation != self.trace_generation || trace.len() < self.trace_uploaded;
-        let grow = trace.len() as u64 > self.trace_capacity;
-        if grow {
-            self.trace_capacity = (trace.len() as u64).next_power_of_two();
-            self.trace = Self::vertex_buffer(
-                &self.device,
-                "idlab trace",
-                self.trace_capacity * (TRACE_FLOATS as u64) * 4,
-            );
-        }
-        let from = if rewrite || grow {
-            0
-        } else {
-            self.trace_uploaded
-        };
-        self.trace_generation = generation;
-        if from == trace.len() {
-            self.trace_uploaded = trace.len();
-            return;
-        }
-        self.scratch.clear();
-        for p in &trace[from..] {
-            self.scratch.extend_from_slice(&[
-                p.x,
-                p.y,
-                srgb_to_linear(p.rgb[0]),
-                srgb_to_linear(p.rgb[1]),
-                srgb_to_linear(p.rgb[2]),
-            ]);
-        }
-        to_bytes(&self.scratch, &mut self.bytes);
-        // Writes must be multiples of 4 bytes at 4-byte offsets: each point is 20 bytes.
-        self.queue
-            .write_buffer(&self.trace, (from * TRACE_FLOATS * 4) as u64, &self.bytes);
-        self.trace_uploaded = trace.len();
-    }
 }
 
 fn push_solid(out: &mut Vec<f32>, world_from_lab: &Matrix4<f32>, b: &Body) {
