@@ -9,8 +9,10 @@
 //! at rest, on the main run's clock from then on. A ghost script that fails stops the ghost alone;
 //! its message is kept and the main run goes on.
 
-use idlab_core::lab::scenario::{ControllerKind, ReferenceSpec, RobotPreset, Scenario};
-use idlab_core::lab::{Lab, Mode, LOG_CAPACITY};
+use idlab_core::lab::scenario::{
+    ControllerKind, ControllerSpec, GainSet, ReferenceSpec, RobotPreset, Scenario,
+};
+use idlab_core::lab::{Lab, Mode, PidSetting, LOG_CAPACITY};
 use idlab_core::scara_ik::Elbow;
 use idlab_core::sim::metrics::{metrics, metrics_since, Metrics};
 use idlab_core::{Orientation, Session};
@@ -159,9 +161,13 @@ impl Ghost {
             },
             plant: lab.plant_options(),
             exact_model: false,
-            controller: idlab_core::lab::scenario::ControllerSpec {
+            controller: ControllerSpec {
                 kind,
                 wn: Some(lab.active().wn.to_vec()),
+                gains: match lab.pid_setting() {
+                    PidSetting::Simtwo => GainSet::Simtwo,
+                    PidSetting::CriticallyDamped => GainSet::CriticallyDamped,
+                },
                 ..Default::default()
             },
             reference: ReferenceSpec::Target(lab.active().setpoint),

@@ -60,7 +60,8 @@ fn the_ghosts_metrics_are_simulates_for_the_same_settings() {
         type_into(Cell::SetPoint(idlab_core::lab::Axis::Y), "0.3");
         click(Button::IdToggle);
         compare_with(value);
-        run(&m.page, 1.5);
+        // idlab.step refreshes the page (the sheet, the script's status, the ghost's table).
+        api("step", &[1.5.into()]).expect("step(1.5)");
         let page = m.page.borrow();
         let lab = &page.lab;
         // `idlab simulate` with these settings (--scenario of Ghost::scenario, 1.5 s).
@@ -97,13 +98,16 @@ fn the_ghosts_metrics_are_simulates_for_the_same_settings() {
         ] {
             assert_eq!(&numbers(&ghost, &["ghost", key]), values, "{value}: {key}");
         }
-        // The table shows the same numbers, to its digits.
+        // The table shows the same numbers, to its digits: its cells are (this run, ghost)
+        // per metric row, the RMS error's second.
         let shown = table_cells(Output::CompareMetrics);
-        let rms = ghost_table::num(want.rms_error[0].to_degrees());
-        assert!(
-            shown.iter().any(|c| c.starts_with(&rms)),
-            "{value}: {rms} not in {shown:?}"
-        );
+        let rms: Vec<String> = (0..3)
+            .map(|k| {
+                let v = want.rms_error[k];
+                ghost_table::num(if k < 2 { v.to_degrees() } else { v * 1e3 })
+            })
+            .collect();
+        assert_eq!(shown.get(3), Some(&rms.join(", ")), "{value}: {shown:?}");
     }
 }
 

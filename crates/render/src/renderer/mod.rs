@@ -5,7 +5,7 @@ use std::ops::Range;
 use nalgebra::{Matrix4, Vector3};
 
 use crate::camera::Viewport;
-use crate::frame::{srgb_to_linear, Body, Frame, Rgba, Shape, TracePoint};
+use crate::frame::{srgb_to_linear, Body, Frame, Rgba, Shape};
 
 mod create;
 mod trace;
