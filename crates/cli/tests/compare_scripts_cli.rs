@@ -85,7 +85,9 @@ fn cell_numbers(cell: &str) -> Vec<Option<(f64, f64)>> {
             if s == "-" {
                 return None;
             }
-            let x: f64 = s.parse().unwrap_or_else(|_| panic!("{s:?} is not a number"));
+            let x: f64 = s
+                .parse()
+                .unwrap_or_else(|_| panic!("{s:?} is not a number"));
             let half = match s.split_once('e') {
                 Some((m, e)) => {
                     let decimals = m.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
@@ -111,7 +113,11 @@ fn the_tables_numbers_are_simulates_to_the_digits_shown() {
     let text = String::from_utf8(out.stdout).unwrap();
     let sims: Vec<Value> = cols.iter().map(|c| simulate(file.path(), c)).collect();
     // Revolute, revolute, prismatic: deg, deg, mm for the errors.
-    let units = [180.0 / std::f64::consts::PI, 180.0 / std::f64::consts::PI, 1e3];
+    let units = [
+        180.0 / std::f64::consts::PI,
+        180.0 / std::f64::consts::PI,
+        1e3,
+    ];
     let rows = [
         ("final error", "final_error", true),
         ("RMS error", "rms_error", true),
@@ -136,7 +142,10 @@ fn the_tables_numbers_are_simulates_to_the_digits_shown() {
                     (None, None) => {}
                     (Some((x, half)), Some(w)) => {
                         let w = if angles { w * units[k] } else { w };
-                        assert!((x - w).abs() <= *half, "{name}[{k}]: table {x}, simulate {w}");
+                        assert!(
+                            (x - w).abs() <= *half,
+                            "{name}[{k}]: table {x}, simulate {w}"
+                        );
                     }
                     _ => panic!("{name}[{k}]: table {cell:?}, simulate {w}"),
                 }
@@ -173,7 +182,13 @@ fn a_bad_script_names_file_line_col_and_exits_2_before_any_run() {
         line.starts_with(&format!("idlab: {}:3:1: ", script.path())),
         "{line}"
     );
-    let line = bad(&["compare", "--script", "/nonexistent/a.rhai", "--controller", "pid"]);
+    let line = bad(&[
+        "compare",
+        "--script",
+        "/nonexistent/a.rhai",
+        "--controller",
+        "pid",
+    ]);
     assert_names(&line, &["--script /nonexistent/a.rhai", "cannot read"]);
     assert_names(&bad(&["compare", "--json"]), &["--script", "--controller"]);
     assert_names(

@@ -214,7 +214,12 @@ impl Columns {
     /// After [`Columns::fill`]: the ghost series from the ghost run's `log`, whose t = 0 is
     /// the main run's `t0_s`: at each main row, the ghost's newest sample at or before that
     /// time (a gap before the ghost started or past its last sample).
-    pub fn fill_ghost(&mut self, spec: &ChartSpec, ghost: Option<(&Log, f64)>, kinds: &[JointKind]) {
+    pub fn fill_ghost(
+        &mut self,
+        spec: &ChartSpec,
+        ghost: Option<(&Log, f64)>,
+        kinds: &[JointKind],
+    ) {
         let rows = self.rows;
         let Some((log, t0_s)) = ghost else {
             return;
@@ -226,7 +231,11 @@ impl Columns {
             log.column(LogColumn::QDesired),
         );
         let len = log.len();
-        let last_t = if len > 0 { log.row(len - 1)[tc] } else { f64::NEG_INFINITY };
+        let last_t = if len > 0 {
+            log.row(len - 1)[tc]
+        } else {
+            f64::NEG_INFINITY
+        };
         for r in 0..rows {
             let t = self.values[r] - t0_s;
             // The newest ghost row at or before t (1 us of slack for the clocks' round-off).

@@ -211,14 +211,15 @@ impl Ghost {
             }
         };
         let script = match controller {
-            GhostController::Script { text, .. } => match Script::compile(GHOST_SCRIPT_NAME, text)
-            {
-                Ok(script) => Some(ScriptRunner::new(script, &session, &lab.active().wn)),
-                Err(e) => {
-                    self.error = Some(e.to_string());
-                    return;
+            GhostController::Script { text, .. } => {
+                match Script::compile(GHOST_SCRIPT_NAME, text) {
+                    Ok(script) => Some(ScriptRunner::new(script, &session, &lab.active().wn)),
+                    Err(e) => {
+                        self.error = Some(e.to_string());
+                        return;
+                    }
                 }
-            },
+            }
             _ => None,
         };
         self.run = Some(Run {

@@ -123,7 +123,9 @@ fn reset_restarts_the_ghost_and_none_removes_it() {
     assert_eq!(t.as_f64(), Some(0.0), "the ghost restarted with the run");
     compare_with("none");
     let ghost = ghost_state();
-    assert!(js_sys::Reflect::get(&ghost, &"controller".into()).unwrap().is_null());
+    assert!(js_sys::Reflect::get(&ghost, &"controller".into())
+        .unwrap()
+        .is_null());
     assert!(text(Output::CompareMetrics).contains("No ghost run"));
 }
 
@@ -133,7 +135,10 @@ fn a_broken_ghost_script_names_its_line_and_the_run_goes_on() {
     click(Button::IdToggle);
     api(
         "compareWith",
-        &["mine.rhai".into(), "fn control(s) {\n    s.phi +\n}\n".into()],
+        &[
+            "mine.rhai".into(),
+            "fn control(s) {\n    s.phi +\n}\n".into(),
+        ],
     )
     .expect("compareWith with a script");
     let error = js_sys::Reflect::get(&ghost_state(), &"error".into())
@@ -143,14 +148,20 @@ fn a_broken_ghost_script_names_its_line_and_the_run_goes_on() {
     assert!(error.starts_with("ghost.rhai:3:"), "{error}");
     assert!(text(Output::CompareMetrics).contains("ghost.rhai:3:"));
     run(&m.page, 0.2);
-    assert!(m.page.borrow().lab.session().t_s() > 0.19, "the main run goes on");
+    assert!(
+        m.page.borrow().lab.session().t_s() > 0.19,
+        "the main run goes on"
+    );
     assert!(api("compareWith", &["no-such".into()]).is_err());
 }
 
 /// Raw 8-bit sRGB channels at a pixel (the shader writes encoded values, and blends them).
 fn raw(data: &[u8], [x, y]: [f32; 2]) -> [f32; 3] {
     let (x, y) = (x.floor() as usize, y.floor() as usize);
-    assert!(x < WIDTH as usize && y < HEIGHT as usize, "({x}, {y}) outside");
+    assert!(
+        x < WIDTH as usize && y < HEIGHT as usize,
+        "({x}, {y}) outside"
+    );
     let i = (y * WIDTH as usize + x) * 4;
     [0, 1, 2].map(|c| f32::from(data[i + c]) / 255.0)
 }

@@ -29,7 +29,11 @@ fn select(document: &Document) -> Result<HtmlSelectElement, String> {
 }
 
 /// Adds the shipped scripts to the menu, before its "file" option.
-fn fill(document: &Document, select: &HtmlSelectElement, hide_solution: bool) -> Result<(), String> {
+fn fill(
+    document: &Document,
+    select: &HtmlSelectElement,
+    hide_solution: bool,
+) -> Result<(), String> {
     let file = file_option(select);
     for example in examples::offered(hide_solution) {
         let option = document
@@ -51,12 +55,14 @@ pub fn choose(document: &Document, page: &mut Page, value: &str) -> Result<(), S
     let hide_solution = hide_solution();
     let controller = match value {
         NONE => None,
-        other => Some(GhostController::from_value(other, hide_solution).ok_or_else(|| {
-            format!(
-                "compare with {other:?}: expected none, pid, computed-torque or example:<id> \
+        other => Some(
+            GhostController::from_value(other, hide_solution).ok_or_else(|| {
+                format!(
+                    "compare with {other:?}: expected none, pid, computed-torque or example:<id> \
                  of a shipped script"
-            )
-        })?),
+                )
+            })?,
+        ),
     };
     page.ghost.choose(controller, &page.lab);
     if let Ok(select) = select(document) {
@@ -169,7 +175,10 @@ pub fn show(document: &Document, page: &Page) {
     };
     let ghost = &page.ghost;
     let Some(controller) = ghost.controller() else {
-        row(&["No ghost run: choose a controller to compare with."], true);
+        row(
+            &["No ghost run: choose a controller to compare with."],
+            true,
+        );
         return;
     };
     if let Some(e) = ghost.error() {
@@ -183,7 +192,14 @@ pub fn show(document: &Document, page: &Page) {
     };
     let kinds = charts::kinds(&page.lab);
     let title = format!("over {:.2} s", compared.t_s);
-    row(&[&title, "this run", &format!("ghost: {}", controller.label())], true);
+    row(
+        &[
+            &title,
+            "this run",
+            &format!("ghost: {}", controller.label()),
+        ],
+        true,
+    );
     for cells in ghost_table::rows(&compared, &kinds) {
         let [a, b, c] = &cells;
         row(&[a, b, c], false);

@@ -98,7 +98,11 @@ mod tests {
         lab.advance(1.0).unwrap();
         ghost.follow(&lab);
         let c = ghost.compared(&lab).unwrap();
-        let kinds = [JointKind::Revolute, JointKind::Revolute, JointKind::Prismatic];
+        let kinds = [
+            JointKind::Revolute,
+            JointKind::Revolute,
+            JointKind::Prismatic,
+        ];
         let rows = rows(&c, &kinds);
         assert_eq!(rows.len(), ROWS.len());
         let rms: Vec<f64> = rows[1][2].split(", ").map(|s| s.parse().unwrap()).collect();
@@ -108,7 +112,10 @@ mod tests {
             c.ghost.rms_error[2] * 1e3,
         ];
         for (got, want) in rms.iter().zip(want) {
-            assert!((got - want).abs() <= 0.005 * want.abs() + 1e-9, "{got} {want}");
+            assert!(
+                (got - want).abs() <= 0.005 * want.abs() + 1e-9,
+                "{got} {want}"
+            );
         }
         assert_eq!(rows[4][1], joints(&kinds, &some(&c.main.max_abs_u), false));
     }

@@ -41,7 +41,10 @@ fn simulate(lab: &Lab, kind: ControllerKind, q0: &[f64], duration_s: f64) -> Sce
 fn the_ghosts_metrics_are_simulates_for_the_built_in_controllers() {
     for (controller, kind) in [
         (GhostController::Pid, ControllerKind::Pid),
-        (GhostController::ComputedTorque, ControllerKind::ComputedTorque),
+        (
+            GhostController::ComputedTorque,
+            ControllerKind::ComputedTorque,
+        ),
     ] {
         let mut lab = lab_with_id_on();
         let mut ghost = Ghost::default();
@@ -88,7 +91,10 @@ fn the_main_columns_window_starts_with_the_ghost() {
     ghost.choose(Some(GhostController::Pid), &lab);
     advance(&mut lab, &mut ghost, 1000);
     let c = ghost.compared(&lab).unwrap();
-    assert_eq!(c.main.steps, 1000, "the main run's steps since the ghost started");
+    assert_eq!(
+        c.main.steps, 1000,
+        "the main run's steps since the ghost started"
+    );
     assert_eq!(c.ghost.steps, 1000);
     // The main run's window holds only its rows from t = 0.5 s: its largest error is below the
     // whole run's (the set-point step was at t = 0).
@@ -151,13 +157,19 @@ fn a_broken_ghost_script_leaves_no_ghost_and_names_its_line() {
     assert!(ghost.error().is_none(), "{:?}", ghost.error());
     advance(&mut lab, &mut ghost, 500);
     let e = ghost.error().unwrap_or_default().to_string();
-    assert!(e.contains("ghost stopped") && e.contains("ghost.rhai:2:"), "{e}");
+    assert!(
+        e.contains("ghost stopped") && e.contains("ghost.rhai:2:"),
+        "{e}"
+    );
     assert!(ghost.session().unwrap().steps() < 500);
 }
 
 #[test]
 fn the_select_values_round_trip() {
-    assert_eq!(GhostController::from_value("pid", false), Some(GhostController::Pid));
+    assert_eq!(
+        GhostController::from_value("pid", false),
+        Some(GhostController::Pid)
+    );
     assert_eq!(GhostController::Pid.value(), "pid");
     assert_eq!(GhostController::ComputedTorque.value(), "computed-torque");
     assert!(GhostController::from_value("none", false).is_none());

@@ -183,7 +183,9 @@ fn table(s: &Scenario, runs: &[Run]) -> String {
         ("final error", |r| (some(&r.metrics.final_error), true)),
         ("RMS error", |r| (some(&r.metrics.rms_error), true)),
         ("max error", |r| (some(&r.metrics.max_abs_error), true)),
-        ("settling (s)", |r| (r.metrics.settling_time_s.clone(), false)),
+        ("settling (s)", |r| {
+            (r.metrics.settling_time_s.clone(), false)
+        }),
         ("max \\|u\\|", |r| (some(&r.metrics.max_abs_u), false)),
         ("saturated (s)", |r| (some(&r.metrics.saturated_s), false)),
     ];
@@ -200,12 +202,21 @@ fn table(s: &Scenario, runs: &[Run]) -> String {
     if runs.iter().any(|r| r.metrics.path_rms_error_m.is_some()) {
         let cells: Vec<String> = runs
             .iter()
-            .map(|r| r.metrics.path_rms_error_m.map_or("-".into(), |m| num(m * 1e3)))
+            .map(|r| {
+                r.metrics
+                    .path_rms_error_m
+                    .map_or("-".into(), |m| num(m * 1e3))
+            })
             .collect();
         let _ = writeln!(out, "| path RMS (mm) | {} |", cells.join(" | "));
     }
     for r in runs.iter().filter(|r| r.error.is_some()) {
-        let _ = writeln!(out, "\n{} stopped: {}", r.label, r.error.as_deref().unwrap_or(""));
+        let _ = writeln!(
+            out,
+            "\n{} stopped: {}",
+            r.label,
+            r.error.as_deref().unwrap_or("")
+        );
     }
     out
 }

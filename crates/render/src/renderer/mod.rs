@@ -229,8 +229,9 @@ impl Renderer {
             &mut self.scratch,
             &mut self.bytes,
         );
-        let (ghost_trace, ghost_generation) =
-            frame.ghost.map_or((&[][..], 0), |g| (g.trace, g.trace_generation));
+        let (ghost_trace, ghost_generation) = frame
+            .ghost
+            .map_or((&[][..], 0), |g| (g.trace, g.trace_generation));
         self.ghost_trace.upload(
             &self.device,
             &self.queue,
@@ -341,7 +342,6 @@ impl Renderer {
         }
         self.queue.submit([encoder.finish()]);
     }
-
 }
 
 fn push_solid(out: &mut Vec<f32>, world_from_lab: &Matrix4<f32>, b: &Body) {
