@@ -31,7 +31,12 @@ pub enum GhostController {
     /// The built-in computed torque (the model's, wn in force).
     ComputedTorque,
     /// A control script: a shipped example's id or an uploaded file's name, and its text.
-    Script { name: String, text: String },
+    Script {
+        /// A shipped example's id or the file's name.
+        name: String,
+        /// The script.
+        text: String,
+    },
 }
 
 impl GhostController {
@@ -105,7 +110,8 @@ pub struct Ghost {
 }
 
 /// The main run's and the ghost's metrics over the same window (the ghost's run).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(target_arch = "wasm32", derive(serde::Serialize))]
 pub struct Compared {
     /// The main run's, from the ghost's start.
     pub main: Metrics,
