@@ -4,7 +4,9 @@
 //! broken uploaded script names its line; and the ghost arm is drawn translucent: over the table
 //! its pixels are the blend, at its alpha, of what is behind it and of the same arm drawn opaque.
 
-use idlab_core::lab::scenario::ControllerKind;
+use idlab_core::lab::scenario::{
+    ControllerKind, ControllerSpec, ReferenceSpec, RobotPreset, Scenario,
+};
 use idlab_core::lab::{Button, Cell, Joint};
 use idlab_core::sim::metrics::metrics;
 use idlab_core::{presets, Orientation};
@@ -16,7 +18,6 @@ use web_sys::HtmlSelectElement;
 
 use crate::browser_tests::{render_pixels, HEIGHT, WIDTH};
 use crate::examples;
-use crate::ghost::Ghost;
 use crate::ghost_scene::GHOST_COLOR;
 use crate::ghost_table;
 use crate::gpu::Want;
@@ -55,24 +56,31 @@ fn numbers(v: &JsValue, path: &[&str]) -> Vec<f64> {
 #[wasm_bindgen_test]
 fn the_ghosts_metrics_are_simulates_for_the_same_settings() {
     for value in ["pid", "computed-torque", "example:pd_gravity"] {
-        let m = mounted();
+        let _page = mounted();
         type_into(Cell::Wn(Joint::J2), "7");
         type_into(Cell::SetPoint(idlab_core::lab::Axis::Y), "0.3");
         click(Button::IdToggle);
         compare_with(value);
         // idlab.step refreshes the page (the sheet, the script's status, the ghost's table).
         api("step", &[1.5.into()]).expect("step(1.5)");
-        let page = m.page.borrow();
-        let lab = &page.lab;
-        // `idlab simulate` with these settings (--scenario of Ghost::scenario, 1.5 s).
         let kind = if value == "pid" {
             ControllerKind::Pid
         } else {
             ControllerKind::ComputedTorque
         };
-        let s = idlab_core::lab::scenario::Scenario {
+        // `idlab simulate --robot scara-horizontal --wn 5,7,5 --target 0.6,0.3,0
+        // --control-period 0.04 --duration 1.5` (and --controller or --script), written out.
+        let s = Scenario {
+            robot: RobotPreset::ScaraHorizontal,
+            controller: ControllerSpec {
+                kind,
+                wn: Some(vec![5.0, 7.0, 5.0]),
+                ..ControllerSpec::default()
+            },
+            reference: ReferenceSpec::Target([0.6, 0.3, 0.0]),
+            control_period_s: 0.04,
             duration_s: 1.5,
-            ..Ghost::scenario(lab, kind, &[0.0; 3])
+            ..Scenario::default()
         };
         let want = match value.strip_prefix("example:") {
             None => metrics(&s.run().expect("the scenario runs")),
@@ -80,12 +88,11 @@ fn the_ghosts_metrics_are_simulates_for_the_same_settings() {
                 let mut session = s.build().expect("the scenario builds");
                 let text = examples::find(id, false).expect("shipped").text;
                 let script = Script::compile("x.rhai", text).expect("compiles");
-                let mut runner = ScriptRunner::new(script, &session, &lab.active().wn);
+                let mut runner = ScriptRunner::new(script, &session, &[5.0, 7.0, 5.0]);
                 runner.run_for(&mut session, 1.5).expect("runs");
                 metrics(&session)
             }
         };
-        drop(page);
         let ghost = ghost_state();
         let controller = js_sys::Reflect::get(&ghost, &"controller".into()).unwrap();
         assert_eq!(controller.as_string().as_deref(), Some(value));

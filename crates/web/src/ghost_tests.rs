@@ -29,11 +29,23 @@ fn advance(lab: &mut Lab, ghost: &mut Ghost, total_steps: u64) {
     }
 }
 
-/// What `idlab simulate` runs for the ghost's settings over `duration_s`.
-fn simulate(lab: &Lab, kind: ControllerKind, q0: &[f64], duration_s: f64) -> Scenario {
+/// What `idlab simulate --robot scara-horizontal --wn 6,5,5 --control-period 0.04 --duration D`
+/// (and `--controller`) runs: the settings of [`lab_with_id_on`], written out here, not read
+/// back through [`Ghost::scenario`].
+fn simulate(_lab: &Lab, kind: ControllerKind, q0: &[f64], duration_s: f64) -> Scenario {
+    use idlab_core::lab::scenario::ControllerSpec;
     Scenario {
+        robot: RobotPreset::ScaraHorizontal,
+        controller: ControllerSpec {
+            kind,
+            wn: Some(vec![6.0, 5.0, 5.0]),
+            ..ControllerSpec::default()
+        },
+        reference: ReferenceSpec::Target([0.6, 0.4, 0.0]),
+        control_period_s: 0.04,
+        q0: q0.to_vec(),
         duration_s,
-        ..Ghost::scenario(lab, kind, q0)
+        ..Scenario::default()
     }
 }
 
