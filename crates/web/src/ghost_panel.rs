@@ -39,9 +39,11 @@ fn fill(
         let option = document
             .create_element("option")
             .map_err(|_| "cannot make an option")?;
-        dom::set_attribute(&option, "value", Some(&format!("example:{}", example.id)));
-        option.set_text_content(Some(&format!("Script: {}", example.label)));
-        let before: Option<&web_sys::Node> = file.as_ref().map(|f| f.as_ref());
+        let value = format!("example:{}", example.id);
+        dom::set_attribute(&option, "value", Some(value.as_str()));
+        let label = format!("Script: {}", example.label);
+        option.set_text_content(Some(label.as_str()));
+        let before: Option<&web_sys::Node> = file.as_ref().map(|f| &**f);
         select
             .insert_before(&option, before)
             .map_err(|_| "cannot fill #compare-with")?;
@@ -83,7 +85,8 @@ pub fn choose_script(document: &Document, page: &mut Page, name: &str, text: &st
     );
     if let Ok(select) = select(document) {
         if let Some(option) = file_option(&select) {
-            option.set_text_content(Some(&format!("Your file: {name}")));
+            let label = format!("Your file: {name}");
+            option.set_text_content(Some(label.as_str()));
             dom::set_attribute(&option, "hidden", None);
         }
         select.set_value(FILE);
@@ -182,7 +185,8 @@ pub fn show(document: &Document, page: &Page) {
         return;
     };
     if let Some(e) = ghost.error() {
-        row(&[&format!("Ghost ({}): {e}", controller.label())], true);
+        let message = format!("Ghost ({}): {e}", controller.label());
+        row(&[message.as_str()], true);
         dom::set_attribute(&table, "data-error", Some(e));
     } else {
         dom::set_attribute(&table, "data-error", None);
@@ -192,16 +196,10 @@ pub fn show(document: &Document, page: &Page) {
     };
     let kinds = charts::kinds(&page.lab);
     let title = format!("over {:.2} s", compared.t_s);
-    row(
-        &[
-            &title,
-            "this run",
-            &format!("ghost: {}", controller.label()),
-        ],
-        true,
-    );
+    let label = format!("ghost: {}", controller.label());
+    row(&[title.as_str(), "this run", label.as_str()], true);
     for cells in ghost_table::rows(&compared, &kinds) {
         let [a, b, c] = &cells;
-        row(&[a, b, c], false);
+        row(&[a.as_str(), b.as_str(), c.as_str()], false);
     }
 }
