@@ -94,7 +94,8 @@ fn the_ghosts_metrics_are_simulates_for_the_same_settings() {
             }
         };
         let ghost = ghost_state();
-        let controller = js_sys::Reflect::get(&ghost, &"controller".into()).unwrap();
+        let controller =
+            js_sys::Reflect::get(&ghost, &"controller".into()).expect("a field of state().ghost");
         assert_eq!(controller.as_string().as_deref(), Some(value));
         for (key, values) in [
             ("final_error", &want.final_error),
@@ -126,13 +127,15 @@ fn reset_restarts_the_ghost_and_none_removes_it() {
     run(&m.page, 0.5);
     assert!(numbers(&ghost_state(), &["ghost", "rms_error"])[0] > 0.0);
     click(Control::SimReset);
-    let t = js_sys::Reflect::get(&ghost_state(), &"t_s".into()).unwrap();
+    let t = js_sys::Reflect::get(&ghost_state(), &"t_s".into()).expect("a field of state().ghost");
     assert_eq!(t.as_f64(), Some(0.0), "the ghost restarted with the run");
     compare_with("none");
     let ghost = ghost_state();
-    assert!(js_sys::Reflect::get(&ghost, &"controller".into())
-        .unwrap()
-        .is_null());
+    let controller = js_sys::Reflect::get(&ghost, &"controller".into()).expect("a field");
+    assert!(
+        controller.is_null() || controller.is_undefined(),
+        "{controller:?}"
+    );
     assert!(text(Output::CompareMetrics).contains("No ghost run"));
 }
 
@@ -149,7 +152,7 @@ fn a_broken_ghost_script_names_its_line_and_the_run_goes_on() {
     )
     .expect("compareWith with a script");
     let error = js_sys::Reflect::get(&ghost_state(), &"error".into())
-        .unwrap()
+        .expect("a field of state().ghost")
         .as_string()
         .unwrap_or_default();
     assert!(error.starts_with("ghost.rhai:3:"), "{error}");

@@ -43,7 +43,7 @@ fn fill(
         dom::set_attribute(&option, "value", Some(value.as_str()));
         let label = format!("Script: {}", example.label);
         option.set_text_content(Some(label.as_str()));
-        let before: Option<&web_sys::Node> = file.as_ref().map(|f| &**f);
+        let before: Option<&web_sys::Node> = file.as_deref();
         select
             .insert_before(&option, before)
             .map_err(|_| "cannot fill #compare-with")?;
