@@ -141,6 +141,11 @@ pub enum Control {
     ScriptUpload,
     /// An instructor's guide file (an `<input type="file">`).
     GuideUpload,
+    /// The ghost run's controller (a `<select>`: none, the joint PIDs, the built-in computed
+    /// torque, a shipped script, an uploaded one).
+    CompareWith,
+    /// A `.rhai` file as the ghost run's controller (an `<input type="file">`).
+    CompareUpload,
 }
 
 /// An element the page writes into.
@@ -201,6 +206,8 @@ pub enum Output {
     GuideWatch,
     /// The guide's status line (a refused guide file's message).
     GuideStatus,
+    /// The ghost run's metrics beside the page's run (a table), or why there is none.
+    CompareMetrics,
 }
 
 /// A structural element of the page.
@@ -234,6 +241,8 @@ pub enum Region {
     GuideChecks,
     /// The "Equations" panel: M, C, phi and B in closed form beside the core's numbers.
     Equations,
+    /// The ghost run's panel ("Compare with").
+    PanelCompare,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -261,7 +270,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    17,
+    19,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -280,13 +289,15 @@ page_ids!(
         (Control::ScriptDownload, "script-download"),
         (Control::ScriptUpload, "script-upload"),
         (Control::GuideUpload, "guide-upload"),
+        (Control::CompareWith, "compare-with"),
+        (Control::CompareUpload, "compare-upload"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    43,
+    44,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -331,13 +342,14 @@ page_ids!(
         (Output::GuideDo, "guide-do"),
         (Output::GuideWatch, "guide-watch"),
         (Output::GuideStatus, "guide-status"),
+        (Output::CompareMetrics, "compare-metrics"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    14,
+    15,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -353,6 +365,7 @@ page_ids!(
         (Region::GuideSteps, "guide-steps"),
         (Region::GuideChecks, "guide-checks"),
         (Region::Equations, "equations"),
+        (Region::PanelCompare, "panel-compare"),
     ]
 );
 

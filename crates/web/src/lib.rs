@@ -28,6 +28,9 @@ pub mod equations_tex;
 pub mod examples;
 pub mod format;
 pub mod frames;
+pub mod ghost;
+pub mod ghost_scene;
+pub mod ghost_table;
 pub mod gpu;
 pub mod guide_live;
 pub mod ids;
@@ -58,6 +61,8 @@ pub mod equations;
 #[cfg(target_arch = "wasm32")]
 pub mod equations_typeset;
 #[cfg(target_arch = "wasm32")]
+pub mod ghost_panel;
+#[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
 pub mod outputs;
@@ -83,6 +88,8 @@ mod browser_tests;
 mod guide_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod equations_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod ghost_browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
