@@ -3,7 +3,9 @@
 use std::time::Instant;
 
 use crate::run;
-use crate::{browser_tests, charts_check, csp, editor_check, layers, page, screenshot, tools};
+use crate::{
+    browser_tests, charts_check, csp, editor_check, layers, link_check, page, screenshot, tools,
+};
 
 /// One stage of `cargo xtask test`: its name and what it runs.
 type Stage = (&'static str, Box<dyn Fn() -> Result<(), ()>>);
@@ -106,6 +108,10 @@ fn stages() -> Vec<Stage> {
             "control script editor (typed into the served page)",
             Box::new(editor_check::check),
         ),
+        (
+            "links (reopened in a fresh profile, bad ones refused)",
+            Box::new(link_check::check),
+        ),
     ]
 }
 
@@ -172,6 +178,7 @@ mod tests {
                 "CSP (a planted inline script is blocked)",
                 "charts (legend, hover, zoom on the served page)",
                 "control script editor (typed into the served page)",
+                "links (reopened in a fresh profile, bad ones refused)",
             ]
         );
     }

@@ -25,6 +25,9 @@
 //! - `editor`: the served `dist/`'s control script panel with CodeMirror: a script typed in
 //!   and applied drives the arm; broken ones mark their line; the text survives a reload
 //!   ([`editor_check`]).
+//! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
+//!   fresh browser profile; changed, truncated and newer links are refused with a message
+//!   ([`link_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -39,6 +42,7 @@ mod editor_check;
 mod fuzz;
 mod js;
 mod layers;
+mod link_check;
 mod page;
 mod screenshot;
 mod serve;
@@ -63,14 +67,15 @@ fn main() -> ExitCode {
         "csp" => csp::planted_inline_script_is_blocked(),
         "charts" => charts_check::charts(),
         "editor" => editor_check::check(),
+        "link" => link_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|link>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts or editor");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor or link");
             Err(())
         }
     };

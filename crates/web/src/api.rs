@@ -10,6 +10,7 @@
 //! idlab.exportLog();           // the CSV text
 //! idlab.setScript("fn control(s) { s.phi }");  document.getElementById("script-apply").click();
 //! idlab.state().script;        // { status: "off" | "running" | "error", message, line, col }
+//! const url = idlab.link();    // ...#lab=v1.<data>: reopens this lab (idlab.openLink(url) too)
 //! ```
 
 use std::cell::RefCell;
@@ -21,9 +22,12 @@ use wasm_bindgen::prelude::*;
 
 use crate::dom;
 use crate::format::without_position;
+use crate::link::LinkState;
+use crate::link_restore;
 use crate::outputs;
 use crate::page::Page;
 use crate::script_panel;
+use crate::share;
 use crate::sheet;
 
 /// Longest step one call may ask for, s of simulated time.
@@ -49,6 +53,22 @@ struct Snapshot<'a> {
     trace_points: usize,
     log_rows: usize,
     script: ScriptSnapshot<'a>,
+    /// What a link of the page carries now (`idlab.link()`'s content).
+    setup: LinkState,
+}
+
+/// A value of a link that was not applied (`idlab.openLink`'s report).
+#[derive(serde::Serialize)]
+struct Refusal<'a> {
+    cell: &'a str,
+    message: &'a str,
+}
+
+/// What `idlab.openLink` returns.
+#[derive(serde::Serialize)]
+struct LinkReport<'a> {
+    refused: Vec<Refusal<'a>>,
+    ignored: &'a [String],
 }
 
 /// The script handle installed as `window.idlab`.
@@ -75,8 +95,10 @@ impl ScriptApi {
     /// `running`, `stopped`, `cells`, `trace_points`, `log_rows` and `script` (`{ status:
     /// "off" | "running" | "error", message, line, col }`).
     pub fn state(&self) -> Result<JsValue, JsError> {
+        let editor = script_panel::text(&document()?);
         let mut page = self.page.borrow_mut();
         let readouts = page.lab.readouts();
+        let setup = link_restore::capture(&page, Some(&editor));
         let status = page.script.status();
         let snapshot = Snapshot {
             readouts,
@@ -91,6 +113,7 @@ impl ScriptApi {
                 line: status.line,
                 col: status.col,
             },
+            setup,
         };
         // Plain objects (not Maps), as scripts expect.
         serde::Serialize::serialize(
@@ -176,6 +199,38 @@ impl ScriptApi {
         outputs::show_kinematics(&document, &page.lab);
         outputs::refresh_now(&document, &mut page);
         Ok(())
+    }
+
+    /// The link that reopens the lab as it is now: the page's address with
+    /// `#lab=v1.<data>` (cells, switches, RotUp, ID, the script, the camera, the page's
+    /// settings; `state().setup` shows what it holds).
+    pub fn link(&self) -> Result<String, JsError> {
+        share::link_url(&document()?, &self.page.borrow()).map_err(|e| JsError::new(&e))
+    }
+
+    /// Opens a link (the whole address, its `#lab=...` fragment, or what follows `lab=`) as
+    /// the page does at start-up; returns `{ refused: [{ cell, message }], ignored: [..] }`,
+    /// or throws why the link cannot be read (the page then stays as it is).
+    #[wasm_bindgen(js_name = openLink)]
+    pub fn open_link(&self, link: &str) -> Result<JsValue, JsError> {
+        let fragment = link.split_once('#').map_or(link, |(_, f)| f);
+        let value = crate::link::find(fragment).unwrap_or(fragment);
+        let document = document()?;
+        let restored = share::open(&document, &mut self.page.borrow_mut(), value)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let report = LinkReport {
+            refused: restored
+                .refused
+                .iter()
+                .map(|e| Refusal {
+                    cell: &e.cell,
+                    message: &e.message,
+                })
+                .collect(),
+            ignored: &restored.ignored,
+        };
+        serde::Serialize::serialize(&report, &serde_wasm_bindgen::Serializer::json_compatible())
+            .map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// The run's log as CSV (header `t,q1..,q_d1..,qd1..,u1..,V1..,I1..,pen_x,pen_y,pen_z`).

@@ -18,7 +18,7 @@ use crate::page::Page;
 use crate::runner::{FrameLoop, Runner};
 use crate::scene::Scene;
 use crate::view::View;
-use crate::{api, controls, panic, script_panel, sheet};
+use crate::{api, controls, panic, script_panel, share, sheet};
 
 /// The page's lab without its view: the page state, the bound sheet and controls, and
 /// `window.idlab`.
@@ -39,6 +39,8 @@ pub fn mount(document: &Document) -> Result<Mounted, String> {
     sheet::bind(document, &page, &mut listeners)?;
     controls::bind(document, &page, &charts, &mut listeners)?;
     script_panel::bind(document, &page, &mut listeners)?;
+    // A link in the address is restored here, before the view and its first frame.
+    share::bind(document, &page, &mut listeners)?;
     api::install(page.clone())?;
     Ok(Mounted {
         page,

@@ -83,7 +83,8 @@ pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, contro
         | Control::ScriptStop
         | Control::ScriptExamples
         | Control::ScriptDownload
-        | Control::ScriptUpload => {}
+        | Control::ScriptUpload
+        | Control::ShareLink => {}
     }
     outputs::refresh_now(document, page);
 }

@@ -139,6 +139,8 @@ pub enum Control {
     ScriptDownload,
     /// A `.rhai` file into the editor (an `<input type="file">`).
     ScriptUpload,
+    /// The link that reopens the lab as it is (copied, and shown in `#share-link-url`).
+    ShareLink,
 }
 
 /// An element the page writes into.
@@ -191,6 +193,10 @@ pub enum Output {
     ChartStatus,
     /// The script's status line.
     ScriptStatus,
+    /// The last link made by `#share-link` (a read-only field).
+    ShareLinkUrl,
+    /// What became of the link the page was opened with (opened, values refused, or why not).
+    LinkStatus,
 }
 
 /// A structural element of the page.
@@ -243,7 +249,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    16,
+    17,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -261,13 +267,14 @@ page_ids!(
         (Control::ScriptExamples, "script-examples"),
         (Control::ScriptDownload, "script-download"),
         (Control::ScriptUpload, "script-upload"),
+        (Control::ShareLink, "share-link"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    39,
+    41,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -308,6 +315,8 @@ page_ids!(
         (Output::PhiWarning, "phi-warning"),
         (Output::ChartStatus, "chart-status"),
         (Output::ScriptStatus, "script-status"),
+        (Output::ShareLinkUrl, "share-link-url"),
+        (Output::LinkStatus, "link-status"),
     ]
 );
 

@@ -27,6 +27,8 @@ pub mod format;
 pub mod frames;
 pub mod gpu;
 pub mod ids;
+pub mod link;
+pub mod link_restore;
 pub mod page;
 pub mod scene;
 pub mod script_text;
@@ -58,6 +60,8 @@ pub mod runner;
 #[cfg(target_arch = "wasm32")]
 pub mod script_panel;
 #[cfg(target_arch = "wasm32")]
+pub mod share;
+#[cfg(target_arch = "wasm32")]
 pub mod sheet;
 #[cfg(target_arch = "wasm32")]
 pub mod view;
@@ -71,6 +75,8 @@ mod scripted_tests;
 mod browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod link_browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod script_tests;
 #[cfg(all(test, target_arch = "wasm32"))]

@@ -3,6 +3,7 @@
 //! the script API (single-threaded).
 
 use idlab_core::lab::Lab;
+use idlab_render::Camera;
 use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
@@ -38,6 +39,10 @@ pub struct Page {
     pub notice: Option<String>,
     /// Frames and physics steps, for the budgets (`idlab.frameMs`, `idlab.stepsPerSecond`).
     pub frames: FrameHistory,
+    /// The 3D view's camera as last drawn (without a view: the one a link asked for).
+    pub camera: Camera,
+    /// A camera asked for (by a link), which the view takes before its next frame.
+    pub camera_request: Option<Camera>,
     /// Simulated time the sheet last showed, s; None when it must be redrawn.
     shown_t_s: Option<f64>,
 }
@@ -56,6 +61,8 @@ impl Page {
             stopped: None,
             notice: None,
             frames: FrameHistory::default(),
+            camera: Camera::home(0.0),
+            camera_request: None,
             shown_t_s: None,
         }
     }

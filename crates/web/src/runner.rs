@@ -67,6 +67,11 @@ impl Runner {
         let mut page = self.page.borrow_mut();
         if let Some(view) = &mut self.view {
             view.scene.show_dh_frames = page.dh_frames;
+            // A camera a link asked for; otherwise the page keeps the view's (for links).
+            if let Some(camera) = page.camera_request.take() {
+                view.scene.camera = camera;
+            }
+            page.camera = view.scene.camera;
             view.paint(&page.lab);
         }
         page.frames.on_frame(dom::now_ms() - start);

@@ -47,6 +47,11 @@ fn save_as(key: &str, text: &str) {
     }
 }
 
+/// Keeps `text` where an example's replaced text is kept (a link's script replaces it too).
+pub fn keep_backup(text: &str) {
+    save_as(BACKUP_KEY, text);
+}
+
 fn host(document: &Document) -> Result<Element, String> {
     dom::element(document, Region::ScriptEditor)
 }

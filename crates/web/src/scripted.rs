@@ -85,6 +85,8 @@ pub const STOPPED: &str = "Stopped: ID runs the built-in computed torque.";
 #[derive(Debug)]
 pub struct Scripted {
     runner: Option<ScriptRunner>,
+    /// The applied script's text (Some exactly while `runner` is).
+    applied_text: Option<String>,
     driving: bool,
     status: ScriptStatus,
     version: u64,
@@ -94,6 +96,7 @@ impl Default for Scripted {
     fn default() -> Scripted {
         Scripted {
             runner: None,
+            applied_text: None,
             driving: false,
             status: ScriptStatus::note(Status::Off, NONE_APPLIED),
             version: 0,
@@ -123,6 +126,11 @@ impl Scripted {
         self.runner.is_some()
     }
 
+    /// The applied script's text (what a link carries), while one is applied.
+    pub fn applied_text(&self) -> Option<&str> {
+        self.applied_text.as_deref()
+    }
+
     fn set_status(&mut self, status: ScriptStatus) {
         if status != self.status {
             self.status = status;
@@ -147,6 +155,7 @@ impl Scripted {
         match Script::compile(SCRIPT_NAME, text) {
             Ok(script) => {
                 self.runner = Some(ScriptRunner::new(script, lab.session(), &lab.active().wn));
+                self.applied_text = Some(text.to_string());
                 self.driving = false;
                 self.set_status(ScriptStatus::note(Status::Off, APPLIED));
                 self.sync(lab);
@@ -154,6 +163,7 @@ impl Scripted {
             }
             Err(e) => {
                 self.runner = None;
+                self.applied_text = None;
                 self.fail(lab, ScriptStatus::error(&e));
                 Err(e)
             }
@@ -167,6 +177,7 @@ impl Scripted {
             lab.restore_controller();
         }
         self.runner = None;
+        self.applied_text = None;
         self.driving = false;
         self.set_status(ScriptStatus::note(Status::Off, STOPPED));
     }

@@ -12,6 +12,7 @@ mod buttons;
 mod cells;
 pub mod ids;
 mod readouts;
+mod restore;
 mod rot_up;
 #[cfg(feature = "serde")]
 pub mod scenario;
