@@ -64,11 +64,18 @@ fn make_link() -> Result<(String, String), ()> {
     let link = eval(&browser, "idlab.link()")?;
     let snapshot = eval(&browser, SNAPSHOT)?;
     if shown != link || !link.contains("#lab=v1.") {
-        return fail(format!("#share-link-url shows {shown:.80}, idlab.link() is {link:.80}"));
+        return fail(format!(
+            "#share-link-url shows {shown:.80}, idlab.link() is {link:.80}"
+        ));
     }
     let distance = eval(&browser, "idlab.state().setup.camera.distance_m")?;
-    if distance.parse::<f64>().map_or(true, |d| (d - 2.6).abs() < 1e-3) {
-        return fail(format!("the wheel did not zoom the camera: distance {distance}"));
+    if distance
+        .parse::<f64>()
+        .map_or(true, |d| (d - 2.6).abs() < 1e-3)
+    {
+        return fail(format!(
+            "the wheel did not zoom the camera: distance {distance}"
+        ));
     }
     eprintln!(
         "xtask: link: {} characters; camera at {distance} m",
@@ -94,7 +101,10 @@ pub fn check() -> Result<(), ()> {
     // A fresh profile opens the link from its address bar.
     let browser = Browser::start()?;
     start(&browser, &format!("{QUERY}#{fragment}"))?;
-    let status = eval(&browser, "document.getElementById('link-status').dataset.state")?;
+    let status = eval(
+        &browser,
+        "document.getElementById('link-status').dataset.state",
+    )?;
     let reopened = eval(&browser, SNAPSHOT)?;
     if status != "opened" || reopened != snapshot {
         return fail(format!(
@@ -107,13 +117,22 @@ pub fn check() -> Result<(), ()> {
     let cases = [
         (changed(fragment), "damaged"),
         (cut.to_string(), "cut short"),
-        ("lab=v9.AAAA".to_string(), "newer idlab (format v9); this page reads v1"),
+        (
+            "lab=v9.AAAA".to_string(),
+            "newer idlab (format v9); this page reads v1",
+        ),
     ];
     for (n, (bad, words)) in cases.iter().enumerate() {
         // Another query each time, so that the page loads anew.
         start(&browser, &format!("{QUERY}&try={n}#{bad}"))?;
-        let state = eval(&browser, "document.getElementById('link-status').dataset.state")?;
-        let text = eval(&browser, "document.getElementById('link-status').textContent")?;
+        let state = eval(
+            &browser,
+            "document.getElementById('link-status').dataset.state",
+        )?;
+        let text = eval(
+            &browser,
+            "document.getElementById('link-status').textContent",
+        )?;
         let hidden = eval(&browser, "document.getElementById('link-status').hidden")?;
         let wn = eval(&browser, "idlab.state().cells.wn.join(',')")?;
         if state != "refused" || hidden != "false" || !text.contains(words) || wn != "5,5,5" {

@@ -207,24 +207,25 @@ pub fn encode(state: &LinkState) -> Result<String, LinkError> {
     let mut packed = miniz_oxide::deflate::compress_to_vec_zlib(&json, LEVEL);
     let sum = adler2::adler32_slice(&packed);
     packed.extend_from_slice(&sum.to_be_bytes());
-    Ok(format!("{KEY}v{VERSION}.{}", URL_SAFE_NO_PAD.encode(packed)))
+    Ok(format!(
+        "{KEY}v{VERSION}.{}",
+        URL_SAFE_NO_PAD.encode(packed)
+    ))
 }
 
 /// The link in a URL fragment (with or without its `#`; `&`-separated parts allowed), or None
 /// when the fragment holds none (the page then opens as usual).
 pub fn find(fragment: &str) -> Option<&str> {
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
-    fragment
-        .split('&')
-        .find_map(|part| part.strip_prefix(KEY))
+    fragment.split('&').find_map(|part| part.strip_prefix(KEY))
 }
 
 /// Reads a link's value (what follows `lab=`): the version, then the data; every failure is a
 /// [`LinkError`], never a panic.
 pub fn decode(value: &str) -> Result<Decoded, LinkError> {
-    let rest = value
-        .strip_prefix('v')
-        .ok_or_else(|| LinkError::Malformed("it does not start with a version such as v1.".into()))?;
+    let rest = value.strip_prefix('v').ok_or_else(|| {
+        LinkError::Malformed("it does not start with a version such as v1.".into())
+    })?;
     let Some((version, data)) = rest.split_once('.') else {
         return Err(if rest.chars().all(|c| c.is_ascii_digit()) {
             LinkError::Truncated
@@ -245,12 +246,16 @@ pub fn decode(value: &str) -> Result<Decoded, LinkError> {
         return Err(LinkError::Newer { version });
     }
     if version != VERSION {
-        return Err(LinkError::Malformed(format!("there is no format v{version}")));
+        return Err(LinkError::Malformed(format!(
+            "there is no format v{version}"
+        )));
     }
     if data.is_empty() {
         return Err(LinkError::Truncated);
     }
-    let bytes = URL_SAFE_NO_PAD.decode(data).map_err(|e| base64_error(data, &e))?;
+    let bytes = URL_SAFE_NO_PAD
+        .decode(data)
+        .map_err(|e| base64_error(data, &e))?;
     let Some(split) = bytes.len().checked_sub(4).filter(|n| *n > 0) else {
         return Err(LinkError::Truncated);
     };
@@ -274,8 +279,7 @@ pub fn decode(value: &str) -> Result<Decoded, LinkError> {
             .collect(),
         _ => return Err(LinkError::NotAState("its content is not an object".into())),
     };
-    let state =
-        serde_json::from_value(value).map_err(|e| LinkError::NotAState(e.to_string()))?;
+    let state = serde_json::from_value(value).map_err(|e| LinkError::NotAState(e.to_string()))?;
     Ok(Decoded { state, ignored })
 }
 

@@ -75,10 +75,16 @@ fn a_link_reopens_the_same_lab_in_a_fresh_page() {
     assert_eq!(input(Cell::Wn(Joint::J1)).value(), "7.5");
     assert_eq!(input(Cell::Wn(Joint::J2)).value(), "9");
     assert!(input(Switch::GravityOnly).checked());
-    assert_eq!(api("script", &[]).expect("script()").as_string().as_deref(), Some(SCRIPT));
+    assert_eq!(
+        api("script", &[]).expect("script()").as_string().as_deref(),
+        Some(SCRIPT)
+    );
     let script = api("state", &[]).expect("state");
     let status = js_sys::Reflect::get(&script, &"script".into()).expect("script");
-    assert_eq!(json(&js_sys::Reflect::get(&status, &"status".into()).expect("status")), "\"running\"");
+    assert_eq!(
+        json(&js_sys::Reflect::get(&status, &"status".into()).expect("status")),
+        "\"running\""
+    );
     assert_eq!(link_status().0, OPENED);
     assert!(m.page.borrow().camera_request.is_some());
 }
@@ -108,14 +114,20 @@ fn corrupted_truncated_and_newer_links_are_refused_with_a_message() {
     let cases = [
         (cut.to_string(), "cut short"),
         (changed, "damaged"),
-        ("#lab=v7.abc".to_string(), "newer idlab (format v7); this page reads v1"),
+        (
+            "#lab=v7.abc".to_string(),
+            "newer idlab (format v7); this page reads v1",
+        ),
     ];
     for (bad, words) in cases {
         let e = api("openLink", &[bad.clone().into()]).expect_err("refused");
         assert!(e.contains(words), "{bad}: {e}");
         let (state, text) = link_status();
         assert_eq!(state, REFUSED);
-        assert!(text.contains(words) && text.contains("default lab"), "{text}");
+        assert!(
+            text.contains(words) && text.contains("default lab"),
+            "{text}"
+        );
         assert!(!element(Output::LinkStatus).has_attribute("hidden"));
         // The page is as it was.
         assert_eq!(input(Cell::Wn(Joint::J1)).value(), "6");
@@ -132,7 +144,10 @@ fn a_links_out_of_range_wn_is_refused_with_the_cells_message() {
     let value = crate::link::encode(&state).expect("encoded");
     let report = api("openLink", &[format!("#{value}").into()]).expect("opened");
     let text = json(&report);
-    assert!(text.contains(r#""cell":"wn-1""#) && text.contains("(0, 40]"), "{text}");
+    assert!(
+        text.contains(r#""cell":"wn-1""#) && text.contains("(0, 40]"),
+        "{text}"
+    );
     assert_eq!(link_status().0, PARTLY);
     assert!(has_class(Cell::Wn(Joint::J1), "bad"));
     assert!(text_of("wn-1-msg").contains("wn must be in (0, 40] rad/s, got 50"));

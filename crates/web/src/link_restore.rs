@@ -34,7 +34,11 @@ pub struct Restored {
 impl Restored {
     fn refuse(&mut self, id: &str, message: impl Into<String>) {
         let message = message.into();
-        if !self.refused.iter().any(|e| e.cell == id && e.message == message) {
+        if !self
+            .refused
+            .iter()
+            .any(|e| e.cell == id && e.message == message)
+        {
             self.refused.push(CellError {
                 cell: id.to_string(),
                 message,
@@ -147,8 +151,12 @@ fn fresh_lab(state: &LinkState, restored: &mut Restored) -> Lab {
         Orientation::Horizontal
     };
     let defaults = Lab::new();
-    let mut lab = Lab::configured(orientation, PlantOptions::default(), SessionConfig::default())
-        .unwrap_or_default();
+    let mut lab = Lab::configured(
+        orientation,
+        PlantOptions::default(),
+        SessionConfig::default(),
+    )
+    .unwrap_or_default();
     if lab.cells().rot_up_deg != state.rot_up_deg {
         restored.take(lab.stand_at_rot_up(state.rot_up_deg));
     }
@@ -175,17 +183,30 @@ fn fresh_lab(state: &LinkState, restored: &mut Restored) -> Lab {
 /// The camera a link asks for, checked: finite, within the view's zoom and pitch, looking at
 /// a point near the lab.
 fn camera_of(c: &CameraState) -> Result<Camera, String> {
-    let values = [c.yaw_rad, c.pitch_rad, c.distance_m, c.target[0], c.target[1], c.target[2]];
+    let values = [
+        c.yaw_rad,
+        c.pitch_rad,
+        c.distance_m,
+        c.target[0],
+        c.target[1],
+        c.target[2],
+    ];
     if values.iter().any(|v| !v.is_finite()) {
         return Err("every value must be a finite number".into());
     }
     let (lo, hi) = (f64::from(MIN_DISTANCE_M), f64::from(MAX_DISTANCE_M));
     if !(lo..=hi).contains(&c.distance_m) {
-        return Err(format!("distance_m must be in [{lo}, {hi}] m, got {}", c.distance_m));
+        return Err(format!(
+            "distance_m must be in [{lo}, {hi}] m, got {}",
+            c.distance_m
+        ));
     }
     let pitch = f64::from(MAX_PITCH_RAD);
     if c.pitch_rad.abs() > pitch {
-        return Err(format!("pitch_rad must be within +-{pitch} rad, got {}", c.pitch_rad));
+        return Err(format!(
+            "pitch_rad must be within +-{pitch} rad, got {}",
+            c.pitch_rad
+        ));
     }
     if c.target.iter().any(|v| v.abs() > CAMERA_TARGET_MAX_M) || c.yaw_rad.abs() > 1e6 {
         return Err(format!(

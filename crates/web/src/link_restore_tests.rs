@@ -36,7 +36,10 @@ fn worked_on() -> (Page, String) {
     page.lab.set_pen_color([10, 200, 30]);
     page.camera.orbit(40.0, -25.0);
     page.camera.zoom(0.7);
-    (page, "// being edited\nfn control(s) { s.phi }\n".to_string())
+    (
+        page,
+        "// being edited\nfn control(s) { s.phi }\n".to_string(),
+    )
 }
 
 /// Through the text of a link, as the page does it.
@@ -61,7 +64,10 @@ fn a_page_reopens_with_the_same_setup_and_runs_the_same() {
     assert_eq!(restored.editor_text.as_deref(), Some(editor.as_str()));
     assert_eq!(capture(&opened, Some(&editor)), state);
     assert_eq!(opened.camera_request, Some(page.camera));
-    assert!(opened.script.driving(), "the applied script drives with ID on");
+    assert!(
+        opened.script.driving(),
+        "the applied script drives with ID on"
+    );
     assert_eq!(opened.lab.active().wn, [7.0, 5.0, 5.0]);
     assert_eq!(opened.lab.cells().wn, [7.0, 9.0, 5.0]);
     assert!((opened.lab.rot_up_rad() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
@@ -73,7 +79,10 @@ fn a_page_reopens_with_the_same_setup_and_runs_the_same() {
     again.advance(1.5, clock);
     assert!(opened.stopped.is_none(), "{:?}", opened.stopped);
     assert_eq!(opened.lab.session().q(), again.lab.session().q());
-    assert_eq!(opened.lab.session().log().len(), again.lab.session().log().len());
+    assert_eq!(
+        opened.lab.session().log().len(),
+        again.lab.session().log().len()
+    );
     // And it moved: the script drove the arm towards the set point.
     assert!(opened.lab.session().q()[0].abs() > 1e-3);
 }
@@ -108,14 +117,24 @@ fn values_a_typed_cell_refuses_are_refused_with_its_message() {
         target: [0.0; 3],
     });
     let mut typed = Lab::new();
-    let wn_message = typed.set_cell(Cell::Wn(Joint::J1), "50").unwrap_err().message;
+    let wn_message = typed
+        .set_cell(Cell::Wn(Joint::J1), "50")
+        .unwrap_err()
+        .message;
 
     let mut page = Page::new();
     let restored = restore(&mut page, &through_link(&state));
     let by_id = refused_by_id(&restored);
-    assert_eq!(by_id.get("wn-1"), Some(&wn_message.as_str()), "{restored:?}");
+    assert_eq!(
+        by_id.get("wn-1"),
+        Some(&wn_message.as_str()),
+        "{restored:?}"
+    );
     assert!(by_id["volt-3"].contains("within +-100 V"), "{by_id:?}");
-    assert!(by_id["setpoint-x"].contains("set point (3, 0.4, 0) m"), "{by_id:?}");
+    assert!(
+        by_id["setpoint-x"].contains("set point (3, 0.4, 0) m"),
+        "{by_id:?}"
+    );
     assert!(by_id["rotup"].contains("[0, 90] deg"), "{by_id:?}");
     assert!(by_id["speed"].contains("got 100"), "{by_id:?}");
     assert!(by_id["pen-color"].contains("\"red\""), "{by_id:?}");
@@ -142,7 +161,10 @@ fn a_link_with_a_broken_script_opens_with_the_built_in_and_says_where() {
     assert!(by_id["script"].starts_with("script.rhai:"), "{by_id:?}");
     assert!(!page.script.applied());
     assert!(page.lab.id_on(), "ID runs the built-in computed torque");
-    assert_eq!(restored.editor_text.as_deref(), state.script.text.as_deref());
+    assert_eq!(
+        restored.editor_text.as_deref(),
+        state.script.text.as_deref()
+    );
 }
 
 #[test]

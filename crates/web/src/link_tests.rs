@@ -93,7 +93,10 @@ fn missing_fields_take_their_defaults_and_unknown_ones_are_named() {
     let back = decode(&link_of_json(newer)).unwrap();
     assert!(back.state.id.on);
     assert_eq!(back.ignored, vec!["compare_with", "guide_step"]);
-    assert_eq!(decode(&link_of_json("{}")).unwrap().state, LinkState::default());
+    assert_eq!(
+        decode(&link_of_json("{}")).unwrap().state,
+        LinkState::default()
+    );
 }
 
 #[test]
@@ -104,9 +107,14 @@ fn newer_versions_say_so_and_other_texts_are_not_links() {
         e.to_string(),
         "this link was made by a newer idlab (format v2); this page reads v1"
     );
-    for bad in ["", "1.abc", "vx.abc", "v+1.abc", "v0.abc", "v1abc", "version"] {
+    for bad in [
+        "", "1.abc", "vx.abc", "v+1.abc", "v0.abc", "v1abc", "version",
+    ] {
         assert!(
-            matches!(decode(bad), Err(LinkError::Malformed(_) | LinkError::Truncated)),
+            matches!(
+                decode(bad),
+                Err(LinkError::Malformed(_) | LinkError::Truncated)
+            ),
             "{bad:?}: {:?}",
             decode(bad)
         );
@@ -114,15 +122,30 @@ fn newer_versions_say_so_and_other_texts_are_not_links() {
     assert_eq!(decode("v1").unwrap_err(), LinkError::Truncated);
     assert_eq!(decode("v1.").unwrap_err(), LinkError::Truncated);
     let not_state = decode(&link_of_json(r#"{"rot_up_deg":"ninety"}"#)).unwrap_err();
-    assert!(matches!(not_state, LinkError::NotAState(_)), "{not_state:?}");
-    assert!(matches!(decode(&link_of_json("[1, 2]")), Err(LinkError::NotAState(_))));
-    assert!(matches!(decode(&link_of_json("not json")), Err(LinkError::NotAState(_))));
+    assert!(
+        matches!(not_state, LinkError::NotAState(_)),
+        "{not_state:?}"
+    );
+    assert!(matches!(
+        decode(&link_of_json("[1, 2]")),
+        Err(LinkError::NotAState(_))
+    ));
+    assert!(matches!(
+        decode(&link_of_json("not json")),
+        Err(LinkError::NotAState(_))
+    ));
 }
 
 #[test]
 fn a_link_that_unpacks_too_far_is_refused() {
-    let big = format!(r#"{{"script":{{"text":"{}"}}}}"#, "a".repeat(MAX_JSON_BYTES));
-    assert_eq!(decode(&link_of_json(&big)).unwrap_err(), LinkError::TooLarge);
+    let big = format!(
+        r#"{{"script":{{"text":"{}"}}}}"#,
+        "a".repeat(MAX_JSON_BYTES)
+    );
+    assert_eq!(
+        decode(&link_of_json(&big)).unwrap_err(),
+        LinkError::TooLarge
+    );
 }
 
 #[test]
@@ -131,7 +154,11 @@ fn every_truncation_is_refused() {
     let full = value(&link);
     for n in 0..full.len() {
         let cut = &full[..n];
-        assert!(decode(cut).is_err(), "cut to {n} of {} was accepted", full.len());
+        assert!(
+            decode(cut).is_err(),
+            "cut to {n} of {} was accepted",
+            full.len()
+        );
     }
     // The whole fragment cut anywhere: no link at all, or an error.
     let fragment = format!("#{link}");
@@ -165,7 +192,11 @@ fn every_single_character_change_is_refused() {
     // And characters added at the end.
     for c in ALPHABET {
         let longer = format!("{}{}", value(&link), *c as char);
-        assert!(decode(&longer).is_err(), "{} appended was accepted", *c as char);
+        assert!(
+            decode(&longer).is_err(),
+            "{} appended was accepted",
+            *c as char
+        );
     }
 }
 
@@ -199,7 +230,12 @@ fn state_strategy() -> impl Strategy<Value = LinkState> {
                 target,
             })
         });
-    let page = (finite(), any::<bool>(), any::<bool>(), prop::option::of("#[0-9a-f]{6}"))
+    let page = (
+        finite(),
+        any::<bool>(),
+        any::<bool>(),
+        prop::option::of("#[0-9a-f]{6}"),
+    )
         .prop_map(|(speed, running, dh_frames, pen_color)| PageState {
             speed,
             running,

@@ -96,11 +96,7 @@ fn copy(text: &str) -> Option<js_sys::Promise> {
         .ok()?
         .dyn_into()
         .ok()?;
-    write
-        .call1(&clipboard, &text.into())
-        .ok()?
-        .dyn_into()
-        .ok()
+    write.call1(&clipboard, &text.into()).ok()?.dyn_into().ok()
 }
 
 /// What `#link-status` says after a link opened.

@@ -34,7 +34,9 @@ impl Lab {
         }
         let g = self.session.plant().gravity().norm();
         let base = TurningBase::new(rot_up_hinge(g), self.session.plant(), deg.to_radians())
-            .map_err(|e| CellError::new(Cell::RotUp.id(), alloc::string::ToString::to_string(&e)))?;
+            .map_err(|e| {
+                CellError::new(Cell::RotUp.id(), alloc::string::ToString::to_string(&e))
+            })?;
         self.session.set_turning_base(Some(base));
         self.cells.rot_up_deg = deg;
         Ok(())
@@ -69,7 +71,11 @@ mod tests {
         assert_eq!(lab.cells().rot_up_deg, 30.0);
         // At rest there: held by its PID, it hardly moves in a second.
         lab.advance(1.0).unwrap();
-        assert!((lab.rot_up_rad() - 30f64.to_radians()).abs() < 0.01, "{}", lab.rot_up_rad());
+        assert!(
+            (lab.rot_up_rad() - 30f64.to_radians()).abs() < 0.01,
+            "{}",
+            lab.rot_up_rad()
+        );
         let e = lab.stand_at_rot_up(91.0).unwrap_err();
         assert_eq!(e.cell, "rotup");
         assert_eq!(lab.cells().rot_up_deg, 30.0);
