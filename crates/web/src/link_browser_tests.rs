@@ -138,19 +138,22 @@ fn corrupted_truncated_and_newer_links_are_refused_with_a_message() {
 #[wasm_bindgen_test]
 fn a_links_out_of_range_wn_is_refused_with_the_cells_message() {
     let m = mounted();
-    // A link holding wn-1 = 50, made natively as the CLI or a hand would.
+    // A link holding wn-1 = 500, made natively as the CLI or a hand would.
     let mut state = crate::link_restore::capture(&m.page.borrow(), None);
-    state.cells.insert("wn-1".into(), 50.0);
+    state.cells.insert("wn-1".into(), 500.0);
     let value = crate::link::encode(&state).expect("encoded");
     let report = api("openLink", &[format!("#{value}").into()]).expect("opened");
     let text = json(&report);
     assert!(
-        text.contains(r#""cell":"wn-1""#) && text.contains("(0, 40]"),
+        text.contains(r#""cell":"wn-1""#) && text.contains("got 500"),
         "{text}"
     );
     assert_eq!(link_status().0, PARTLY);
     assert!(has_class(Cell::Wn(Joint::J1), "bad"));
-    assert!(text_of("wn-1-msg").contains("wn must be in (0, 40] rad/s, got 50"));
+    assert!(text_of("wn-1-msg").contains(&format!(
+        "wn must be in (0, {}] rad/s, got 500",
+        idlab_core::lab::WN_MAX
+    )));
     assert_eq!(input(Cell::Wn(Joint::J1)).value(), "5");
     assert_eq!(m.page.borrow().lab.cells().wn[0], 5.0);
 }

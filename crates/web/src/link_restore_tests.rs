@@ -102,7 +102,7 @@ fn a_default_page_reopens_as_a_default_page() {
 #[test]
 fn values_a_typed_cell_refuses_are_refused_with_its_message() {
     let mut state = capture(&Page::new(), None);
-    state.cells.insert("wn-1".into(), 50.0);
+    state.cells.insert("wn-1".into(), 500.0);
     state.cells.insert("volt-3".into(), -500.0);
     state.cells.insert("setpoint-x".into(), 3.0);
     state.cells.insert("wn-9".into(), 1.0);
@@ -118,7 +118,7 @@ fn values_a_typed_cell_refuses_are_refused_with_its_message() {
     });
     let mut typed = Lab::new();
     let wn_message = typed
-        .set_cell(Cell::Wn(Joint::J1), "50")
+        .set_cell(Cell::Wn(Joint::J1), "500")
         .unwrap_err()
         .message;
 
@@ -139,7 +139,7 @@ fn values_a_typed_cell_refuses_are_refused_with_its_message() {
     assert!(by_id["speed"].contains("got 100"), "{by_id:?}");
     assert!(by_id["pen-color"].contains("\"red\""), "{by_id:?}");
     assert!(by_id["camera"].contains("distance_m"), "{by_id:?}");
-    assert_eq!(restored.ignored, vec!["cells.wn-9", "switches.turbo"]);
+    assert_eq!(restored.ignored, vec!["switches.turbo", "cells.wn-9"]);
     // Nothing refused was applied: the defaults stay.
     let defaults = Lab::new();
     assert_eq!(page.lab.cells().wn, defaults.cells().wn);

@@ -210,8 +210,8 @@ fn finite() -> impl Strategy<Value = f64> {
 fn state_strategy() -> impl Strategy<Value = LinkState> {
     let cells = prop::collection::btree_map("[a-z0-9-]{1,14}", finite(), 0..24);
     let switches = prop::collection::btree_map("[a-z-]{1,22}", any::<bool>(), 0..5);
-    let triple = prop::option::of([finite(), finite(), finite()]);
-    let id = (any::<bool>(), triple.clone(), triple).prop_map(|(on, wn, setpoint)| IdState {
+    let triple = || prop::option::of([finite(), finite(), finite()]);
+    let id = (any::<bool>(), triple(), triple()).prop_map(|(on, wn, setpoint)| IdState {
         on,
         wn,
         setpoint,
