@@ -92,8 +92,9 @@ fn document() -> Result<web_sys::Document, JsError> {
 impl ScriptApi {
     /// The live values (`t_s`, `q`, `pen`, `error`, `r`, `aq`, `u`, `m`, `c`, `b`, `phi`,
     /// `voltage`, `current`, `id_on`, `pids_on`, `phi_mismatch`, `pen_touching`) plus
-    /// `running`, `stopped`, `cells`, `trace_points`, `log_rows` and `script` (`{ status:
-    /// "off" | "running" | "error", message, line, col }`).
+    /// `running`, `stopped`, `cells`, `trace_points`, `log_rows`, `script` (`{ status:
+    /// "off" | "running" | "error", message, line, col }`) and `setup` (what `link()`
+    /// carries: `crate::link::LinkState`).
     pub fn state(&self) -> Result<JsValue, JsError> {
         let editor = script_panel::text(&document()?);
         let mut page = self.page.borrow_mut();

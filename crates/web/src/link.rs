@@ -303,12 +303,15 @@ fn base64_error(data: &str, e: &base64::DecodeError) -> LinkError {
     ))
 }
 
-/// Why the outer checksum of `bytes` did not match: a zlib stream that stops early, or ends
-/// less than a whole checksum before the data does, was cut short; anything else was changed.
+/// Why the outer checksum of `bytes` did not match: a complete zlib stream followed by less
+/// than a whole checksum was cut short; a stream that stops early was cut short or changed;
+/// anything else was changed.
 fn mismatch(bytes: &[u8]) -> LinkError {
     match inflate(bytes) {
-        Err(LinkError::Truncated) => LinkError::Truncated,
         Ok((_, left)) if left < 4 => LinkError::Truncated,
+        Err(LinkError::Truncated) => LinkError::Damaged(
+            "its checksum does not match: it was cut short, or a character was changed".into(),
+        ),
         _ => LinkError::Damaged(
             "its checksum does not match: a character was changed or added".into(),
         ),

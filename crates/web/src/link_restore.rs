@@ -160,7 +160,7 @@ fn fresh_lab(state: &LinkState, restored: &mut Restored) -> Lab {
     if lab.cells().rot_up_deg != state.rot_up_deg {
         restored.take(lab.stand_at_rot_up(state.rot_up_deg));
     }
-    for (id, _) in &state.switches {
+    for id in state.switches.keys() {
         if id.parse::<Switch>().is_err() {
             restored.ignored.push(format!("switches.{id}"));
         }

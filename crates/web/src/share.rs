@@ -125,7 +125,8 @@ pub fn open(document: &Document, page: &mut Page, value: &str) -> Result<Restore
         Ok(d) => d,
         Err(e) => {
             let text = format!(
-                "The lab link was not opened: {e}. The page opened with its default lab and the script this browser saved."
+                "The lab link was not opened: {e}. The page keeps the lab it had (just opened: \
+                 its default lab) and the script this browser saved."
             );
             show_status(document, Some(&text), REFUSED);
             return Err(e);
