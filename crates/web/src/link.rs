@@ -357,7 +357,8 @@ fn inflate(mut input: &[u8]) -> Result<(Vec<u8>, usize), LinkError> {
     }
 }
 
-#[cfg(test)]
+// Native only: proptest is a native dev-dependency.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 #[allow(clippy::unwrap_used)]
 #[path = "link_tests.rs"]
 mod tests;

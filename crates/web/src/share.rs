@@ -77,11 +77,14 @@ fn share(document: &Document, page: &Page) {
     let copied = copy(&url);
     let doc = document.clone();
     wasm_bindgen_futures::spawn_local(async move {
-        let text = match copied {
-            Some(promise) if wasm_bindgen_futures::JsFuture::from(promise).await.is_ok() => {
-                "Link copied; it is also in the field below."
-            }
-            _ => "The link is in the field below: copy it from there.",
+        let copied = match copied {
+            Some(promise) => wasm_bindgen_futures::JsFuture::from(promise).await.is_ok(),
+            None => false,
+        };
+        let text = if copied {
+            "Link copied (it is also in the field beside the button)."
+        } else {
+            "The link is in the field beside the button: copy it from there."
         };
         show_status(&doc, Some(text), OPENED);
     });
