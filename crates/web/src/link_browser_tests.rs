@@ -66,8 +66,7 @@ fn a_link_reopens_the_same_lab_in_a_fresh_page() {
     let report = api("openLink", &[link.clone().into()]).expect("openLink");
     assert_eq!(json(&report), r#"{"refused":[],"ignored":[]}"#);
     // The hinge reopens at rest at its reference (the original was still turning there).
-    let mut expected: serde_json::Value = serde_json::from_str(&setup).expect("json");
-    expected["rot_up_deg"] = 90.0.into();
+    let expected: serde_json::Value = serde_json::from_str(&setup).expect("json");
     let got: serde_json::Value = serde_json::from_str(&state_json("setup")).expect("json");
     assert_eq!(got, expected);
     assert_eq!(state_json("cells"), cells);
