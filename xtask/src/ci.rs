@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, layers, page, screenshot,
-    tools,
+    browser_tests, charts_check, csp, editor_check, equations_check, layers, link_check, page,
+    screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -113,6 +113,10 @@ fn stages() -> Vec<Stage> {
             "equations (KaTeX, its fonts, closed forms vs the live panel)",
             Box::new(equations_check::check),
         ),
+        (
+            "links (reopened in a fresh profile, bad ones refused)",
+            Box::new(link_check::check),
+        ),
     ]
 }
 
@@ -180,6 +184,7 @@ mod tests {
                 "charts (legend, hover, zoom on the served page)",
                 "control script editor (typed into the served page)",
                 "equations (KaTeX, its fonts, closed forms vs the live panel)",
+                "links (reopened in a fresh profile, bad ones refused)",
             ]
         );
     }

@@ -28,6 +28,9 @@
 //! - `equations`: the served `dist/`'s "Equations" panel with KaTeX: every formula typeset,
 //!   its fonts loaded from the page's own origin, the closed forms' values equal to the live
 //!   panel's M, C, phi, B in both orientations ([`equations_check`]).
+//! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
+//!   fresh browser profile; changed, truncated and newer links are refused with a message
+//!   ([`link_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -44,6 +47,7 @@ mod fuzz;
 mod js;
 mod katex_fonts;
 mod layers;
+mod link_check;
 mod page;
 mod screenshot;
 mod serve;
@@ -69,14 +73,15 @@ fn main() -> ExitCode {
         "charts" => charts_check::charts(),
         "editor" => editor_check::check(),
         "equations" => equations_check::check(),
+        "link" => link_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor or equations");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations or link");
             Err(())
         }
     };

@@ -86,7 +86,8 @@ pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, contro
         | Control::ScriptUpload
         | Control::GuideUpload
         | Control::CompareWith
-        | Control::CompareUpload => {}
+        | Control::CompareUpload
+        | Control::ShareLink => {}
     }
     outputs::refresh_now(document, page);
 }

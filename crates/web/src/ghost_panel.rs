@@ -102,7 +102,32 @@ fn file_option(select: &HtmlSelectElement) -> Option<web_sys::Element> {
         .flatten()
 }
 
-fn hide_solution() -> bool {
+/// Shows the ghost's controller in `#compare-with` as the page has it (after a link chose it).
+pub fn sync(document: &Document, page: &Page) {
+    let Ok(select) = select(document) else {
+        return;
+    };
+    match page.ghost.controller() {
+        None => select.set_value(NONE),
+        Some(controller) => {
+            let value = controller.value();
+            if value == FILE {
+                if let (Some(option), GhostController::Script { name, .. }) =
+                    (file_option(&select), controller)
+                {
+                    let label = format!("Your file: {name}");
+                    option.set_text_content(Some(label.as_str()));
+                    dom::set_attribute(&option, "hidden", None);
+                }
+            }
+            select.set_value(&value);
+        }
+    }
+    show(document, page);
+}
+
+/// True when the address hides the solution (`?solution=hide`).
+pub fn hide_solution() -> bool {
     let query = dom::window()
         .and_then(|w| w.location().search().ok())
         .unwrap_or_default();

@@ -146,6 +146,8 @@ pub enum Control {
     CompareWith,
     /// A `.rhai` file as the ghost run's controller (an `<input type="file">`).
     CompareUpload,
+    /// The link that reopens the lab as it is (copied, and shown in `#share-link-url`).
+    ShareLink,
 }
 
 /// An element the page writes into.
@@ -208,6 +210,10 @@ pub enum Output {
     GuideStatus,
     /// The ghost run's metrics beside the page's run (a table), or why there is none.
     CompareMetrics,
+    /// The last link made by `#share-link` (a read-only field).
+    ShareLinkUrl,
+    /// What became of the link the page was opened with (opened, values refused, or why not).
+    LinkStatus,
 }
 
 /// A structural element of the page.
@@ -270,7 +276,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    19,
+    20,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -291,13 +297,14 @@ page_ids!(
         (Control::GuideUpload, "guide-upload"),
         (Control::CompareWith, "compare-with"),
         (Control::CompareUpload, "compare-upload"),
+        (Control::ShareLink, "share-link"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    44,
+    46,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -343,6 +350,8 @@ page_ids!(
         (Output::GuideWatch, "guide-watch"),
         (Output::GuideStatus, "guide-status"),
         (Output::CompareMetrics, "compare-metrics"),
+        (Output::ShareLinkUrl, "share-link-url"),
+        (Output::LinkStatus, "link-status"),
     ]
 );
 

@@ -34,6 +34,8 @@ pub mod ghost_table;
 pub mod gpu;
 pub mod guide_live;
 pub mod ids;
+pub mod link;
+pub mod link_restore;
 pub mod page;
 pub mod scene;
 pub mod script_text;
@@ -55,13 +57,13 @@ pub mod dom;
 #[cfg(target_arch = "wasm32")]
 pub mod editor;
 #[cfg(target_arch = "wasm32")]
-pub mod guide_panel;
-#[cfg(target_arch = "wasm32")]
 pub mod equations;
 #[cfg(target_arch = "wasm32")]
 pub mod equations_typeset;
 #[cfg(target_arch = "wasm32")]
 pub mod ghost_panel;
+#[cfg(target_arch = "wasm32")]
+pub mod guide_panel;
 #[cfg(target_arch = "wasm32")]
 pub mod input;
 #[cfg(target_arch = "wasm32")]
@@ -72,6 +74,8 @@ pub mod panic;
 pub mod runner;
 #[cfg(target_arch = "wasm32")]
 pub mod script_panel;
+#[cfg(target_arch = "wasm32")]
+pub mod share;
 #[cfg(target_arch = "wasm32")]
 pub mod sheet;
 #[cfg(target_arch = "wasm32")]
@@ -85,13 +89,15 @@ mod scripted_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
-mod guide_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
 mod equations_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod ghost_browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
+mod guide_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
 mod lab_tests;
+#[cfg(all(test, target_arch = "wasm32"))]
+mod link_browser_tests;
 #[cfg(all(test, target_arch = "wasm32"))]
 mod script_tests;
 #[cfg(all(test, target_arch = "wasm32"))]

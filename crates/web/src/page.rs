@@ -3,11 +3,12 @@
 //! the script API (single-threaded).
 
 use idlab_core::lab::Lab;
+use idlab_render::Camera;
 use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
-use crate::guide_live::LiveGuide;
 use crate::ghost::Ghost;
+use crate::guide_live::LiveGuide;
 use crate::scripted::Scripted;
 
 /// Slowest and fastest simulation speed, times real time.
@@ -44,6 +45,10 @@ pub struct Page {
     pub ghost: Ghost,
     /// Frames and physics steps, for the budgets (`idlab.frameMs`, `idlab.stepsPerSecond`).
     pub frames: FrameHistory,
+    /// The 3D view's camera as last drawn (without a view: the one a link asked for).
+    pub camera: Camera,
+    /// A camera asked for (by a link), which the view takes before its next frame.
+    pub camera_request: Option<Camera>,
     /// Simulated time the sheet last showed, s; None when it must be redrawn.
     shown_t_s: Option<f64>,
 }
@@ -64,6 +69,8 @@ impl Page {
             notice: None,
             ghost: Ghost::default(),
             frames: FrameHistory::default(),
+            camera: Camera::home(0.0),
+            camera_request: None,
             shown_t_s: None,
         }
     }
