@@ -130,7 +130,7 @@ fn broken_files_are_refused_not_panicked_on() {
     assert!(refused("{\"title\": \"t\", \"steps\": [")
         .to_string()
         .contains("EOF"));
-    assert_eq!(refused("{\"steps\": []}").message.contains("title"), true);
+    assert!(refused("{\"steps\": []}").message.contains("title"));
     // Every cut of the shipped file is either a guide or an error, never a panic.
     for cut in (0..LAB_GUIDE_JSON.len()).step_by(97) {
         if let Some(part) = LAB_GUIDE_JSON.get(..cut) {
