@@ -92,11 +92,10 @@ fn the_solution_run_through_the_four_steps_turns_every_check_green() {
     id_steps(&mut p, script("computed_torque"));
     assert_passed(&p, "2");
     // Step 3: vertical; the script, then the joint PIDs to the same point for contrast. At
-    // 40 ms: ID on at 1 ms in the vertical orientation diverges on the page's plant (joint 2
-    // beyond 1e3 rad/s within 0.04 s; an open issue of the hinge chain, not the guide's), so
-    // the transient checks of step 3 are measured but cannot pass here.
+    // 2 ms, as the guide says: at 1 ms the vertical run runs away on the page's plant (joint 2
+    // beyond 1e3 rad/s within 0.04 s of ID on; `a_vertical_run_at_1_ms_runs_away_at_2_ms_not`).
     p.guide.set_step(2).unwrap();
-    cell(&mut p, Cell::ControlPeriod, "40");
+    cell(&mut p, Cell::ControlPeriod, "2");
     orient(&mut p, "90", true);
     press(&mut p, Button::IdToggle);
     p.advance(10.5, clock);
@@ -106,11 +105,7 @@ fn the_solution_run_through_the_four_steps_turns_every_check_green() {
     }
     press(&mut p, Button::IkGo);
     p.advance(5.5, clock);
-    assert_passed(&p, "3c");
-    assert_passed(&p, "3e");
-    for (id, st) in states(&p, "3d") {
-        assert!(st.value.is_some(), "{id} is measured at 40 ms: {st:?}");
-    }
+    assert_passed(&p, "3");
     // Step 4: the gravity-only script, horizontal then vertical, pushed once, on SimTwo's
     // plant again (as `idlab check`'s step 4: its friction holds the pen axis, which the
     // plant's g = 9.81 against the model's 9.8 would otherwise let drift 0.4 mm/s).
@@ -131,11 +126,28 @@ fn the_solution_run_through_the_four_steps_turns_every_check_green() {
         .filter(|(_, s)| !s.passed)
         .map(|(id, _)| id)
         .collect();
-    assert_eq!(
-        red,
-        ["3d-overshoot", "3d-critical-damping"],
-        "only 3d, run at 40 ms"
-    );
+    assert!(red.is_empty(), "every check green, these red: {red:?}");
+}
+
+/// Why step 3 says 2 ms: ID on at 1 ms in the vertical orientation runs away on the page's
+/// plant (SimTwo's motor model), at 2 ms it settles.
+#[test]
+fn a_vertical_run_at_1_ms_runs_away_at_2_ms_not() {
+    for (period, runs_away) in [("1", true), ("2", false)] {
+        let mut p = Page::new();
+        switch(&mut p, Switch::Friction, false);
+        cell(&mut p, Cell::ControlPeriod, period);
+        p.apply_script(script("computed_torque")).unwrap();
+        orient(&mut p, "90", true);
+        press(&mut p, Button::IdToggle);
+        p.advance(2.0, clock);
+        assert_eq!(
+            p.stopped.is_some(),
+            runs_away,
+            "{period} ms: {:?}",
+            p.stopped
+        );
+    }
 }
 
 #[test]

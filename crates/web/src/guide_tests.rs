@@ -126,9 +126,8 @@ fn the_solution_through_the_four_steps_turns_every_check_green() {
     assert_green("2");
     press("id-toggle");
     call("setGuideStep", &[3.into()]);
-    // At 40 ms: ID on at 1 ms in the vertical orientation diverges on the page's plant (an
-    // open issue of the hinge chain), so 3d is measured but cannot pass here.
-    cell("control-period", "40");
+    // At 2 ms, as the guide says (at 1 ms the vertical run runs away on the page's plant).
+    cell("control-period", "2");
     orient("90", true);
     press("id-toggle");
     step(10.5);
@@ -138,8 +137,7 @@ fn the_solution_through_the_four_steps_turns_every_check_green() {
     }
     press("ik-go");
     step(5.5);
-    assert_green("3c");
-    assert_green("3e");
+    assert_green("3");
     // Step 4 on SimTwo's plant again, as the guide says (its friction holds the pen axis).
     toggle(Switch::Friction, true);
     apply(shipped("gravity"));
@@ -168,7 +166,7 @@ fn the_solution_through_the_four_steps_turns_every_check_green() {
     let all = checks();
     assert_eq!(all.len(), 13);
     let red: Vec<&str> = all.iter().filter(|c| !c.1).map(|c| c.0.as_str()).collect();
-    assert_eq!(red, ["3d-overshoot", "3d-critical-damping"], "{all:?}");
+    assert!(red.is_empty(), "every check green: {all:?}");
     // Every step's button says all its checks passed.
     let buttons = element(Region::GuideSteps)
         .query_selector_all(&format!("button[{STEP_ATTR}]"))
