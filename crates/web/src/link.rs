@@ -311,6 +311,15 @@ fn base64_error(data: &str, e: &base64::DecodeError) -> LinkError {
         base64::DecodeError::InvalidPadding => {
             return LinkError::Damaged("its data ends with padding it never has".into())
         }
+        // The last symbol carries bits no whole link leaves: where the data ends, a cut
+        // (or a change of that one character).
+        base64::DecodeError::InvalidLastSymbol { offset, .. } if *offset + 1 == data.len() => {
+            return LinkError::Damaged(
+                "its last character does not end the data: it was cut short, or that character \
+                 was changed"
+                    .into(),
+            )
+        }
         base64::DecodeError::InvalidByte(at, _)
         | base64::DecodeError::InvalidLastSymbol { offset: at, .. } => *at,
     };

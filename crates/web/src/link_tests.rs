@@ -160,11 +160,15 @@ fn every_truncation_is_refused() {
     let full = value(&link);
     for n in 0..full.len() {
         let cut = &full[..n];
-        assert!(
-            decode(cut).is_err(),
-            "cut to {n} of {} was accepted",
-            full.len()
-        );
+        let e = decode(cut).expect_err("a cut link is refused");
+        // Past the version, the message says it may be cut short, whatever the cut hits.
+        if n > 3 {
+            assert!(
+                e.to_string().contains("cut short"),
+                "cut to {n} of {}: {e}",
+                full.len()
+            );
+        }
     }
     // The whole fragment cut anywhere: no link at all, or an error.
     let fragment = format!("#{link}");
