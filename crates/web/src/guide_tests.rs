@@ -189,8 +189,8 @@ fn the_solution_through_the_four_steps_turns_every_check_green() {
     assert_eq!(call("guideStep", &[]).as_f64(), Some(4.0));
     assert_eq!(
         checks().iter().filter(|c| c.1).count(),
-        11,
-        "{:?}",
+        13,
+        "every check still passed after the reload: {:?}",
         checks()
     );
 }
