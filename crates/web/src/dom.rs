@@ -150,3 +150,24 @@ impl Drop for Listeners {
         }
     }
 }
+
+/// Reads the file chosen in `input` as text and hands its name and text to `take`; a file that
+/// cannot be read is warned about as `what`. The input is emptied afterwards, so that the same
+/// file can be chosen again.
+pub fn read_upload(
+    input: &web_sys::HtmlInputElement,
+    what: &'static str,
+    take: impl FnOnce(String, String) + 'static,
+) {
+    let Some(file) = input.files().and_then(|f| f.get(0)) else {
+        return;
+    };
+    let input = input.clone();
+    wasm_bindgen_futures::spawn_local(async move {
+        match wasm_bindgen_futures::JsFuture::from(file.text()).await {
+            Ok(t) => take(file.name(), t.as_string().unwrap_or_default()),
+            Err(e) => warn(what, &e),
+        }
+        input.set_value("");
+    });
+}

@@ -135,22 +135,14 @@ pub fn hide_solution() -> bool {
 }
 
 fn upload(document: &Document, page: &Rc<RefCell<Page>>, input: &HtmlInputElement) {
-    let Some(file) = input.files().and_then(|f| f.get(0)) else {
-        return;
-    };
-    let (document, page, input) = (document.clone(), page.clone(), input.clone());
-    wasm_bindgen_futures::spawn_local(async move {
-        match wasm_bindgen_futures::JsFuture::from(file.text()).await {
-            Ok(t) => choose_script(
-                &document,
-                &mut page.borrow_mut(),
-                &file.name(),
-                &t.as_string().unwrap_or_default(),
-            ),
-            Err(e) => dom::warn("cannot read the ghost's script", &e),
-        }
-        input.set_value("");
-    });
+    let (document, page) = (document.clone(), page.clone());
+    dom::read_upload(
+        input,
+        "cannot read the ghost's script",
+        move |name, text| {
+            choose_script(&document, &mut page.borrow_mut(), &name, &text);
+        },
+    );
 }
 
 /// Binds the menu and the file input to `page`.

@@ -265,22 +265,11 @@ async fn fetch_guide(document: Document, page: Rc<RefCell<Page>>, url: String) {
 
 /// The chosen file as the guide (kept in `localStorage` when good).
 fn upload(document: &Document, page: &Rc<RefCell<Page>>, input: &HtmlInputElement) {
-    let Some(file) = input.files().and_then(|f| f.get(0)) else {
-        return;
-    };
-    let (document, page, input) = (document.clone(), page.clone(), input.clone());
-    wasm_bindgen_futures::spawn_local(async move {
-        let name = file.name();
-        match wasm_bindgen_futures::JsFuture::from(file.text()).await {
-            Ok(t) => {
-                let text = t.as_string().unwrap_or_default();
-                if load(&document, &mut page.borrow_mut(), &name, &text).is_ok() {
-                    save(FILE_KEY, &text);
-                }
-            }
-            Err(e) => dom::warn("cannot read the guide file", &e),
+    let (document, page) = (document.clone(), page.clone());
+    dom::read_upload(input, "cannot read the guide file", move |name, text| {
+        if load(&document, &mut page.borrow_mut(), &name, &text).is_ok() {
+            save(FILE_KEY, &text);
         }
-        input.set_value("");
     });
 }
 

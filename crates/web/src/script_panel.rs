@@ -142,22 +142,11 @@ fn load_example(document: &Document, select: &HtmlSelectElement, hide_solution: 
 
 /// The chosen `.rhai` file goes into the editor.
 fn upload(document: &Document, input: &HtmlInputElement) {
-    let Some(file) = input.files().and_then(|f| f.get(0)) else {
-        return;
-    };
     let document = document.clone();
-    let input = input.clone();
-    wasm_bindgen_futures::spawn_local(async move {
-        match wasm_bindgen_futures::JsFuture::from(file.text()).await {
-            Ok(t) => {
-                if let Err(e) = set_text(&document, &t.as_string().unwrap_or_default()) {
-                    dom::warn("cannot load the file", &e.into());
-                }
-            }
-            Err(e) => dom::warn("cannot read the file", &e),
+    dom::read_upload(input, "cannot read the file", move |_, text| {
+        if let Err(e) = set_text(&document, &text) {
+            dom::warn("cannot load the file", &e.into());
         }
-        // The same file can be chosen again.
-        input.set_value("");
     });
 }
 
