@@ -1,47 +1,24 @@
-// The "Equations" panel's typesetting, the one module that knows it is KaTeX (bundled offline
-// by `cargo xtask js`; the page imports it from crates/web/src/equations.rs after its first
-// frame). It exports `typeset(element, tex)`, which draws one display formula into `element`,
-// and `fontsLoaded()`, which resolves when the fonts the page asked for have loaded.
+// The "Equations" panel's typesetting (the page imports this bundle after its first frame,
+// crates/web/src/equations_typeset.rs). The formulas were typeset at build time: KaTeX turned
+// each TeX source of crates/web/src/equations_tex.rs into MathML (web/prerender/math.mjs, run
+// by `cargo xtask js`), and the browser draws MathML with its own math font. So neither KaTeX
+// nor a font is downloaded, and nothing waits for fonts.
 //
-// CSP: katex.render builds DOM nodes and sets their styles through the CSSOM (no inline
-// `style` attribute is parsed, no innerHTML), which the page's style-src 'self' allows. KaTeX's
-// stylesheet is `katex.css` beside this file (written by xtask/src/katex_fonts.rs with only
-// the woff2 fonts the formulas use, in `fonts/`), linked once from this origin.
+// CSP: the MathML has no `style` attribute (the build refuses one), so inserting it keeps
+// style-src 'self'.
 
-import katex from "katex";
+import MATHML from "../../target/prerender/mathml.json";
 
-let stylesheet = null;
-
-function linkStylesheet() {
-  if (stylesheet) return;
-  stylesheet = document.createElement("link");
-  stylesheet.rel = "stylesheet";
-  stylesheet.href = new URL("katex.css", import.meta.url).href;
-  document.head.appendChild(stylesheet);
-}
-
-// One display formula; a formula KaTeX cannot parse is shown as its source with the reason
-// (in the title), never thrown.
+// One display formula; a source typeset at build time is drawn, any other is shown as its
+// TeX with the reason in its title, never thrown.
 export function typeset(element, tex) {
-  linkStylesheet();
-  try {
-    katex.render(tex, element, { displayMode: true, throwOnError: true, output: "htmlAndMathml" });
-    element.dataset.typeset = "katex";
-  } catch (e) {
+  const mathml = Object.prototype.hasOwnProperty.call(MATHML, tex) ? MATHML[tex] : null;
+  if (mathml === null) {
     element.textContent = tex;
-    element.title = String(e && e.message ? e.message : e);
+    element.title = "this formula was not typeset when the page was built (cargo xtask js)";
     element.dataset.typeset = "error";
+    return;
   }
-}
-
-// Resolves when the stylesheet has loaded and every font face it started loading has settled.
-export function fontsLoaded() {
-  linkStylesheet();
-  const sheet = stylesheet.sheet
-    ? Promise.resolve()
-    : new Promise((resolve) => {
-        stylesheet.addEventListener("load", resolve, { once: true });
-        stylesheet.addEventListener("error", resolve, { once: true });
-      });
-  return sheet.then(() => document.fonts.ready).then(() => undefined);
+  element.innerHTML = mathml;
+  element.dataset.typeset = "katex";
 }

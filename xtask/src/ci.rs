@@ -110,7 +110,7 @@ fn stages() -> Vec<Stage> {
             Box::new(editor_check::check),
         ),
         (
-            "equations (KaTeX, its fonts, closed forms vs the live panel)",
+            "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
             Box::new(equations_check::check),
         ),
         (
@@ -183,7 +183,7 @@ mod tests {
                 "CSP (a planted inline script is blocked)",
                 "charts (legend, hover, zoom on the served page)",
                 "control script editor (typed into the served page)",
-                "equations (KaTeX, its fonts, closed forms vs the live panel)",
+                "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
             ]
         );

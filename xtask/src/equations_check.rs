@@ -1,19 +1,21 @@
-//! `cargo xtask equations`: the "Equations" panel of the served `dist/` in headless Chromium,
-//! with the real KaTeX bundle. KaTeX must typeset every formula (after the first frame); every
-//! font the formulas use must be loaded, and every font the page loads must come from the
-//! page's own origin (and be one of those shipped, `xtask/src/katex_fonts.rs`); with ID
-//! driving the arm, every entry's closed-form value must equal the live panel's `#mat-M`,
-//! `#mat-C`, `#vec-phi`, `#mat-B` to the digits shown, horizontal and then vertical (the phi
-//! block shown follows the Vertical cell); and the page stays within its
-//! Content-Security-Policy throughout.
+//! `cargo xtask equations`: the "Equations" panel of the served `dist/` in headless Chromium.
+//! Every formula must be drawn (after the first frame) from the MathML KaTeX wrote at build
+//! time (`xtask/src/math_prerender.rs`): one block `<math>` each, laid out with a size; the
+//! page fetches no font and nothing from another origin; with ID driving the arm, every
+//! entry's closed-form value must equal the live panel's `#mat-M`, `#mat-C`, `#vec-phi`,
+//! `#mat-B` to the digits shown, horizontal and then vertical (the phi block shown follows the
+//! Vertical cell); and the page stays within its Content-Security-Policy throughout.
+//!
+//! Every script here is synchronous: nothing waits on a page-side promise (an earlier version
+//! waited on `document.fonts.ready`, which once outlasted WebDriver's script timeout).
 
 use std::time::{Duration, Instant};
 
-use crate::katex_fonts::FACES;
 use crate::webdriver::{Browser, PageStart};
 
-/// How long KaTeX may take to load and typeset, after the first frame.
-const TYPESET_TIMEOUT: Duration = Duration::from_secs(30);
+/// How long the page may take to import the bundle and draw the formulas, after the first
+/// frame.
+const TYPESET_TIMEOUT: Duration = Duration::from_secs(60);
 /// Longer than the panel's refresh (250 ms in crates/web/src/equations.rs): the numbers are
 /// rewritten within it.
 const REFRESH_WAIT: Duration = Duration::from_millis(700);
@@ -28,7 +30,7 @@ fn eval(browser: &Browser, expr: &str) -> Result<String, ()> {
 }
 
 /// Waits for `<body data-equations="katex">`.
-fn wait_for_katex(browser: &Browser) -> Result<(), ()> {
+fn wait_for_typeset(browser: &Browser) -> Result<(), ()> {
     let started = Instant::now();
     loop {
         let state = eval(browser, "document.body.dataset.equations")?;
@@ -36,38 +38,30 @@ fn wait_for_katex(browser: &Browser) -> Result<(), ()> {
             return Ok(());
         }
         if state.starts_with("text:") || started.elapsed() > TYPESET_TIMEOUT {
-            return fail(format!("KaTeX did not typeset: data-equations = {state:?}"));
+            return fail(format!(
+                "the formulas were not drawn: data-equations = {state:?}"
+            ));
         }
         std::thread::sleep(Duration::from_millis(100));
     }
 }
 
-/// Every formula typeset by KaTeX (none left as text or refused): their count.
+/// Every formula drawn from its build-time MathML (none left as text or refused), each a
+/// block `<math>`, those shown with a laid-out size (the other orientation's phi is hidden;
+/// the probe runs in both): their count, and what is wrong with the others.
 const TYPESET_PROBE: &str = "const all = [...document.querySelectorAll('#equations .eq-tex')]; \
-    const bad = all.filter(e => e.dataset.typeset !== 'katex' || !e.querySelector('.katex-html')); \
-    return all.length + '|' + bad.map(e => e.dataset.tex + ' (' + (e.title || 'not typeset') + ')').join('; ');";
+    const bad = all.filter(e => { \
+      const m = e.querySelector('math[display=block]'); \
+      if (e.dataset.typeset !== 'katex' || !m) return true; \
+      if (e.closest('[hidden]')) return false; \
+      const r = m.getBoundingClientRect(); return !(r.width > 10 && r.height > 5); }); \
+    return all.length + '|' + bad.map(e => e.dataset.tex + ' (' + (e.title || 'not drawn') + ')').join('; ');";
 
-/// After the fonts settle: the KaTeX faces the formulas use (family, style, weight from the
-/// computed style of every glyph's element) that are not loaded, the font files fetched, and
-/// any resource fetched from another origin.
-const FONT_PROBE: &str = "const done = arguments[arguments.length - 1]; \
-    document.fonts.ready.then(() => { \
-      const used = new Set(); \
-      for (const el of document.querySelectorAll('#equations .katex-html *')) { \
-        if (!el.childNodes.length || ![...el.childNodes].some(n => n.nodeType === 3 && n.textContent.trim())) continue; \
-        const cs = getComputedStyle(el); \
-        const family = cs.fontFamily.split(',')[0].trim().replace(/\"/g, ''); \
-        if (family.startsWith('KaTeX_')) used.add(family + '|' + cs.fontStyle + '|' + (cs.fontWeight === '700' || cs.fontWeight === 'bold' ? '700' : '400')); \
-      } \
-      const faces = [...document.fonts]; \
-      const weight = (w) => (w === 'normal' ? '400' : w === 'bold' ? '700' : String(w)); \
-      const missing = [...used].filter(u => { const [f, s, w] = u.split('|'); \
-        return !faces.some(x => x.family.replace(/\"/g, '') === f && x.style === s && weight(x.weight) === w && x.status === 'loaded'); }); \
-      const res = performance.getEntriesByType('resource').map(r => r.name); \
-      const fonts = res.filter(n => /\\.(woff2?|ttf|otf)(\\?|$)/.test(n)); \
-      const foreign = res.filter(n => new URL(n).origin !== location.origin); \
-      done(JSON.stringify({ used: [...used], missing, fonts, foreign })); \
-    });";
+/// What the page fetched: font files, and anything from another origin (JSON).
+const FETCH_PROBE: &str = "const res = performance.getEntriesByType('resource').map(r => r.name); \
+    const fonts = res.filter(n => /\\.(woff2?|ttf|otf)(\\?|$)/.test(n)); \
+    const foreign = res.filter(n => new URL(n).origin !== location.origin); \
+    return JSON.stringify({ fonts, foreign });";
 
 /// With the clock paused: every entry's closed value and core value against the live panel's
 /// cell, as "key closed/core/live" for each mismatch; and the count compared.
@@ -117,6 +111,16 @@ fn values_agree(browser: &Browser, vertical: bool, what: &str) -> Result<(), ()>
     }
 }
 
+/// Runs the typeset probe: the number of formulas, Err unless every one is drawn.
+fn drawn(browser: &Browser, when: &str) -> Result<String, ()> {
+    let typeset = browser.run(TYPESET_PROBE)?;
+    let (count, bad) = typeset.split_once('|').unwrap_or((&typeset, ""));
+    if !bad.is_empty() || count == "0" {
+        return fail(format!("{when}: {count} formulas, not drawn: {bad}"));
+    }
+    Ok(count.to_string())
+}
+
 /// `cargo xtask equations`: the checks above, on the built `dist/`.
 pub fn check() -> Result<(), ()> {
     let browser = Browser::start()?;
@@ -124,54 +128,18 @@ pub fn check() -> Result<(), ()> {
     if let PageStart::Error(message) = browser.wait_for_start()? {
         return fail(format!("the page shows its error banner: {message}"));
     }
-    wait_for_katex(&browser)?;
-    let typeset = browser.run(TYPESET_PROBE)?;
-    let (count, bad) = typeset.split_once('|').unwrap_or((&typeset, ""));
-    if !bad.is_empty() || count == "0" {
-        return fail(format!("{count} formulas, not typeset: {bad}"));
+    wait_for_typeset(&browser)?;
+    let count = drawn(&browser, "at start")?;
+    let fetched = browser.run(FETCH_PROBE)?;
+    let fetched: serde_json::Value = serde_json::from_str(&fetched)
+        .map_err(|e| eprintln!("xtask: equations: {fetched}: {e}"))?;
+    let (fonts, foreign) = (&fetched["fonts"], &fetched["foreign"]);
+    eprintln!("xtask: equations: {count} formulas drawn from their MathML; fonts fetched {fonts}");
+    if fonts.as_array().is_none_or(|a| !a.is_empty()) {
+        return fail(format!("the page fetched fonts: {fonts}"));
     }
-    let fonts = browser.run_async(FONT_PROBE)?;
-    let fonts: serde_json::Value =
-        serde_json::from_str(&fonts).map_err(|e| eprintln!("xtask: equations: {fonts}: {e}"))?;
-    let list = |k: &str| -> Vec<String> {
-        fonts[k]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|v| v.as_str().map(String::from))
-                    .collect()
-            })
-            .unwrap_or_default()
-    };
-    let (used, missing, files, foreign) = (
-        list("used"),
-        list("missing"),
-        list("fonts"),
-        list("foreign"),
-    );
-    eprintln!(
-        "xtask: equations: {count} formulas typeset; faces used {used:?}; fonts fetched {files:?}"
-    );
-    if !missing.is_empty() {
-        return fail(format!(
-            "faces used but not loaded (ship them in katex_fonts::FACES): {missing:?}"
-        ));
-    }
-    if !foreign.is_empty() {
-        return fail(format!("resources from another origin: {foreign:?}"));
-    }
-    let unshipped: Vec<&String> = files
-        .iter()
-        .filter(|f| {
-            !FACES
-                .iter()
-                .any(|face| f.ends_with(&format!("js/fonts/{face}.woff2")))
-        })
-        .collect();
-    if files.is_empty() || !unshipped.is_empty() {
-        return fail(format!(
-            "fonts fetched {files:?}; not from js/fonts/ as shipped: {unshipped:?}"
-        ));
+    if foreign.as_array().is_none_or(|a| !a.is_empty()) {
+        return fail(format!("resources from another origin: {foreign}"));
     }
 
     // ID drives the arm to the set point; paused mid-transient, the values must agree.
@@ -189,12 +157,13 @@ pub fn check() -> Result<(), ()> {
     browser.click(&browser.find("#vertical")?)?;
     browser.run("idlab.step(0.2); return '';")?;
     values_agree(&browser, true, "vertical phi")?;
+    drawn(&browser, "vertical")?;
 
     let violations = browser.csp_violations()?;
     if !violations.is_empty() {
         return fail(format!("CSP violations: {violations:?}"));
     }
-    eprintln!("xtask: equations: typeset, fonts from this origin, values agree; no CSP violation");
+    eprintln!("xtask: equations: drawn, no font or foreign fetch, values agree; no CSP violation");
     Ok(())
 }
 

@@ -117,6 +117,8 @@ pub fn bundle() -> Result<(), ()> {
         eprintln!("xtask: js: no entries in {ENTRIES}");
         return Ok(());
     }
+    // The formulas' MathML, which `web/js/math.js` imports (xtask/src/math_prerender.rs).
+    crate::math_prerender::write()?;
     let args = esbuild_args(&entries, &out);
     let esbuild = esbuild_bin(&root().join(PROJECT));
     eprintln!("xtask: $ {} {}", esbuild.display(), args.join(" "));
@@ -127,8 +129,6 @@ pub fn bundle() -> Result<(), ()> {
             return Err(());
         }
     }
-    // KaTeX's stylesheet and the fonts the equations use (xtask/src/katex_fonts.rs).
-    crate::katex_fonts::write(&root().join(PROJECT), &out)?;
     // Each bundle, and the stylesheet esbuild writes beside an entry that imports CSS.
     let mut outputs: Vec<PathBuf> = std::fs::read_dir(&out)
         .map(|d| {

@@ -25,8 +25,8 @@
 //! - `editor`: the served `dist/`'s control script panel with CodeMirror: a script typed in
 //!   and applied drives the arm; broken ones mark their line; the text survives a reload
 //!   ([`editor_check`]).
-//! - `equations`: the served `dist/`'s "Equations" panel with KaTeX: every formula typeset,
-//!   its fonts loaded from the page's own origin, the closed forms' values equal to the live
+//! - `equations`: the served `dist/`'s "Equations" panel: every formula drawn from the MathML
+//!   KaTeX wrote at build time, no font fetched, the closed forms' values equal to the live
 //!   panel's M, C, phi, B in both orientations ([`equations_check`]).
 //! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
 //!   fresh browser profile; changed, truncated and newer links are refused with a message
@@ -45,9 +45,9 @@ mod editor_check;
 mod equations_check;
 mod fuzz;
 mod js;
-mod katex_fonts;
 mod layers;
 mod link_check;
+mod math_prerender;
 mod page;
 mod screenshot;
 mod serve;

@@ -53,7 +53,28 @@ pub fn build() -> Result<(), ()> {
     }
     externalize_start_script(&dist())?;
     report_sizes(&dist());
-    Ok(())
+    within_budget(page_total(&dist()).1)
+}
+
+/// The page's size budget: everything the browser loads, gzipped (issue 12: under 1.5 MB).
+pub const PAGE_BUDGET_GZ: u64 = 1_500_000;
+
+/// Err, saying by how much, when the gzipped total `gz` is over [`PAGE_BUDGET_GZ`]: the
+/// release build fails rather than ship a page over its budget.
+pub fn within_budget(gz: u64) -> Result<(), ()> {
+    if gz <= PAGE_BUDGET_GZ {
+        eprintln!(
+            "xtask: the page is {gz} bytes gzipped, within its {PAGE_BUDGET_GZ} byte budget ({} to spare)",
+            PAGE_BUDGET_GZ - gz
+        );
+        Ok(())
+    } else {
+        eprintln!(
+            "xtask: the page is {gz} bytes gzipped, over its {PAGE_BUDGET_GZ} byte budget by {}",
+            gz - PAGE_BUDGET_GZ
+        );
+        Err(())
+    }
 }
 
 /// Trunk writes its start-up code as an inline `<script type="module">` in `index.html`,
@@ -193,8 +214,8 @@ pub fn all_sizes(dir: &Path) -> Vec<(PathBuf, u64, u64)> {
     out
 }
 
-/// The extensions of what the browser loads: code, styles and the fonts they name (KaTeX's
-/// woff2 files in `js/fonts/`, for the "Equations" panel).
+/// The extensions of what the browser loads: code, styles and any font they name (the page
+/// ships none now: its formulas are MathML, drawn with the browser's own math font).
 pub const PAGE_EXTENSIONS: [&str; 4] = ["wasm", "js", "css", "woff2"];
 
 /// What the browser loads of `dir`: the [`PAGE_EXTENSIONS`] files of [`all_sizes`] (the
@@ -362,6 +383,13 @@ mod tests {
         assert_eq!(names, ["index.html", "charts.js"]);
         assert_eq!(sizes[1].1, 3000);
         assert!(sizes[1].2 > 3000, "noise does not compress");
+    }
+
+    #[test]
+    fn the_budget_holds_at_its_limit_and_fails_one_byte_over() {
+        assert!(within_budget(PAGE_BUDGET_GZ).is_ok());
+        assert!(within_budget(PAGE_BUDGET_GZ + 1).is_err());
+        assert!(within_budget(0).is_ok());
     }
 
     #[test]

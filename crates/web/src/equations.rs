@@ -5,9 +5,9 @@
 //! algorithms, the numbers `#mat-M`, `#mat-C`, `#vec-phi` and `#mat-B` show while ID runs),
 //! to the same digits as the live panel. The phi shown follows the Vertical cell.
 //!
-//! The panel is built at mount with each formula's TeX source as plain text; KaTeX
-//! (`web/js/math.js`, [`crate::equations_typeset`]) is imported after the first frame and
-//! typesets every formula once. The numbers are plain spans, rewritten every [`REFRESH_MS`]
+//! The panel is built at mount with each formula's TeX source as plain text; the bundle
+//! `web/js/math.js` ([`crate::equations_typeset`]: the MathML KaTeX wrote for each formula at
+//! build time) is imported after the first frame and draws every formula once. The numbers are plain spans, rewritten every [`REFRESH_MS`]
 //! (not every frame, and never re-typeset). Without the bundle (the wasm-bindgen test runner serves none) the
 //! TeX stays as text and the numbers still run; `<body data-equations>` says which:
 //! "text", "katex", or "text: why".

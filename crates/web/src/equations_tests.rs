@@ -2,8 +2,8 @@
 //! every entry's closed-form value equals what the live panel shows in `#mat-M`, `#mat-C`,
 //! `#vec-phi` and `#mat-B`, to the digits shown, with the horizontal phi and then with the
 //! vertical one (the Vertical cell switches which phi block is shown); the core's value beside
-//! it equals the live panel's too. (The KaTeX typesetting and its fonts are checked on the
-//! served page by `cargo xtask equations`; this runner serves no bundle.)
+//! it equals the live panel's too. (The formulas' MathML, typeset by KaTeX at build time,
+//! is checked on the served page by `cargo xtask equations`; this runner serves no bundle.)
 
 #![allow(clippy::unwrap_used)]
 

@@ -1,4 +1,5 @@
-//! What the "Equations" panel typesets (TeX, for KaTeX): the SCARA's M, C, phi and B in closed
+//! What the "Equations" panel typesets (TeX, turned into MathML by KaTeX at build time,
+//! `xtask/src/math_prerender.rs`, which compiles this file in as it is: keep it pure data): the SCARA's M, C, phi and B in closed
 //! form as the seed writes them, each block with the seed's equation numbers, its matrix of
 //! symbols and the definitions of the symbols. The numbers beside them come from
 //! [`crate::closed_form`] (the same forms, in Rust) and from the core.

@@ -1,6 +1,7 @@
-//! The "Equations" panel's typesetting: after the page's first frame, KaTeX's bundle
-//! (`web/js/math.js`) is imported and draws every formula of the panel once; without it the
-//! TeX source stays as text and `<body data-equations>` says why.
+//! The "Equations" panel's typesetting: after the page's first frame, the bundle
+//! `web/js/math.js` (the formulas' MathML, typeset by KaTeX at build time) is imported and
+//! draws every formula of the panel once; without it the TeX source stays as text and
+//! `<body data-equations>` says why.
 
 use wasm_bindgen::JsValue;
 use web_sys::{Document, Element};
@@ -26,8 +27,8 @@ async fn sleep(ms: i32) {
 }
 
 /// Waits until the page has drawn its first frame (`<body data-first-frame-ms>`) or knows it
-/// has no view (`data-backend="none"`), at most [`FIRST_FRAME_WAIT_MS`], so that KaTeX's
-/// download and parse do not delay the first frame.
+/// has no view (`data-backend="none"`), at most [`FIRST_FRAME_WAIT_MS`], so that the bundle's
+/// download does not delay the first frame.
 async fn wait_for_first_frame(document: &Document) {
     let start = dom::now_ms();
     while dom::now_ms() - start < FIRST_FRAME_WAIT_MS {
@@ -42,7 +43,7 @@ async fn wait_for_first_frame(document: &Document) {
     }
 }
 
-/// Imports KaTeX after the first frame and typesets each of `formulas` (its TeX in
+/// Imports the MathML bundle after the first frame and typesets each of `formulas` (its TeX in
 /// `data-tex`) once.
 pub async fn after_first_frame(document: &Document, formulas: &[Element]) {
     wait_for_first_frame(document).await;

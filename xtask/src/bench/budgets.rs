@@ -194,7 +194,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             ));
         }
     }
-    // The fonts the bundles' stylesheets name (KaTeX's, for the "Equations" panel), together.
+    // The fonts the bundles' stylesheets name, if any, together.
     let fonts: Vec<_> = files
         .iter()
         .filter(|(p, _, _)| p.parent().is_some_and(|d| d.ends_with("fonts")))
