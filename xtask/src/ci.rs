@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, layers, link_check, page,
-    screenshot, tools,
+    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, layers,
+    link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -117,6 +117,10 @@ fn stages() -> Vec<Stage> {
             "links (reopened in a fresh profile, bad ones refused)",
             Box::new(link_check::check),
         ),
+        (
+            "ghost run (the page's metrics vs idlab simulate)",
+            Box::new(ghost_check::check),
+        ),
     ]
 }
 
@@ -185,6 +189,7 @@ mod tests {
                 "control script editor (typed into the served page)",
                 "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
+                "ghost run (the page's metrics vs idlab simulate)",
             ]
         );
     }

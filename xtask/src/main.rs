@@ -31,6 +31,9 @@
 //! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
 //!   fresh browser profile; changed, truncated and newer links are refused with a message
 //!   ([`link_check`]).
+//! - `ghost`: the served `dist/`'s ghost run under the PIDs, computed torque and a shipped
+//!   script: its metrics equal what `idlab simulate` prints for the same settings
+//!   ([`ghost_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -44,6 +47,7 @@ mod csp;
 mod editor_check;
 mod equations_check;
 mod fuzz;
+mod ghost_check;
 mod js;
 mod layers;
 mod link_check;
@@ -74,9 +78,10 @@ fn main() -> ExitCode {
         "editor" => editor_check::check(),
         "equations" => equations_check::check(),
         "link" => link_check::check(),
+        "ghost" => ghost_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
