@@ -257,10 +257,7 @@ pub fn check() -> Result<(), ()> {
     if eval(&browser, "idlab.script()")? != last {
         return fail("the script did not survive a reload".to_string());
     }
-    let violations = browser.csp_violations()?;
-    if !violations.is_empty() {
-        return fail(format!("CSP violations: {violations:?}"));
-    }
+    browser.no_csp_violation("editor")?;
     eprintln!("xtask: editor: typed, applied, marked, reloaded; no CSP violation");
     Ok(())
 }

@@ -159,10 +159,7 @@ pub fn check() -> Result<(), ()> {
     values_agree(&browser, true, "vertical phi")?;
     drawn(&browser, "vertical")?;
 
-    let violations = browser.csp_violations()?;
-    if !violations.is_empty() {
-        return fail(format!("CSP violations: {violations:?}"));
-    }
+    browser.no_csp_violation("equations")?;
     eprintln!("xtask: equations: drawn, no font or foreign fetch, values agree; no CSP violation");
     Ok(())
 }

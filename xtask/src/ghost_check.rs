@@ -146,10 +146,7 @@ pub fn check() -> Result<(), ()> {
             page["rms_error"], page["max_abs_u"]
         );
     }
-    let violations = browser.csp_violations()?;
-    if !violations.is_empty() {
-        return fail(format!("CSP violations: {violations:?}"));
-    }
+    browser.no_csp_violation("ghost")?;
     Ok(())
 }
 

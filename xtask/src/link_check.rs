@@ -142,10 +142,7 @@ pub fn check() -> Result<(), ()> {
         }
         eprintln!("xtask: link: refused: {text}");
     }
-    let violations = browser.csp_violations()?;
-    if !violations.is_empty() {
-        return fail(format!("CSP violations: {violations:?}"));
-    }
+    browser.no_csp_violation("link")?;
     Ok(())
 }
 

@@ -54,11 +54,7 @@ pub fn shoot(backend: &str, out: &Path) -> Result<f64, ()> {
     // A few more frames so that the canvas has been presented.
     std::thread::sleep(std::time::Duration::from_millis(300));
     // The page runs under its strict Content-Security-Policy without a single violation.
-    let violations = browser.csp_violations()?;
-    if !violations.is_empty() {
-        eprintln!("xtask: screenshot: CSP violations on {backend}: {violations:?}");
-        return Err(());
-    }
+    browser.no_csp_violation(&format!("screenshot on {backend}"))?;
     let bytes = browser.screenshot(out)?;
     eprintln!("xtask: wrote {} ({bytes} bytes)", out.display());
     match start {

@@ -271,6 +271,16 @@ impl Browser {
         serde_json::from_str(&text).map_err(|e| eprintln!("xtask: CSP violations {text}: {e}"))
     }
 
+    /// Err, the violations printed under `stage`'s name, unless the page has had none.
+    pub fn no_csp_violation(&self, stage: &str) -> Result<(), ()> {
+        let violations = self.csp_violations()?;
+        if violations.is_empty() {
+            return Ok(());
+        }
+        eprintln!("xtask: {stage}: CSP violations: {violations:?}");
+        Err(())
+    }
+
     /// Saves a PNG of the window to `out`; returns its size in bytes.
     pub fn screenshot(&self, out: &Path) -> Result<usize, ()> {
         let reply = self.command("GET", "/screenshot", &Value::Null)?;
