@@ -1,67 +1,14 @@
 //! The ghost's metrics table (`#compare-metrics`) as text: one row per metric, the page's run
 //! and the ghost's side by side, per joint in the sheet's units (deg, deg, mm for the errors).
-//! Pure, tested natively.
+//! The numbers' wording is the core's ([`idlab_core::sim::metrics_text`], as `idlab compare`
+//! prints them). Pure, tested natively.
 
-use idlab_core::sim::metrics::Metrics;
+pub use idlab_core::sim::metrics_text::num;
+
+use idlab_core::sim::metrics_text::{cells, ROWS};
 use idlab_core::JointKind;
 
 use crate::ghost::Compared;
-
-/// A number with about three significant digits ("-" for none).
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return String::from("-");
-    }
-    let a = x.abs();
-    if a < 1e-9 {
-        return String::from("0");
-    }
-    if !(1e-3..1e4).contains(&a) {
-        return format!("{x:.1e}");
-    }
-    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-    format!("{x:.decimals$}")
-}
-
-/// Per-joint values: errors in deg (revolute) or mm (prismatic) when `error`, else as they are.
-fn joints(kinds: &[JointKind], values: &[Option<f64>], error: bool) -> String {
-    kinds
-        .iter()
-        .zip(values)
-        .map(|(kind, v)| match (v, kind, error) {
-            (None, _, _) => String::from("-"),
-            (Some(v), JointKind::Revolute, true) => num(v.to_degrees()),
-            (Some(v), JointKind::Prismatic, true) => num(v * 1e3),
-            (Some(v), _, false) => num(*v),
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-fn some(values: &[f64]) -> Vec<Option<f64>> {
-    values.iter().copied().map(Some).collect()
-}
-
-/// The metric rows' names, in order.
-pub const ROWS: [&str; 6] = [
-    "final error",
-    "RMS error",
-    "max error",
-    "settling (s)",
-    "max |u|",
-    "saturated (s)",
-];
-
-fn cells(m: &Metrics, kinds: &[JointKind]) -> [String; 6] {
-    [
-        joints(kinds, &some(&m.final_error), true),
-        joints(kinds, &some(&m.rms_error), true),
-        joints(kinds, &some(&m.max_abs_error), true),
-        joints(kinds, &m.settling_time_s, false),
-        joints(kinds, &some(&m.max_abs_u), false),
-        joints(kinds, &some(&m.saturated_s), false),
-    ]
-}
 
 /// The table's rows: (metric, this run's cell, the ghost's cell).
 pub fn rows(c: &Compared, kinds: &[JointKind]) -> Vec<[String; 3]> {
@@ -78,16 +25,6 @@ mod tests {
     use super::*;
     use crate::ghost::{Ghost, GhostController};
     use idlab_core::lab::{Button, Lab};
-
-    #[test]
-    fn numbers_keep_three_significant_digits() {
-        assert_eq!(num(1.23456), "1.23");
-        assert_eq!(num(-0.0123456), "-0.0123");
-        assert_eq!(num(123.456), "123");
-        assert_eq!(num(2.5e-5), "2.5e-5");
-        assert_eq!(num(0.0), "0");
-        assert_eq!(num(f64::NAN), "-");
-    }
 
     #[test]
     fn the_rows_are_the_metrics_in_the_sheets_units() {
@@ -117,6 +54,10 @@ mod tests {
                 "{got} {want}"
             );
         }
-        assert_eq!(rows[4][1], joints(&kinds, &some(&c.main.max_abs_u), false));
+        let max_u: Vec<Option<f64>> = c.main.max_abs_u.iter().copied().map(Some).collect();
+        assert_eq!(
+            rows[4][1],
+            idlab_core::sim::metrics_text::joint_values(&kinds, &max_u, false)
+        );
     }
 }

@@ -11,6 +11,7 @@ use idlab_core::lab::scenario::{
 use idlab_core::presets::{self, PlantOptions};
 use idlab_core::reference::ReferenceSample;
 use idlab_core::sim::metrics::{metrics, Metrics};
+use idlab_core::sim::metrics_text::num;
 use idlab_core::{JointKind, Robot, Workspace};
 
 use crate::{InputError, Report};
@@ -174,23 +175,6 @@ fn experiments(robot: RobotPreset, duration: Option<f64>) -> Vec<(&'static str, 
         ));
     }
     runs
-}
-
-/// A number with about three significant digits.
-fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return String::from("-");
-    }
-    let a = x.abs();
-    if a < 1e-9 {
-        // Round-off (e.g. the torque on a pen axis that gravity does not load).
-        return String::from("0");
-    }
-    if !(1e-3..1e4).contains(&a) {
-        return format!("{x:.1e}");
-    }
-    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-    format!("{x:.decimals$}")
 }
 
 /// Joint values in the sheet's units: degrees for revolute joints, mm for prismatic ones.

@@ -7,7 +7,8 @@ use std::fmt::Write;
 use idlab_core::lab::scenario::{ControllerKind, RobotPreset, Scenario};
 use idlab_core::presets;
 use idlab_core::sim::metrics::{metrics, Metrics};
-use idlab_core::{JointKind, Robot};
+use idlab_core::sim::metrics_text;
+use idlab_core::JointKind;
 use serde::Serialize;
 
 use super::{num, CompareArgs};
@@ -136,26 +137,6 @@ pub(super) fn run(a: &CompareArgs) -> Result<Report, InputError> {
     })
 }
 
-/// Per-joint values in the sheet's units (deg, mm); `None` as `-`.
-fn joints(robot: &Robot, values: &[Option<f64>], angles: bool) -> String {
-    robot
-        .links()
-        .iter()
-        .zip(values)
-        .map(|(link, v)| match (v, link.joint, angles) {
-            (None, _, _) => String::from("-"),
-            (Some(v), JointKind::Revolute, true) => num(v.to_degrees()),
-            (Some(v), JointKind::Prismatic, true) => num(v * 1e3),
-            (Some(v), _, false) => num(*v),
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-fn some(values: &[f64]) -> Vec<Option<f64>> {
-    values.iter().copied().map(Some).collect()
-}
-
 /// The metrics table: one row per metric, one column per run.
 fn table(s: &Scenario, runs: &[Run]) -> String {
     let model = presets::scara_model(s.robot.orientation());
@@ -178,25 +159,14 @@ fn table(s: &Scenario, runs: &[Run]) -> String {
         .collect();
     let _ = writeln!(out, "| metric | {} |", head.join(" | "));
     let _ = writeln!(out, "|---|{}", "---|".repeat(runs.len()));
-    type Cell = fn(&Run) -> (Vec<Option<f64>>, bool);
-    let rows: [(&str, Cell); 6] = [
-        ("final error", |r| (some(&r.metrics.final_error), true)),
-        ("RMS error", |r| (some(&r.metrics.rms_error), true)),
-        ("max error", |r| (some(&r.metrics.max_abs_error), true)),
-        ("settling (s)", |r| {
-            (r.metrics.settling_time_s.clone(), false)
-        }),
-        ("max \\|u\\|", |r| (some(&r.metrics.max_abs_u), false)),
-        ("saturated (s)", |r| (some(&r.metrics.saturated_s), false)),
-    ];
-    for (name, cell) in rows {
-        let cells: Vec<String> = runs
-            .iter()
-            .map(|r| {
-                let (values, angles) = cell(r);
-                joints(&model, &values, angles)
-            })
-            .collect();
+    let kinds: Vec<JointKind> = model.links().iter().map(|l| l.joint).collect();
+    let per_run: Vec<[String; 6]> = runs
+        .iter()
+        .map(|r| metrics_text::cells(&r.metrics, &kinds))
+        .collect();
+    for (row, name) in metrics_text::ROWS.iter().enumerate() {
+        let cells: Vec<&str> = per_run.iter().map(|c| c[row].as_str()).collect();
+        let name = name.replace('|', "\\|");
         let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
     }
     if runs.iter().any(|r| r.metrics.path_rms_error_m.is_some()) {

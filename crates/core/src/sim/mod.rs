@@ -7,6 +7,7 @@ mod external_force;
 mod friction;
 mod log;
 pub mod metrics;
+pub mod metrics_text;
 mod motor_drive;
 mod pen;
 mod session;
