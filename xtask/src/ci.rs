@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, layers, link_check, page,
-    screenshot, tools,
+    browser_tests, charts_check, csp, editor_check, equations_check, guide_shots, layers,
+    link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -117,6 +117,10 @@ fn stages() -> Vec<Stage> {
             "links (reopened in a fresh profile, bad ones refused)",
             Box::new(link_check::check),
         ),
+        (
+            "guide (the shipped guide walked, a screenshot per step)",
+            Box::new(guide_shots::check),
+        ),
     ]
 }
 
@@ -185,6 +189,7 @@ mod tests {
                 "control script editor (typed into the served page)",
                 "equations (KaTeX, its fonts, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
+                "guide (the shipped guide walked, a screenshot per step)",
             ]
         );
     }

@@ -87,7 +87,7 @@ fn number(browser: &Browser, expr: &str) -> Result<f64, ()> {
 }
 
 /// Waits for CodeMirror to replace the plain editor (`<body data-editor="codemirror">`).
-fn wait_for_codemirror(browser: &Browser) -> Result<(), ()> {
+pub fn wait_for_codemirror(browser: &Browser) -> Result<(), ()> {
     let started = Instant::now();
     loop {
         let editor = eval(browser, "document.body.dataset.editor")?;

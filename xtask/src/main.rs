@@ -31,6 +31,10 @@
 //! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
 //!   fresh browser profile; changed, truncated and newer links are refused with a message
 //!   ([`link_check`]).
+//! - `guide-shots`: the shipped lab guide walked on the served `dist/` with the shipped
+//!   solution and gravity scripts and a mouse drag: after each of its 4 steps a screenshot of
+//!   the page to `artifacts/guide-step-N.png` and every check of the step passed, printed with
+//!   its value and threshold ([`guide_shots`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -44,6 +48,7 @@ mod csp;
 mod editor_check;
 mod equations_check;
 mod fuzz;
+mod guide_shots;
 mod js;
 mod katex_fonts;
 mod layers;
@@ -74,14 +79,15 @@ fn main() -> ExitCode {
         "editor" => editor_check::check(),
         "equations" => equations_check::check(),
         "link" => link_check::check(),
+        "guide-shots" => guide_shots::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|guide-shots>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations or link");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations, link or guide-shots");
             Err(())
         }
     };

@@ -201,6 +201,25 @@ impl Browser {
         ok_or_say(&reply, "typing")
     }
 
+    /// Resizes the window to `width` x `height` CSS px (a tall one shows the whole page).
+    pub fn set_window_size(&self, width: u32, height: u32) -> Result<(), ()> {
+        let body = json!({ "width": width, "height": height });
+        let reply = self.command("POST", "/window/rect", &body)?;
+        ok_or_say(&reply, "resizing the window")
+    }
+
+    /// Performs WebDriver actions of one mouse (`pointerMove`, `pointerDown`, `pointerUp`, ...
+    /// as JSON); a button pressed stays down until an action lifts it.
+    pub fn mouse(&self, actions: Value) -> Result<(), ()> {
+        let body = json!({"actions": [{
+            "type": "pointer", "id": "mouse",
+            "parameters": {"pointerType": "mouse"},
+            "actions": actions,
+        }]});
+        let reply = self.command("POST", "/actions", &body)?;
+        ok_or_say(&reply, "mouse actions")
+    }
+
     /// Waits until the page has drawn its first frame or shows its error banner; after
     /// [`FIRST_FRAME_TIMEOUT`] without either, prints what the page was doing and loads it
     /// once more; Err if the second load does not start either.
