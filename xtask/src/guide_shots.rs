@@ -271,8 +271,8 @@ fn drag_link_2(browser: &Browser, name: &str) -> Result<(), ()> {
     browser.mouse(json!([
         {"type": "pointerMove", "duration": 0, "x": x, "y": y, "origin": "viewport"},
         {"type": "pointerDown", "button": 0},
-        {"type": "pointerMove", "duration": 0, "x": x + DRAG_PX.0, "y": y + DRAG_PX.1,
-         "origin": "viewport"},
+        {"type": "pointerMove", "duration": 0, "x": (x + DRAG_PX.0).max(1),
+         "y": (y + DRAG_PX.1).max(1), "origin": "viewport"},
     ]))?;
     // Let go whatever the step did, so that a failure leaves no button pressed.
     let held = act(browser, "0.5 s of the drag", "idlab.step(0.5);");

@@ -151,7 +151,7 @@ pub fn problems(step: &Step) -> Vec<String> {
         .iter()
         .filter_map(|c| match (c.passed, holds(c)) {
             (true, Some(true)) => None,
-            (false, _) => Some(format!("{} is not passed", line(c))),
+            (false, _) => Some(line(c)),
             (true, None) => Some(format!("{} has no verdict of its own", line(c))),
             (true, Some(false)) => Some(format!("{} is passed against its numbers", line(c))),
         })

@@ -89,7 +89,7 @@ fn a_verdict_is_read_again_from_its_numbers() {
     };
     assert!(problems(&step(check(true, Some(2.5), ">="))).is_empty());
     for (c, says) in [
-        (check(false, Some(2.5), ">="), "is not passed"),
+        (check(false, Some(2.5), ">="), "NOT passed"),
         (check(true, Some(1.0), ">="), "against its numbers"),
         (check(true, None, ">="), "no verdict"),
     ] {
