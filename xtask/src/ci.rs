@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, layers,
-    link_check, page, screenshot, tools,
+    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, guide_shots,
+    layers, link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -121,6 +121,10 @@ fn stages() -> Vec<Stage> {
             "ghost run (the page's metrics vs idlab simulate)",
             Box::new(ghost_check::check),
         ),
+        (
+            "guide (the shipped guide walked, a screenshot per step)",
+            Box::new(guide_shots::check),
+        ),
     ]
 }
 
@@ -190,6 +194,7 @@ mod tests {
                 "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
                 "ghost run (the page's metrics vs idlab simulate)",
+                "guide (the shipped guide walked, a screenshot per step)",
             ]
         );
     }

@@ -34,6 +34,10 @@
 //! - `ghost`: the served `dist/`'s ghost run under the PIDs, computed torque and a shipped
 //!   script: its metrics equal what `idlab simulate` prints for the same settings
 //!   ([`ghost_check`]).
+//! - `guide-shots`: the shipped lab guide walked on the served `dist/` with the shipped
+//!   solution and gravity scripts and a mouse drag: after each of its 4 steps a screenshot of
+//!   the page to `artifacts/guide-step-N.png` and every check of the step passed, printed with
+//!   its value and threshold ([`guide_shots`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 
 use std::path::{Path, PathBuf};
@@ -48,6 +52,7 @@ mod editor_check;
 mod equations_check;
 mod fuzz;
 mod ghost_check;
+mod guide_shots;
 mod js;
 mod layers;
 mod link_check;
@@ -79,14 +84,15 @@ fn main() -> ExitCode {
         "equations" => equations_check::check(),
         "link" => link_check::check(),
         "ghost" => ghost_check::check(),
+        "guide-shots" => guide_shots::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost|guide-shots>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations or link");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations, link, ghost or guide-shots");
             Err(())
         }
     };
