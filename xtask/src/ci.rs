@@ -110,7 +110,7 @@ fn stages() -> Vec<Stage> {
             Box::new(editor_check::check),
         ),
         (
-            "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
+            "equations (MathML from KaTeX, its font, closed forms vs the live panel)",
             Box::new(equations_check::check),
         ),
         (
@@ -191,7 +191,7 @@ mod tests {
                 "CSP (a planted inline script is blocked)",
                 "charts (legend, hover, zoom on the served page)",
                 "control script editor (typed into the served page)",
-                "equations (MathML from KaTeX, no fonts, closed forms vs the live panel)",
+                "equations (MathML from KaTeX, its font, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
                 "ghost run (the page's metrics vs idlab simulate)",
                 "guide (the shipped guide walked, a screenshot per step)",

@@ -1,13 +1,15 @@
 //! `cargo xtask equations`: the "Equations" panel of the served `dist/` in headless Chromium.
 //! Every formula must be drawn (after the first frame) from the MathML KaTeX wrote at build
 //! time (`xtask/src/math_prerender.rs`): one block `<math>` each, laid out with a size; the
-//! page fetches no font and nothing from another origin; with ID driving the arm, every
+//! formulas' font (`js/math.woff2`, STIX Two Math cut to their glyphs) is loaded, is the one
+//! font the page fetches, and nothing comes from another origin; with ID driving the arm, every
 //! entry's closed-form value must equal the live panel's `#mat-M`, `#mat-C`, `#vec-phi`,
 //! `#mat-B` to the digits shown, horizontal and then vertical (the phi block shown follows the
 //! Vertical cell); and the page stays within its Content-Security-Policy throughout.
 //!
-//! Every script here is synchronous: nothing waits on a page-side promise (an earlier version
-//! waited on `document.fonts.ready`, which once outlasted WebDriver's script timeout).
+//! Every script here is synchronous and polled: nothing waits on a page-side promise (an
+//! earlier version waited on `document.fonts.ready`, which once outlasted WebDriver's script
+//! timeout).
 
 use std::time::{Duration, Instant};
 
@@ -56,6 +58,31 @@ const TYPESET_PROBE: &str = "const all = [...document.querySelectorAll('#equatio
       if (e.closest('[hidden]')) return false; \
       const r = m.getBoundingClientRect(); return !(r.width > 10 && r.height > 5); }); \
     return all.length + '|' + bad.map(e => e.dataset.tex + ' (' + (e.title || 'not drawn') + ')').join('; ');";
+
+/// The `@font-face` family of the formulas' font (`web/style.css`).
+const FAMILY: &str = "idlab math";
+/// Its file, beside the bundles.
+const FONT_FILE: &str = "/js/math.woff2";
+
+/// The status of the formulas' font face ("loaded" once drawn with it), or "none".
+const FACE_PROBE: &str =
+    "const f = [...document.fonts].filter(f => f.family.replace(/\"/g, '') === 'idlab math'); \
+    return f.length ? f.map(x => x.status).join(',') : 'none';";
+
+/// Waits until the formulas' font face has loaded.
+fn wait_for_font(browser: &Browser) -> Result<(), ()> {
+    let started = Instant::now();
+    loop {
+        let status = browser.run(FACE_PROBE)?;
+        if status == "loaded" {
+            return Ok(());
+        }
+        if status == "error" || started.elapsed() > TYPESET_TIMEOUT {
+            return fail(format!("the font face {FAMILY:?} did not load: {status}"));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
 
 /// What the page fetched: font files, and anything from another origin (JSON).
 const FETCH_PROBE: &str = "const res = performance.getEntriesByType('resource').map(r => r.name); \
@@ -130,13 +157,19 @@ pub fn check() -> Result<(), ()> {
     }
     wait_for_typeset(&browser)?;
     let count = drawn(&browser, "at start")?;
+    wait_for_font(&browser)?;
     let fetched = browser.run(FETCH_PROBE)?;
     let fetched: serde_json::Value = serde_json::from_str(&fetched)
         .map_err(|e| eprintln!("xtask: equations: {fetched}: {e}"))?;
     let (fonts, foreign) = (&fetched["fonts"], &fetched["foreign"]);
     eprintln!("xtask: equations: {count} formulas drawn from their MathML; fonts fetched {fonts}");
-    if fonts.as_array().is_none_or(|a| !a.is_empty()) {
-        return fail(format!("the page fetched fonts: {fonts}"));
+    let only_ours = fonts
+        .as_array()
+        .is_some_and(|a| a.len() == 1 && a[0].as_str().is_some_and(|f| f.ends_with(FONT_FILE)));
+    if !only_ours {
+        return fail(format!(
+            "the page fetched {fonts}, not its one font {FONT_FILE}"
+        ));
     }
     if foreign.as_array().is_none_or(|a| !a.is_empty()) {
         return fail(format!("resources from another origin: {foreign}"));
@@ -160,7 +193,9 @@ pub fn check() -> Result<(), ()> {
     drawn(&browser, "vertical")?;
 
     browser.no_csp_violation("equations")?;
-    eprintln!("xtask: equations: drawn, no font or foreign fetch, values agree; no CSP violation");
+    eprintln!(
+        "xtask: equations: drawn with their font from this origin, values agree; no CSP violation"
+    );
     Ok(())
 }
 
@@ -181,5 +216,25 @@ mod tests {
         for table in ["mat-M", "mat-C", "vec-phi", "mat-B"] {
             assert!(VALUE_PROBE.contains(table), "{table}");
         }
+    }
+
+    #[test]
+    fn the_font_probed_is_the_one_the_stylesheet_and_the_build_name() {
+        assert!(FACE_PROBE.contains(&format!("'{FAMILY}'")));
+        assert_eq!(FONT_FILE, format!("/js/{}", crate::math_prerender::FONT));
+        let css = std::fs::read_to_string(crate::root().join("web/style.css")).unwrap_or_default();
+        let face = css
+            .lines()
+            .find(|l| l.starts_with("@font-face"))
+            .unwrap_or_default();
+        assert!(
+            face.contains(&format!("font-family: \"{FAMILY}\"")),
+            "{face}"
+        );
+        assert!(
+            face.contains(&format!("url(\"{}\")", &FONT_FILE[1..])),
+            "{face}"
+        );
+        assert!(css.contains(&format!("math {{ font-family: \"{FAMILY}\"")));
     }
 }

@@ -117,8 +117,9 @@ pub fn bundle() -> Result<(), ()> {
         eprintln!("xtask: js: no entries in {ENTRIES}");
         return Ok(());
     }
-    // The formulas' MathML, which `web/js/math.js` imports (xtask/src/math_prerender.rs).
-    crate::math_prerender::write()?;
+    // The formulas' MathML, which `web/js/math.js` imports, and their font
+    // (xtask/src/math_prerender.rs).
+    crate::math_prerender::write(&out)?;
     let args = esbuild_args(&entries, &out);
     let esbuild = esbuild_bin(&root().join(PROJECT));
     eprintln!("xtask: $ {} {}", esbuild.display(), args.join(" "));

@@ -26,7 +26,7 @@
 //!   and applied drives the arm; broken ones mark their line; the text survives a reload
 //!   ([`editor_check`]).
 //! - `equations`: the served `dist/`'s "Equations" panel: every formula drawn from the MathML
-//!   KaTeX wrote at build time, no font fetched, the closed forms' values equal to the live
+//!   KaTeX wrote at build time, its cut font loaded from this origin, the closed forms' values equal to the live
 //!   panel's M, C, phi, B in both orientations ([`equations_check`]).
 //! - `link`: the served `dist/`'s links: a lab's `idlab.link()` reopens the same setup in a
 //!   fresh browser profile; changed, truncated and newer links are refused with a message

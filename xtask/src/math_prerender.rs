@@ -1,9 +1,11 @@
 //! The "Equations" panel's formulas typeset at build time (part of `cargo xtask js`, before
 //! esbuild): every TeX source of `crates/web/src/equations_tex.rs` (compiled into xtask as
 //! it is, so the list cannot drift from the page's) goes to `web/prerender/math.mjs`, which
-//! runs KaTeX under node and writes `target/prerender/mathml.json` (source -> MathML); the
-//! `web/js/math.js` bundle imports that file. The page then ships no KaTeX and no font, and
-//! a formula KaTeX refuses fails the build, not the page.
+//! runs KaTeX under node and writes `target/prerender/mathml.json` (source -> MathML), which
+//! the `web/js/math.js` bundle imports, and the font the MathML is drawn with: STIX Two Math
+//! (from npm) cut to the characters the formulas draw, [`FONT`] beside the bundles (named by
+//! `@font-face` in `web/style.css`). The page then ships no KaTeX and a font of about 13 KB,
+//! and a formula KaTeX refuses, or a character the font lacks, fails the build, not the page.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -27,6 +29,9 @@ pub fn sources() -> Vec<&'static str> {
     }
     all
 }
+
+/// The cut font, in the bundles' folder (`dist/js/`).
+pub const FONT: &str = "math.woff2";
 
 /// The MathML file the bundle imports.
 pub fn mathml_path() -> PathBuf {
@@ -58,23 +63,26 @@ pub fn check_output(json: &str, sources: &[&str]) -> Result<usize, String> {
     Ok(map.len())
 }
 
-/// Typesets every source into [`mathml_path`].
-pub fn write() -> Result<(), ()> {
+/// Typesets every source into [`mathml_path`], and writes the font into `js_out`.
+pub fn write(js_out: &Path) -> Result<(), ()> {
     let dir = root().join(OUT);
     let input = write_sources(&dir)?;
     let output = mathml_path();
     let _ = std::fs::remove_file(&output);
     let script = root().join(SCRIPT);
+    let font = js_out.join(FONT);
     eprintln!(
-        "xtask: $ node {} {} {}",
+        "xtask: $ node {} {} {} {}",
         script.display(),
         input.display(),
-        output.display()
+        output.display(),
+        font.display()
     );
     match Command::new("node")
         .arg(&script)
         .arg(&input)
         .arg(&output)
+        .arg(&font)
         .status()
     {
         Ok(s) if s.success() => {}
