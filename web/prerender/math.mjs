@@ -90,7 +90,12 @@ chars.add("\u0307");
 chars.add("\u0308");
 const text = [...chars].join("");
 
-const font = await subsetFont(readFileSync(FONT), text, { targetFormat: "woff2" });
+// Name ids 13 and 14 (the licence and its address) kept beside the default 0-6 (copyright,
+// names): the OFL asks that every copy carry its licence.
+const font = await subsetFont(readFileSync(FONT), text, {
+  targetFormat: "woff2",
+  preserveNameIds: [0, 1, 2, 3, 4, 5, 6, 13, 14],
+});
 const face = new Face(new Blob(await fontverter.convert(font, "sfnt")));
 const covered = new Set(face.collectUnicodes());
 const missing = [...chars].filter((c) => !covered.has(c.codePointAt(0)));
