@@ -16,15 +16,9 @@ use serde_json::Value;
 use crate::root;
 use crate::webdriver::{Browser, PageStart};
 
-/// The metrics both print, per joint.
-const METRICS: [&str; 6] = [
-    "final_error",
-    "rms_error",
-    "max_abs_error",
-    "settling_time_s",
-    "max_abs_u",
-    "saturated_s",
-];
+/// At least this many per-joint metrics must be compared (simulate prints six: final, RMS
+/// and max error, settling time, max |u|, saturated time).
+const MIN_METRICS: usize = 6;
 /// Relative tolerance between the page's wasm and the native CLI.
 const REL_TOL: f64 = 1e-9;
 /// The simulated time both run, s.
@@ -82,12 +76,29 @@ fn simulate(extra: &[&str]) -> Result<Value, ()> {
     serde_json::from_slice(&out.stdout).map_err(|e| eprintln!("xtask: ghost: simulate's JSON: {e}"))
 }
 
-/// Where `a` and `b` differ, metric by metric (an empty list when they agree): a number
-/// beyond [`REL_TOL`] (relative to the larger, with 1e-12 absolute at zero), a null beside a
-/// number, or a missing metric.
+/// Where the page's metrics differ from the CLI's, for every per-joint metric (array) the CLI
+/// prints (an empty list when they agree): a number beyond [`REL_TOL`] (relative to the
+/// larger, with 1e-12 absolute at zero), a null beside a number, a metric the page lacks, or
+/// fewer than [`MIN_METRICS`] metrics.
 pub fn differences(page: &Value, cli: &Value) -> Vec<String> {
     let mut out = Vec::new();
-    for key in METRICS {
+    let keys: Vec<&String> = cli
+        .as_object()
+        .map(|o| {
+            o.iter()
+                .filter(|(_, v)| v.is_array())
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .unwrap_or_default();
+    if keys.len() < MIN_METRICS {
+        out.push(format!(
+            "simulate printed {} per-joint metrics: {cli}",
+            keys.len()
+        ));
+    }
+    for key in keys {
+        let key = key.as_str();
         let (Some(a), Some(b)) = (page[key].as_array(), cli[key].as_array()) else {
             out.push(format!("{key}: page {} / cli {}", page[key], cli[key]));
             continue;
@@ -176,6 +187,11 @@ mod tests {
         let d = differences(&metrics(0.5, json!(1.2)), &metrics(0.5, Value::Null));
         assert!(d[0].starts_with("settling_time_s[1]"), "{d:?}");
         let d = differences(&json!({}), &metrics(0.5, json!(1.0)));
-        assert_eq!(d.len(), METRICS.len());
+        assert_eq!(d.len(), MIN_METRICS);
+        let d = differences(
+            &metrics(0.5, json!(1.0)),
+            &json!({"final_error": [0.5, 0.0, 0.0]}),
+        );
+        assert!(d[0].starts_with("simulate printed 1"), "{d:?}");
     }
 }
