@@ -152,9 +152,21 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     g: &Vector3<f64>,
     mass: bool,
 ) {
-    newton_euler(len, robot, ws, qd, qdd, g);
+    let n = len.get();
+    // Short chains keep the per-link transforms and forces on the stack (in registers once
+    // unrolled); longer ones use the workspace's buffers.
+    let mut local_transform = len.array([0.0; 7]);
+    let mut local_force = len.array([0.0; 6]);
+    let (transforms, force) = if local_transform.as_ref().len() == n {
+        (local_transform.as_mut(), local_force.as_mut())
+    } else {
+        (&mut ws.joint_transform[..n], &mut ws.spatial_force[..n])
+    };
+    let joints = &ws.joint_trig[..n];
+    let tau = &mut ws.tau.as_mut_slice()[..n];
+    newton_euler(len, robot, joints, transforms, force, qd, qdd, g, tau);
     if mass {
-        composite_inertia(len, robot, ws);
+        composite_inertia_into(len, robot, transforms, &mut ws.d.as_mut_slice()[..n * n]);
     }
 }
 
@@ -167,39 +179,58 @@ fn along_axis(kind: JointKind, n: &Vector3<f64>, f: &Vector3<f64>) -> f64 {
     }
 }
 
-/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]), placing the joint
-/// transforms of [`joint_transforms`] on its way out.
+/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]) into `tau`, placing the
+/// joint transforms of [`joint_transforms`] in `transforms` on its way out (`force` is
+/// scratch).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn newton_euler<L: Len>(
     len: L,
     robot: &Robot,
-    ws: &mut Workspace,
+    joints: &[[f64; 4]],
+    transforms: &mut [[f64; 7]],
+    force: &mut [[f64; 6]],
     qd: &[f64],
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
+    tau: &mut [f64],
 ) {
     let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
-    let joints = &ws.joint_trig[..n];
-    let transforms = &mut ws.joint_transform[..n];
-    let force = &mut ws.spatial_force[..n];
-    let (qd, tau) = (&qd[..n], &mut ws.tau.as_mut_slice()[..n]);
-    // The base accelerates at -g so that gravity is included; it does not move, so the first
-    // joint frame sees (0, 0) and (0, Q^T (-g)).
+    let (joints, transforms, force) = (&joints[..n], &mut transforms[..n], &mut force[..n]);
+    let (qd, tau) = (&qd[..n], &mut tau[..n]);
     let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());
-    let (mut wd, mut vd) = (Vector3::zeros(), -g);
+    let (mut wd, mut vd) = (Vector3::zeros(), Vector3::zeros());
     for k in 0..n {
         let x = joint_transform(k, constants, &joints[k]);
         x.store(&mut transforms[k]);
-        if k == 0 {
-            vd = x.in_child(&vd);
-        } else {
-            (w, v) = x.motion(&w, &v);
-            (wd, vd) = x.motion(&wd, &vd);
-        }
         let rate = qd[k];
         let accel = qdd.map_or(0.0, |a| a[k]);
+        let inertia = &SpatialInertia::load(&constants[k][3..]);
+        if k == 0 {
+            // The base does not move and accelerates at -g (so that gravity is included):
+            // the first joint frame sees (0, 0) and (0, Q^T (-g)), then its joint's motion
+            // alone, with the zero terms left out.
+            vd = x.in_child(&-g);
+            let (nk, fk) = match links[0].joint {
+                JointKind::Revolute => {
+                    w = Vector3::new(0.0, 0.0, rate);
+                    wd = Vector3::new(0.0, 0.0, accel);
+                    first_revolute(inertia, rate, accel, &vd)
+                }
+                JointKind::Prismatic => {
+                    vd[2] += accel;
+                    v = Vector3::new(0.0, 0.0, rate);
+                    // f = I (0, vd) + (0, v) x* I (0, v), and v x m v = 0.
+                    (cross(&inertia.h, &vd), inertia.m * vd)
+                }
+            };
+            force[0] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
+            continue;
+        }
+        (w, v) = x.motion(&w, &v);
+        (wd, vd) = x.motion(&wd, &vd);
         // a_i = X a_{i-1} + s qdd + v_i x s qd, s = (z, 0) or (0, z).
         match links[k].joint {
             JointKind::Revolute => {
@@ -213,7 +244,6 @@ fn newton_euler<L: Len>(
             }
         }
         // f_i = I a_i + v_i x* I v_i.
-        let inertia = &SpatialInertia::load(&constants[k][3..]);
         let (n1, f1) = inertia.apply(&w, &v);
         let (n2, f2) = inertia.apply(&wd, &vd);
         let nk = n2 + cross(&w, &n1) + cross(&v, &f1);
@@ -227,8 +257,41 @@ fn newton_euler<L: Len>(
         let nk = Vector3::new(fk[0], fk[1], fk[2]) + n_acc;
         let fk = Vector3::new(fk[3], fk[4], fk[5]) + f_acc;
         tau[k] = along_axis(links[k].joint, &nk, &fk);
-        (n_acc, f_acc) = JointTransform::load(&transforms[k]).force(&nk, &fk);
+        if k > 0 {
+            (n_acc, f_acc) = JointTransform::load(&transforms[k]).force(&nk, &fk);
+        }
     }
+}
+
+/// f = I a + v x* I v of a first link on a revolute joint: v = 0, w = (0, 0, rate),
+/// a = ((0, 0, accel), vd), the zero products left out.
+#[inline(always)]
+fn first_revolute(
+    inertia: &SpatialInertia,
+    rate: f64,
+    accel: f64,
+    vd: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (i, h, m) = (&inertia.i, &inertia.h, inertia.m);
+    // I (w, 0) = (I w, -h x w) and I (wd, vd) = (I wd + h x vd, m vd - h x wd), w, wd on z.
+    let n1 = Vector3::new(i.xz * rate, i.yz * rate, i.zz * rate);
+    let f1 = Vector3::new(-h[1] * rate, h[0] * rate, 0.0);
+    let hv = cross(h, vd);
+    let n2 = Vector3::new(
+        i.xz * accel + hv[0],
+        i.yz * accel + hv[1],
+        i.zz * accel + hv[2],
+    );
+    let f2 = Vector3::new(
+        m * vd[0] - h[1] * accel,
+        m * vd[1] + h[0] * accel,
+        m * vd[2],
+    );
+    // + w x n1 and w x f1 (w on z; v = 0).
+    (
+        Vector3::new(n2[0] - rate * n1[1], n2[1] + rate * n1[0], n2[2]),
+        Vector3::new(f2[0] - rate * f1[1], f2[1] + rate * f1[0], f2[2]),
+    )
 }
 
 /// D(q) by the composite rigid body algorithm in joint frames, into `ws.d`; needs
@@ -236,10 +299,21 @@ fn newton_euler<L: Len>(
 #[inline(always)]
 pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
     let n = len.get();
+    composite_inertia_into(
+        len,
+        robot,
+        &ws.joint_transform[..n],
+        &mut ws.d.as_mut_slice()[..n * n],
+    );
+}
+
+/// [`composite_inertia`] from the joint transforms `transforms` into the column-major `d`.
+#[inline(always)]
+fn composite_inertia_into<L: Len>(len: L, robot: &Robot, transforms: &[[f64; 7]], d: &mut [f64]) {
+    let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
-    let transforms = &ws.joint_transform[..n];
-    let d = &mut ws.d.as_mut_slice()[..n * n];
+    let (transforms, d) = (&transforms[..n], &mut d[..n * n]);
     // Composite inertias from the tip: I^c_i = I_i + X_{i+1}^T I^c_{i+1} X_{i+1}.
     let mut child: Option<SpatialInertia> = None;
     for k in (0..n).rev() {

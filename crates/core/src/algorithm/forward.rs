@@ -116,24 +116,65 @@ fn solve_len<L: Len>(
 ) -> Result<(), DynamicsError> {
     let n = len.get();
     inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), true);
-    let links = &robot.links()[..n];
-    let (d, m, b) = (
-        &ws.d.as_slice()[..n * n],
-        &mut ws.m.as_mut_slice()[..n * n],
-        &mut ws.b.as_mut_slice()[..n * n],
-    );
-    // M = D + J, B (motor_terms).
-    m.copy_from_slice(d);
+    let (d, b) = (&ws.d.as_slice()[..n * n], &mut ws.b.as_mut_slice()[..n * n]);
+    // B (motor_terms); M = D + J is formed by the solve.
     b.fill(0.0);
-    for (k, link) in links.iter().enumerate() {
-        m[k + k * n] += link.motor.reflected_inertia();
-        b[k + k * n] = link.motor.damping();
+    for (k, t) in robot.motor_terms()[..n].iter().enumerate() {
+        b[k + k * n] = t[1];
+    }
+    let m = &mut ws.m.as_mut_slice()[..n * n];
+    m.copy_from_slice(d);
+    factor_and_solve(len, robot, ws, qd, u, damping)
+}
+
+/// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`], leaving
+/// only `ws.qdd`, `ws.m` and its factor `ws.chol` (what the step and its friction solve read;
+/// `ws.d`, `ws.b` and `ws.tau` are scratch).
+pub(crate) fn solve_for_step(
+    robot: &Robot,
+    ws: &mut Workspace,
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<(), DynamicsError> {
+    let n = robot.dof();
+    assert_eq!(
+        tau.len(),
+        n,
+        "tau has {} values for {} joints",
+        tau.len(),
+        n
+    );
+    assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
+    with_len!(n, len => {
+        inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), true);
+        let nn = len.get();
+        ws.m.as_mut_slice()[..nn * nn].copy_from_slice(&ws.d.as_slice()[..nn * nn]);
+        factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded)
+    })
+}
+
+/// With D in `ws.m` and C qd + phi in `ws.tau`: M = D + J into `ws.m`, its factor into
+/// `ws.chol`, qdd into `ws.qdd`.
+#[inline(always)]
+fn factor_and_solve<L: Len>(
+    len: L,
+    robot: &Robot,
+    ws: &mut Workspace,
+    qd: &[f64],
+    u: &[f64],
+    damping: MotorDamping,
+) -> Result<(), DynamicsError> {
+    let n = len.get();
+    let terms = &robot.motor_terms()[..n];
+    let m = &mut ws.m.as_mut_slice()[..n * n];
+    for (k, t) in terms.iter().enumerate() {
+        m[k + k * n] += t[0];
     }
     let (qdd, tau) = (&mut ws.qdd.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
     let (u, qd) = (&u[..n], &qd[..n]);
-    for (k, link) in links.iter().enumerate() {
+    for (k, t) in terms.iter().enumerate() {
         let b_qd = match damping {
-            MotorDamping::Included => link.motor.damping() * qd[k],
+            MotorDamping::Included => t[1] * qd[k],
             MotorDamping::Excluded => 0.0,
         };
         qdd[k] = u[k] - tau[k] - b_qd;

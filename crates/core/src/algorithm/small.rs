@@ -62,7 +62,12 @@ pub(crate) fn mat_mul_transpose(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f
 /// hot kernels are written once, generic over it, and [`with_len!`] instantiates them for small
 /// chains (fully unrolled, no bounds checks) and for any other length.
 pub(crate) trait Len: Copy {
+    /// Per-joint storage on the stack: n values for a [`Fixed`] length, none for [`Dynamic`]
+    /// (whose kernels use the workspace's buffers instead).
+    type Array<T: Copy>: AsMut<[T]> + AsRef<[T]>;
     fn get(self) -> usize;
+    /// An [`Len::Array`] filled with `v`.
+    fn array<T: Copy>(self, v: T) -> Self::Array<T>;
 }
 
 /// A length known at compile time.
@@ -70,9 +75,14 @@ pub(crate) trait Len: Copy {
 pub(crate) struct Fixed<const N: usize>;
 
 impl<const N: usize> Len for Fixed<N> {
+    type Array<T: Copy> = [T; N];
     #[inline(always)]
     fn get(self) -> usize {
         N
+    }
+    #[inline(always)]
+    fn array<T: Copy>(self, v: T) -> [T; N] {
+        [v; N]
     }
 }
 
@@ -81,9 +91,14 @@ impl<const N: usize> Len for Fixed<N> {
 pub(crate) struct Dynamic(pub(crate) usize);
 
 impl Len for Dynamic {
+    type Array<T: Copy> = [T; 0];
     #[inline(always)]
     fn get(self) -> usize {
         self.0
+    }
+    #[inline(always)]
+    fn array<T: Copy>(self, _: T) -> [T; 0] {
+        []
     }
 }
 

@@ -135,6 +135,8 @@ pub struct Robot {
     alpha_trig: Vec<(f64, f64)>,
     /// Per link, the joint-frame constants of `joint_frame.rs`, computed once.
     joint_frame: Vec<[f64; 13]>,
+    /// Per link, the motor's reflected inertia r^2 Jm and damping B, computed once.
+    motor_terms: Vec<[f64; 2]>,
 }
 
 /// Relative tolerance of the inertia checks (symmetry, semi-definiteness, triangle inequality).
@@ -179,12 +181,17 @@ impl Robot {
             .zip(&alpha_trig)
             .map(|(link, &(sa, ca))| joint_frame_constants(link, sa, ca))
             .collect();
+        let motor_terms = links
+            .iter()
+            .map(|l| [l.motor.reflected_inertia(), l.motor.damping()])
+            .collect();
         Ok(Robot {
             name: name.into(),
             gravity,
             links,
             alpha_trig,
             joint_frame,
+            motor_terms,
         })
     }
 
@@ -227,6 +234,13 @@ impl Robot {
     #[inline]
     pub(crate) fn joint_frame(&self) -> &[[f64; 13]] {
         &self.joint_frame
+    }
+
+    /// Per link, the motor's `[r^2 Jm, B]` ([`Motor::reflected_inertia`], [`Motor::damping`]),
+    /// computed once.
+    #[inline]
+    pub(crate) fn motor_terms(&self) -> &[[f64; 2]] {
+        &self.motor_terms
     }
 
     /// Number of joints.

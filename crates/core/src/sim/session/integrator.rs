@@ -3,8 +3,8 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, joint_trig_len, joint_trig_near_len, solve_in_joint_frames, tool_position,
-    DynamicsError, MotorDamping,
+    forward_kinematics, joint_trig_len, joint_trig_near_len, solve_for_step, tool_position,
+    DynamicsError,
 };
 use crate::algorithm::{with_len, Len};
 use crate::control::{Command, CommandKind};
@@ -85,12 +85,11 @@ impl Session {
         }
         // The arm's own solve also leaves the mass matrix factor the friction solve needs.
         if self.base.is_none() || stage == 0 {
-            solve_in_joint_frames(
+            solve_for_step(
                 &self.plant,
                 &mut self.plant_ws,
                 &self.rk4.k_v[stage],
                 &self.rk4.tau,
-                MotorDamping::Excluded,
             )?;
             self.rk4.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
         }
