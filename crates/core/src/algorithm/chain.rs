@@ -200,8 +200,11 @@ fn newton_euler<L: Len>(
     let constants = &robot.joint_frame()[..n];
     let (joints, transforms, force) = (&joints[..n], &mut transforms[..n], &mut force[..n]);
     let (qd, tau) = (&qd[..n], &mut tau[..n]);
-    let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());
-    let (mut wd, mut vd) = (Vector3::zeros(), Vector3::zeros());
+    // Each link's angular velocity and acceleration and its origin's linear acceleration, in
+    // its joint frame (Luh, Walker and Paul's recursion; with the first moment h = m c and the
+    // inertia I about the origin, f = m a + wd x h + w x (w x h) and n = I wd + w x I w + h x a,
+    // fewer products than the spatial-vector form and no linear velocity needed).
+    let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for k in 0..n {
         let x = joint_transform(k, constants, &joints[k]);
         x.store(&mut transforms[k]);
@@ -210,44 +213,52 @@ fn newton_euler<L: Len>(
         let inertia = &SpatialInertia::load(&constants[k][3..]);
         if k == 0 {
             // The base does not move and accelerates at -g (so that gravity is included):
-            // the first joint frame sees (0, 0) and (0, Q^T (-g)), then its joint's motion
-            // alone, with the zero terms left out.
-            vd = x.in_child(&-g);
+            // the first joint frame sees its joint's motion alone, the zero terms left out.
+            a = x.in_child(&-g);
             let (nk, fk) = match links[0].joint {
                 JointKind::Revolute => {
                     w = Vector3::new(0.0, 0.0, rate);
                     wd = Vector3::new(0.0, 0.0, accel);
-                    first_revolute(inertia, rate, accel, &vd)
+                    first_revolute(inertia, rate, accel, &a)
                 }
                 JointKind::Prismatic => {
-                    vd[2] += accel;
-                    v = Vector3::new(0.0, 0.0, rate);
-                    // f = I (0, vd) + (0, v) x* I (0, v), and v x m v = 0.
-                    (cross(&inertia.h, &vd), inertia.m * vd)
+                    a[2] += accel;
+                    // w = wd = 0: f = m a, n = h x a.
+                    (cross(&inertia.h, &a), inertia.m * a)
                 }
             };
             force[0] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
             continue;
         }
-        (w, v) = x.motion(&w, &v);
-        (wd, vd) = x.motion(&wd, &vd);
-        // a_i = X a_{i-1} + s qdd + v_i x s qd, s = (z, 0) or (0, z).
+        // The parent's point at this origin: a + wd x p + w x (w x p), in this frame.
+        let wp = cross(&w, &x.p);
+        let a_point = x.in_child(&(a + cross(&wd, &x.p) + cross(&w, &wp)));
+        let (w_in, wd_in) = (x.in_child(&w), x.in_child(&wd));
         match links[k].joint {
             JointKind::Revolute => {
-                wd += Vector3::new(w[1] * rate, -w[0] * rate, accel);
-                vd += Vector3::new(v[1] * rate, -v[0] * rate, 0.0);
-                w[2] += rate;
+                // w = w' + z qd, wd = wd' + w' x z qd + z qdd.
+                w = Vector3::new(w_in[0], w_in[1], w_in[2] + rate);
+                wd = Vector3::new(
+                    wd_in[0] + w_in[1] * rate,
+                    wd_in[1] - w_in[0] * rate,
+                    wd_in[2] + accel,
+                );
+                a = a_point;
             }
             JointKind::Prismatic => {
-                vd += Vector3::new(w[1] * rate, -w[0] * rate, accel);
-                v[2] += rate;
+                // a = a' + 2 w x z qd + z qdd.
+                (w, wd) = (w_in, wd_in);
+                let two_rate = 2.0 * rate;
+                a = Vector3::new(
+                    a_point[0] + w[1] * two_rate,
+                    a_point[1] - w[0] * two_rate,
+                    a_point[2] + accel,
+                );
             }
         }
-        // f_i = I a_i + v_i x* I v_i.
-        let (n1, f1) = inertia.apply(&w, &v);
-        let (n2, f2) = inertia.apply(&wd, &vd);
-        let nk = n2 + cross(&w, &n1) + cross(&v, &f1);
-        let fk = f2 + cross(&w, &f1);
+        let (i, h, m) = (&inertia.i, &inertia.h, inertia.m);
+        let fk = m * a + cross(&wd, h) + cross(&w, &cross(&w, h));
+        let nk = i.mul(&wd) + cross(&w, &i.mul(&w)) + cross(h, &a);
         force[k] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
     }
     // Backward: tau_i = s_i . f_i, the parent takes X^T f_i.
@@ -263,8 +274,8 @@ fn newton_euler<L: Len>(
     }
 }
 
-/// f = I a + v x* I v of a first link on a revolute joint: v = 0, w = (0, 0, rate),
-/// a = ((0, 0, accel), vd), the zero products left out.
+/// The force on a first link on a revolute joint: w = (0, 0, rate), wd = (0, 0, accel) and
+/// its origin's acceleration vd, the zero products left out.
 #[inline(always)]
 fn first_revolute(
     inertia: &SpatialInertia,

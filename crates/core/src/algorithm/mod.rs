@@ -49,11 +49,11 @@ pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, IkError};
+pub(crate) use forward::solve_for_step;
 pub use forward::{
     forward_dynamics, forward_dynamics_undamped, solve_after_kinematics, solve_last_mass_matrix,
     MotorDamping,
 };
-pub(crate) use forward::{solve_for_step, solve_in_joint_frames};
 pub use gravity_torque::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;

@@ -64,7 +64,7 @@ pub(crate) fn mat_mul_transpose(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f
 pub(crate) trait Len: Copy {
     /// Per-joint storage on the stack: n values for a [`Fixed`] length, none for [`Dynamic`]
     /// (whose kernels use the workspace's buffers instead).
-    type Array<T: Copy>: AsMut<[T]> + AsRef<[T]>;
+    type Array<T: Copy>: AsMut<[T]> + AsRef<[T]> + Copy;
     fn get(self) -> usize;
     /// An [`Len::Array`] filled with `v`.
     fn array<T: Copy>(self, v: T) -> Self::Array<T>;

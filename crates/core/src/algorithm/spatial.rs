@@ -109,15 +109,6 @@ impl Sym3 {
 }
 
 impl SpatialInertia {
-    /// The momentum (angular about the origin, linear) of the body moving with (w, v).
-    #[inline(always)]
-    pub(super) fn apply(&self, w: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        (
-            self.i.mul(w) + cross(&self.h, v),
-            self.m * v - cross(&self.h, w),
-        )
-    }
-
     #[inline(always)]
     pub(super) fn add(&mut self, o: &SpatialInertia) {
         self.m += o.m;
@@ -185,16 +176,6 @@ impl JointTransform {
             self.ca * y1 - self.sa * x[2],
             self.sa * y1 + self.ca * x[2],
         )
-    }
-
-    /// A motion vector (w, v at the parent's origin) in the child's frame at its origin.
-    #[inline(always)]
-    pub(super) fn motion(
-        &self,
-        w: &Vector3<f64>,
-        v: &Vector3<f64>,
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        (self.in_child(w), self.in_child(&(v + cross(w, &self.p))))
     }
 
     /// A force (moment about the child's origin, force) in the parent's frame at its origin.

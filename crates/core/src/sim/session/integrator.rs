@@ -41,68 +41,67 @@ impl Rk4 {
     }
 }
 
+/// One stage's vectors, borrowed from the stack (short chains) or from [`Rk4`].
+struct StageBuffers<'a> {
+    stage_q: &'a mut [f64],
+    k_v: [&'a mut [f64]; 4],
+    k_a: [&'a mut [f64]; 4],
+    tau: &'a mut [f64],
+    start_trig: &'a mut [[f64; 4]],
+    start_q: &'a mut [f64],
+    start_v: &'a mut [f64],
+}
+
 impl Session {
     /// Joint accelerations at (stage_q, k_v[stage]) into k_a[stage].
     #[inline(always)]
-    fn acceleration<L: Len>(&mut self, len: L, stage: usize) -> Result<(), DynamicsError> {
+    fn acceleration<L: Len>(
+        &mut self,
+        len: L,
+        stage: usize,
+        b: &mut StageBuffers<'_>,
+    ) -> Result<(), DynamicsError> {
         let n = len.get();
         let dt = self.config.dt_s;
+        let (q, v, tau) = (&b.stage_q[..n], &b.k_v[stage][..n], &mut b.tau[..n]);
         if self.force.is_some() {
             // The force's point and Jacobian need the frame-0 kinematics.
-            forward_kinematics(&self.plant, &mut self.plant_ws, &self.rk4.stage_q);
+            forward_kinematics(&self.plant, &mut self.plant_ws, q);
         } else {
             // The joint-frame solve needs only the joints' sines and cosines: those of the
             // step's start (still there from the pen or the last stage when q is the same),
             // then the later stages' from them by the sum formulas.
-            let (q, trig) = (&self.rk4.stage_q, &mut self.plant_ws.joint_trig);
+            let trig = &mut self.plant_ws.joint_trig;
             if stage == 0 {
                 joint_trig_len(len, &self.plant, q, trig);
-                self.rk4.start_trig[..n].copy_from_slice(&trig[..n]);
+                b.start_trig[..n].copy_from_slice(&trig[..n]);
             } else {
-                joint_trig_near_len(len, &self.plant, q, &self.rk4.start_trig, trig);
+                joint_trig_near_len(len, &self.plant, q, b.start_trig, trig);
             }
         }
         drive_torques(
             &self.plant,
             (&self.command, Session::axis_voltages(&self.axes, self.t_s)),
             &self.motor,
-            (&self.rk4.k_v[stage], dt),
-            &mut self.rk4.tau[..n],
+            (v, dt),
+            tau,
         );
         if let Some(f) = self.force {
-            add_point_force(
-                &self.plant,
-                &self.plant_ws,
-                &f,
-                &self.rk4.k_v[stage],
-                &mut self.rk4.tau,
-            );
+            add_point_force(&self.plant, &self.plant_ws, &f, v, tau);
         }
         if stage > 0 {
+            let friction = &self.friction.force[..n];
             for k in 0..n {
-                self.rk4.tau[k] += self.friction.force[k];
+                tau[k] += friction[k];
             }
         }
         // The arm's own solve also leaves the mass matrix factor the friction solve needs.
         if self.base.is_none() || stage == 0 {
-            solve_for_step(
-                &self.plant,
-                &mut self.plant_ws,
-                &self.rk4.k_v[stage],
-                &self.rk4.tau,
-            )?;
-            self.rk4.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
+            solve_for_step(&self.plant, &mut self.plant_ws, v, tau)?;
+            b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
         }
         if let Some(base) = &mut self.base {
-            let r = &mut self.rk4;
-            base.accelerate(
-                stage,
-                &r.stage_q,
-                &r.k_v[stage],
-                &r.tau,
-                &mut r.k_a[stage],
-                dt,
-            )?;
+            base.accelerate(stage, q, v, tau, &mut b.k_a[stage][..n], dt)?;
         }
         Ok(())
     }
@@ -112,15 +111,57 @@ impl Session {
         with_len!(self.plant.dof(), len => self.integrate_len(len))
     }
 
-    /// [`Session::integrate`] for n = `len` joints (unrolled for small chains).
+    /// [`Session::integrate`] for n = `len` joints (unrolled for small chains, whose stage
+    /// vectors then live on the stack).
     #[inline(always)]
     fn integrate_len<L: Len>(&mut self, len: L) -> Result<(), SessionError> {
+        let n = len.get();
+        let mut local = [len.array(0.0); 12];
+        let mut local_trig = len.array([0.0; 4]);
+        if local_trig.as_ref().len() == n {
+            let [sq, v0, v1, v2, v3, a0, a1, a2, a3, tau, q0, w0] = &mut local;
+            let b = StageBuffers {
+                stage_q: sq.as_mut(),
+                k_v: [v0.as_mut(), v1.as_mut(), v2.as_mut(), v3.as_mut()],
+                k_a: [a0.as_mut(), a1.as_mut(), a2.as_mut(), a3.as_mut()],
+                tau: tau.as_mut(),
+                start_trig: local_trig.as_mut(),
+                start_q: q0.as_mut(),
+                start_v: w0.as_mut(),
+            };
+            return self.integrate_with(len, b);
+        }
+        // A long chain: the buffers reserved once (moved out for the step, not copied).
+        let mut rk4 = core::mem::replace(&mut self.rk4, Rk4::new(0));
+        let [v0, v1, v2, v3] = &mut rk4.k_v;
+        let [a0, a1, a2, a3] = &mut rk4.k_a;
+        let b = StageBuffers {
+            stage_q: &mut rk4.stage_q,
+            k_v: [v0, v1, v2, v3],
+            k_a: [a0, a1, a2, a3],
+            tau: &mut rk4.tau,
+            start_trig: &mut rk4.start_trig,
+            start_q: &mut rk4.start_q,
+            start_v: &mut rk4.start_v,
+        };
+        let result = self.integrate_with(len, b);
+        self.rk4 = rk4;
+        result
+    }
+
+    /// [`Session::integrate_len`] with its stage vectors `b`.
+    #[inline(always)]
+    fn integrate_with<L: Len>(
+        &mut self,
+        len: L,
+        mut b: StageBuffers<'_>,
+    ) -> Result<(), SessionError> {
         let n = len.get();
         let dt = self.config.dt_s;
         let t_s = self.t_s;
         let wrap = |source| SessionError::Dynamics { t_s, source };
-        self.rk4.start_q[..n].copy_from_slice(&self.q[..n]);
-        self.rk4.start_v[..n].copy_from_slice(&self.qd[..n]);
+        b.start_q[..n].copy_from_slice(&self.q[..n]);
+        b.start_v[..n].copy_from_slice(&self.qd[..n]);
         // Classical RK4 on (q, qd) with the command held over the step.
         for stage in 0..4 {
             let h = match stage {
@@ -128,16 +169,15 @@ impl Session {
                 3 => dt,
                 _ => dt / 2.0,
             };
-            let r = &mut self.rk4;
             // The stage's speeds are its k_v.
             if stage == 0 {
-                r.stage_q[..n].copy_from_slice(&self.q[..n]);
-                r.k_v[0][..n].copy_from_slice(&self.qd[..n]);
+                b.stage_q[..n].copy_from_slice(&self.q[..n]);
+                b.k_v[0][..n].copy_from_slice(&self.qd[..n]);
             } else {
-                let (done, next) = r.k_v.split_at_mut(stage);
-                let (kv, ka) = (&done[stage - 1][..n], &r.k_a[stage - 1][..n]);
-                let (sq, sv) = (&mut r.stage_q[..n], &mut next[0][..n]);
-                let (q, qd) = (&self.q[..n], &self.qd[..n]);
+                let (done, next) = b.k_v.split_at_mut(stage);
+                let (kv, ka) = (&done[stage - 1][..n], &b.k_a[stage - 1][..n]);
+                let (sq, sv) = (&mut b.stage_q[..n], &mut next[0][..n]);
+                let (q, qd) = (&b.start_q[..n], &b.start_v[..n]);
                 for k in 0..n {
                     sq[k] = q[k] + h * kv[k];
                     sv[k] = qd[k] + h * ka[k];
@@ -146,13 +186,13 @@ impl Session {
             if let Some(base) = &mut self.base {
                 base.begin_stage(stage, h);
             }
-            self.acceleration(len, stage).map_err(wrap)?;
+            self.acceleration(len, stage, &mut b).map_err(wrap)?;
             if stage == 0 {
                 self.friction.solve(
                     &self.plant,
                     &self.plant_ws,
-                    &self.qd,
-                    &mut self.rk4.k_a[0],
+                    &self.qd[..n],
+                    &mut b.k_a[0][..n],
                     dt,
                 );
             }
@@ -160,10 +200,9 @@ impl Session {
         if self.force.is_none() {
             // The start's own values, so that the next step's (and the pen's) come from the
             // library again, never from a chain of sum formulas.
-            self.plant_ws.joint_trig[..n].copy_from_slice(&self.rk4.start_trig[..n]);
+            self.plant_ws.joint_trig[..n].copy_from_slice(&b.start_trig[..n]);
         }
-        let r = &self.rk4;
-        let (kv, ka) = (&r.k_v, &r.k_a);
+        let (kv, ka) = (&b.k_v, &b.k_a);
         let (q, qd) = (&mut self.q[..n], &mut self.qd[..n]);
         let (v0, v1, v2, v3) = (&kv[0][..n], &kv[1][..n], &kv[2][..n], &kv[3][..n]);
         let (a0, a1, a2, a3) = (&ka[0][..n], &ka[1][..n], &ka[2][..n], &ka[3][..n]);
@@ -174,7 +213,7 @@ impl Session {
         self.friction.settle_stuck_joints(
             &self.plant,
             dt,
-            (&self.rk4.start_q, &self.rk4.start_v),
+            (b.start_q, b.start_v),
             &mut self.q,
             &mut self.qd,
         );
