@@ -26,23 +26,44 @@ pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
     let r = motor.gear_ratio;
-    // min/max rather than clamp: a NaN (or a negative step) passes through to the session's
-    // state check, which names it, instead of panicking here.
-    let voltage = v_ref.max(-motor.v_max).min(motor.v_max);
+    // Not clamp: a NaN (or a negative step) passes through to the session's state check,
+    // which names it, instead of panicking here.
+    let voltage = at_most(at_least(v_ref, -motor.v_max), motor.v_max);
     let free = (voltage - motor.kb * r * w) / motor.resistance;
     let mut current = if voltage.abs() > CURRENT_CLAMP_MIN_V {
-        free.max(-motor.i_max).min(motor.i_max)
+        at_most(at_least(free, -motor.i_max), motor.i_max)
     } else {
         free
     };
     let step = motor.current_rate_max * dt_s;
-    current = current.max(i_prev_a - step).min(i_prev_a + step);
+    current = at_most(at_least(current, i_prev_a - step), i_prev_a + step);
     let saturated = v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max;
     MotorOutput {
         voltage,
         current,
         torque: r * motor.km * current - r * r * motor.bm * w,
         saturated,
+    }
+}
+
+/// max(x, lo), `lo` when x is NaN (as `f64::max` for a bound that is a number), in one
+/// comparison.
+#[inline(always)]
+fn at_least(x: f64, lo: f64) -> f64 {
+    if x > lo {
+        x
+    } else {
+        lo
+    }
+}
+
+/// min(x, hi), `hi` when x is NaN (as `f64::min` for a bound that is a number).
+#[inline(always)]
+fn at_most(x: f64, hi: f64) -> f64 {
+    if x < hi {
+        x
+    } else {
+        hi
     }
 }
 
