@@ -26,8 +26,8 @@ pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
     let r = motor.gear_ratio;
-    // Not clamp: a NaN (or a negative step) passes through to the session's state check,
-    // which names it, instead of panicking here.
+    // Not clamp: a NaN (or a negative step, or a hand-made motor's odd limits) passes through
+    // to the session's state check, which names it, instead of panicking here.
     let voltage = at_most(at_least(v_ref, -motor.v_max), motor.v_max);
     let free = (voltage - motor.kb * r * w) / motor.resistance;
     let mut current = if voltage.abs() > CURRENT_CLAMP_MIN_V {
@@ -36,7 +36,9 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
         free
     };
     let step = motor.current_rate_max * dt_s;
-    current = at_most(at_least(current, i_prev_a - step), i_prev_a + step);
+    // An unknown (NaN) previous current leaves the slew out; the current is NaN here only
+    // when the speed is, and the torque then is NaN anyway.
+    current = within_bound(current, i_prev_a - step, i_prev_a + step);
     let saturated = v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max;
     MotorOutput {
         voltage,
@@ -46,8 +48,8 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
     }
 }
 
-/// max(x, lo), `lo` when x is NaN (as `f64::max` for a bound that is a number), in one
-/// comparison.
+/// max(x, lo) by one comparison: `lo` when x is NaN (as `f64::max`), NaN when `lo` is (where
+/// `f64::max` gives x), for the motor's own limits, which are numbers.
 #[inline(always)]
 fn at_least(x: f64, lo: f64) -> f64 {
     if x > lo {
@@ -57,13 +59,25 @@ fn at_least(x: f64, lo: f64) -> f64 {
     }
 }
 
-/// min(x, hi), `hi` when x is NaN (as `f64::min` for a bound that is a number).
+/// min(x, hi) by one comparison (see [`at_least`]).
 #[inline(always)]
 fn at_most(x: f64, hi: f64) -> f64 {
     if x < hi {
         x
     } else {
         hi
+    }
+}
+
+/// x limited to [lo, hi] by one comparison per bound, a NaN bound ignored (as `f64::max` and
+/// `f64::min` do) and a NaN x kept.
+#[inline(always)]
+fn within_bound(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if lo > x { lo } else { x };
+    if hi < x {
+        hi
+    } else {
+        x
     }
 }
 
