@@ -1,13 +1,16 @@
-//! Cholesky factorisation of the mass matrix, in place, for the forward dynamics solve.
+//! The mass matrix's L D L^T factorisation (a square-root-free Cholesky), in place, for the
+//! forward dynamics solve.
 
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
-use crate::math::sqrt;
 
 /// Smallest pivot accepted, relative to the largest diagonal entry.
 const PIVOT_RTOL: f64 = 1e-14;
 
-/// Overwrites the lower triangle of the column-major n x n `a` (n = `len`) with L, a = L L^T.
+/// Overwrites the lower triangle of the column-major n x n `a` (n = `len`) with its
+/// L D L^T factors: L unit lower triangular below the diagonal, D on the diagonal. No square
+/// roots, and the solve's divisions by D are independent of each other (a Cholesky L L^T
+/// puts a square root and a division per pivot on the chain).
 #[inline(always)]
 pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), DynamicsError> {
     let n = len.get();
@@ -17,10 +20,11 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
     for j in 0..n {
         let (done, rest) = a.split_at_mut(j * n);
         let col_j = &mut rest[..n];
+        // L_jk D_k for the columns k < j done.
         let mut diag = col_j[j];
         for k in 0..j {
             let l_jk = done[j + k * n];
-            diag -= l_jk * l_jk;
+            diag -= l_jk * l_jk * done[k + k * n];
         }
         if !diag.is_finite() || !scale.is_finite() {
             return Err(DynamicsError::NonFinite { joint: j + 1 });
@@ -28,38 +32,42 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
         if diag <= PIVOT_RTOL * scale {
             return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
         }
-        let l = sqrt(diag);
-        col_j[j] = l;
+        col_j[j] = diag;
         for i in (j + 1)..n {
             let mut s = col_j[i];
             for k in 0..j {
-                s -= done[i + k * n] * done[j + k * n];
+                s -= done[i + k * n] * done[j + k * n] * done[k + k * n];
             }
-            col_j[i] = s / l;
+            col_j[i] = s / diag;
         }
     }
     Ok(())
 }
 
-/// Solves L L^T x = b in place (b becomes x), L in the lower triangle.
+/// Solves L D L^T x = b in place (b becomes x), the factors as [`cholesky_in_place_len`]
+/// leaves them.
 pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
     with_len!(b.len(), len => cholesky_solve_len(len, l.as_slice(), b))
 }
 
-/// [`cholesky_solve`] with the column-major factor `l`, n = `len`.
+/// [`cholesky_solve`] with the column-major factors `l`, n = `len`.
 #[inline(always)]
 pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
     let n = len.get();
     let (l, b) = (&l[..n * n], &mut b[..n]);
-    // Forward: L y = b, row i of L is l[i + k n], k < i.
+    // Forward: L y = b, row i of L is l[i + k n], k < i (unit diagonal).
     for i in 0..n {
         let mut s = b[i];
         for (k, bk) in b[..i].iter().enumerate() {
             s -= l[i + k * n] * bk;
         }
-        b[i] = s / l[i + i * n];
+        b[i] = s;
     }
-    // Back: L^T x = y, column i of L below the diagonal is l[i n + k], k > i.
+    // D z = y.
+    for i in 0..n {
+        b[i] /= l[i + i * n];
+    }
+    // Back: L^T x = z, column i of L below the diagonal is l[i n + k], k > i.
     for i in (0..n).rev() {
         let col = &l[i * n..(i + 1) * n];
         let (head, tail) = b.split_at_mut(i + 1);
@@ -67,7 +75,7 @@ pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
         for (lk, bk) in col[i + 1..].iter().zip(tail.iter()) {
             s -= lk * bk;
         }
-        head[i] = s / col[i];
+        head[i] = s;
     }
 }
 
