@@ -139,9 +139,18 @@ fn joint_transform(k: usize, constants: &[[f64; 13]], joint: &[f64; 4]) -> Joint
     JointTransform::new(parent, &joint)
 }
 
+/// Where [`inverse_dynamics_and_mass`] puts D(q).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum MassInto {
+    /// `ws.d`.
+    D,
+    /// `ws.chol`, to be factored in place (the step's solve).
+    Factor,
+}
+
 /// Newton-Euler in joint frames: `ws.tau` = D qdd + C qd + phi for gravity `g` (qdd = None:
-/// the bias C qd + phi). Then, if `mass`, `ws.d` = D(q) by the composite rigid body algorithm.
-/// Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
+/// the bias C qd + phi). Then, if `mass` says where, D(q) by the composite rigid body
+/// algorithm. Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
 #[inline(always)]
 pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     len: L,
@@ -150,7 +159,7 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     qd: &[f64],
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
-    mass: bool,
+    mass: Option<MassInto>,
 ) {
     let n = len.get();
     // Short chains keep the per-link transforms and forces on the stack (in registers once
@@ -165,9 +174,12 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     let joints = &ws.joint_trig[..n];
     let tau = &mut ws.tau.as_mut_slice()[..n];
     newton_euler(len, robot, joints, transforms, force, qd, qdd, g, tau);
-    if mass {
-        composite_inertia_into(len, robot, transforms, &mut ws.d.as_mut_slice()[..n * n]);
-    }
+    let d = match mass {
+        None => return,
+        Some(MassInto::D) => &mut ws.d,
+        Some(MassInto::Factor) => &mut ws.chol,
+    };
+    composite_inertia_into(len, robot, transforms, &mut d.as_mut_slice()[..n * n]);
 }
 
 /// The joint force of joint k from the spatial force (moment n, force f) on its frame.

@@ -1,7 +1,7 @@
 //! Forward dynamics: joint accelerations from joint forces (seed eq. 24 solved for qdd).
 
-use super::chain::inverse_dynamics_and_mass;
 use super::chain::joint_trig;
+use super::chain::{inverse_dynamics_and_mass, MassInto};
 use super::cholesky::{cholesky_in_place_len, cholesky_solve, cholesky_solve_len};
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
@@ -115,26 +115,35 @@ fn solve_len<L: Len>(
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
-    inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), true);
+    inverse_dynamics_and_mass(
+        len,
+        robot,
+        ws,
+        qd,
+        None,
+        &robot.gravity(),
+        Some(MassInto::D),
+    );
     let (d, b) = (&ws.d.as_slice()[..n * n], &mut ws.b.as_mut_slice()[..n * n]);
     // B (motor_terms); M = D + J is formed by the solve.
     b.fill(0.0);
     for (k, t) in robot.motor_terms()[..n].iter().enumerate() {
         b[k + k * n] = t[1];
     }
-    let m = &mut ws.m.as_mut_slice()[..n * n];
-    m.copy_from_slice(d);
-    factor_and_solve(len, robot, ws, qd, u, damping)
+    let chol = &mut ws.chol.as_mut_slice()[..n * n];
+    chol.copy_from_slice(d);
+    factor_and_solve(len, robot, ws, qd, u, damping, true)
 }
 
 /// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`], leaving
-/// only `ws.qdd`, `ws.m` and its factor `ws.chol` (what the step and its friction solve read;
-/// `ws.d`, `ws.b` and `ws.tau` are scratch).
+/// only `ws.qdd`, the factor `ws.chol` and, if `keep_mass`, M in `ws.m` (what the step and its
+/// friction solve read; `ws.d`, `ws.b` and `ws.tau` are scratch).
 pub(crate) fn solve_for_step(
     robot: &Robot,
     ws: &mut Workspace,
     qd: &[f64],
     tau: &[f64],
+    keep_mass: bool,
 ) -> Result<(), DynamicsError> {
     let n = robot.dof();
     assert_eq!(
@@ -146,15 +155,14 @@ pub(crate) fn solve_for_step(
     );
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
     with_len!(n, len => {
-        inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), true);
-        let nn = len.get();
-        ws.m.as_mut_slice()[..nn * nn].copy_from_slice(&ws.d.as_slice()[..nn * nn]);
-        factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded)
+        let mass = Some(MassInto::Factor);
+        inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), mass);
+        factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
     })
 }
 
-/// With D in `ws.m` and C qd + phi in `ws.tau`: M = D + J into `ws.m`, its factor into
-/// `ws.chol`, qdd into `ws.qdd`.
+/// With D in `ws.chol` and C qd + phi in `ws.tau`: M = D + J (also into `ws.m` if
+/// `keep_mass`), its factor into `ws.chol`, qdd into `ws.qdd`.
 #[inline(always)]
 fn factor_and_solve<L: Len>(
     len: L,
@@ -163,12 +171,16 @@ fn factor_and_solve<L: Len>(
     qd: &[f64],
     u: &[f64],
     damping: MotorDamping,
+    keep_mass: bool,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
     let terms = &robot.motor_terms()[..n];
-    let m = &mut ws.m.as_mut_slice()[..n * n];
+    let chol = &mut ws.chol.as_mut_slice()[..n * n];
     for (k, t) in terms.iter().enumerate() {
-        m[k + k * n] += t[0];
+        chol[k + k * n] += t[0];
+    }
+    if keep_mass {
+        ws.m.as_mut_slice()[..n * n].copy_from_slice(chol);
     }
     let (qdd, tau) = (&mut ws.qdd.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
     let (u, qd) = (&u[..n], &qd[..n]);
@@ -180,7 +192,6 @@ fn factor_and_solve<L: Len>(
         qdd[k] = u[k] - tau[k] - b_qd;
     }
     let chol = &mut ws.chol.as_mut_slice()[..n * n];
-    chol.copy_from_slice(m);
     cholesky_in_place_len(len, chol)?;
     cholesky_solve_len(len, chol, qdd);
     Ok(())

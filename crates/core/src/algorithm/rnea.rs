@@ -133,6 +133,6 @@ pub fn inverse_dynamics(robot: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64]
         assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
         assert_eq!(qdd.len(), n, "qdd has {} values for {} joints", qdd.len(), n);
         joint_trig_len(len, robot, q, &mut ws.joint_trig);
-        inverse_dynamics_and_mass(len, robot, ws, qd, Some(qdd), &robot.gravity(), false);
+        inverse_dynamics_and_mass(len, robot, ws, qd, Some(qdd), &robot.gravity(), None);
     })
 }
