@@ -150,6 +150,51 @@ impl Session {
         result
     }
 
+    /// RK4 stage `stage` (0..4): its point, its accelerations and, at the first, the friction.
+    #[inline(always)]
+    fn stage<L: Len>(
+        &mut self,
+        len: L,
+        stage: usize,
+        b: &mut StageBuffers<'_>,
+    ) -> Result<(), DynamicsError> {
+        let n = len.get();
+        let dt = self.config.dt_s;
+        let h = match stage {
+            0 => 0.0,
+            3 => dt,
+            _ => dt / 2.0,
+        };
+        // The stage's speeds are its k_v.
+        if stage == 0 {
+            b.stage_q[..n].copy_from_slice(&self.q[..n]);
+            b.k_v[0][..n].copy_from_slice(&self.qd[..n]);
+        } else {
+            let (done, next) = b.k_v.split_at_mut(stage);
+            let (kv, ka) = (&done[stage - 1][..n], &b.k_a[stage - 1][..n]);
+            let (sq, sv) = (&mut b.stage_q[..n], &mut next[0][..n]);
+            let (q, qd) = (&b.start_q[..n], &b.start_v[..n]);
+            for k in 0..n {
+                sq[k] = q[k] + h * kv[k];
+                sv[k] = qd[k] + h * ka[k];
+            }
+        }
+        if let Some(base) = &mut self.base {
+            base.begin_stage(stage, h);
+        }
+        self.acceleration(len, stage, b)?;
+        if stage == 0 {
+            self.friction.solve(
+                &self.plant,
+                &self.plant_ws,
+                &self.qd[..n],
+                &mut b.k_a[0][..n],
+                dt,
+            );
+        }
+        Ok(())
+    }
+
     /// [`Session::integrate_len`] with its stage vectors `b`.
     #[inline(always)]
     fn integrate_with<L: Len>(
@@ -164,40 +209,11 @@ impl Session {
         b.start_q[..n].copy_from_slice(&self.q[..n]);
         b.start_v[..n].copy_from_slice(&self.qd[..n]);
         // Classical RK4 on (q, qd) with the command held over the step.
-        for stage in 0..4 {
-            let h = match stage {
-                0 => 0.0,
-                3 => dt,
-                _ => dt / 2.0,
-            };
-            // The stage's speeds are its k_v.
-            if stage == 0 {
-                b.stage_q[..n].copy_from_slice(&self.q[..n]);
-                b.k_v[0][..n].copy_from_slice(&self.qd[..n]);
-            } else {
-                let (done, next) = b.k_v.split_at_mut(stage);
-                let (kv, ka) = (&done[stage - 1][..n], &b.k_a[stage - 1][..n]);
-                let (sq, sv) = (&mut b.stage_q[..n], &mut next[0][..n]);
-                let (q, qd) = (&b.start_q[..n], &b.start_v[..n]);
-                for k in 0..n {
-                    sq[k] = q[k] + h * kv[k];
-                    sv[k] = qd[k] + h * ka[k];
-                }
-            }
-            if let Some(base) = &mut self.base {
-                base.begin_stage(stage, h);
-            }
-            self.acceleration(len, stage, &mut b).map_err(wrap)?;
-            if stage == 0 {
-                self.friction.solve(
-                    &self.plant,
-                    &self.plant_ws,
-                    &self.qd[..n],
-                    &mut b.k_a[0][..n],
-                    dt,
-                );
-            }
-        }
+        // Four calls, not a loop: each stage's branches and indices fold.
+        self.stage(len, 0, &mut b).map_err(wrap)?;
+        self.stage(len, 1, &mut b).map_err(wrap)?;
+        self.stage(len, 2, &mut b).map_err(wrap)?;
+        self.stage(len, 3, &mut b).map_err(wrap)?;
         if self.force.is_none() {
             // The start's own values, so that the next step's (and the pen's) come from the
             // library again, never from a chain of sum formulas.
