@@ -4,7 +4,7 @@
 //! - `test`: what CI runs: format, the layer check, clippy (native and wasm32), every native
 //!   test, the no_std and wasm builds, the browser tests, the release `dist/` and screenshots
 //!   of it served ([`ci`]).
-//! - `bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
+//! - `bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
 //!   core's and the script engine's benchmarks (ns per call, session steps per second; with
 //!   `--peer` against Pinocchio in the same run), then the page's budgets (wasm size, first
 //!   frame, frame time, steps per second in the browser) ([`bench`]).
@@ -76,7 +76,7 @@ fn main() -> ExitCode {
         "link" => link_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link>\n  bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             Ok(())
         }

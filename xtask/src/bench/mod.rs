@@ -8,7 +8,7 @@ mod script;
 use budgets::bench_page;
 use peer::{captured, median_peer, median_rows, print_comparison};
 
-/// `cargo xtask bench [--native|--page] [--json] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
+/// `cargo xtask bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]`: the
 /// core's benchmarks (ns per call; a filter keeps the rows whose robot, routine or controller
 /// contains it, and skips the page), then the page's budgets from a release `dist/` in
 /// headless Chromium.
@@ -22,6 +22,11 @@ use peer::{captured, median_peer, median_rows, print_comparison};
 /// `--rounds N` times (3 by default) and the peer once more, so that both come from one run on
 /// a noisy machine; it prints the medians (the peer's line first, every line with its `runs`),
 /// or a table of idlab against the peer.
+///
+/// `--cpu-native` builds the core's bench for this machine's processor (`-C
+/// target-cpu=native`, in `target/cpu-native/`, so that the usual build stays as it is): the
+/// peer is built with `-march=native`, so this compares like with like. Rust never fuses a
+/// product and a sum into one rounding on its own, so the results are the same bits.
 pub fn bench(extra: &[String]) -> Result<(), ()> {
     let (mut native, mut page, mut build_first, mut json) = (true, true, true, false);
     let mut page_asked = false;
@@ -37,6 +42,12 @@ pub fn bench(extra: &[String]) -> Result<(), ()> {
                 page_asked = true;
             }
             "--no-build" => build_first = false,
+            "--cpu-native" => {
+                // The native benches only; inherited by the cargo commands this task runs.
+                page = false;
+                std::env::set_var("RUSTFLAGS", "-C target-cpu=native");
+                std::env::set_var("CARGO_TARGET_DIR", crate::root().join("target/cpu-native"));
+            }
             "--json" => json = true,
             "--peer" => match args.next() {
                 Some(bin) => peer = Some(bin.clone()),
