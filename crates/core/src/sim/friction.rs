@@ -63,11 +63,15 @@ impl CoulombFriction {
         qdd_0: &mut [f64],
         dt: f64,
     ) {
-        with_len!(plant.dof(), len => self.find(len, plant, ws, qd, qdd_0, dt));
-        // The next step's first guess (`stick_as_before`).
-        for (k, link) in plant.links().iter().enumerate() {
-            self.stuck[k] = sticks(self.impulse[k], link.motor.coulomb * dt);
-        }
+        with_len!(plant.dof(), len => {
+            self.find(len, plant, ws, qd, qdd_0, dt);
+            // The next step's first guess (`stick_as_before`).
+            let n = len.get();
+            let (links, impulse, stuck) = (&plant.links()[..n], &self.impulse[..n], &mut self.stuck[..n]);
+            for k in 0..n {
+                stuck[k] = sticks(impulse[k], links[k].motor.coulomb * dt);
+            }
+        });
     }
 
     /// [`CoulombFriction::solve`] but for the guess it leaves.
@@ -268,13 +272,17 @@ impl CoulombFriction {
         q: &mut [f64],
         qd: &mut [f64],
     ) {
-        for (k, link) in plant.links().iter().enumerate() {
-            let bound = link.motor.coulomb * dt;
-            if sticks(self.impulse[k], bound) {
-                qd[k] = 0.0;
-                q[k] = start_q[k] + 0.5 * dt * start_v[k];
+        with_len!(plant.dof(), len => {
+            let n = len.get();
+            let (links, impulse) = (&plant.links()[..n], &self.impulse[..n]);
+            let (start_q, start_v, q, qd) = (&start_q[..n], &start_v[..n], &mut q[..n], &mut qd[..n]);
+            for k in 0..n {
+                if sticks(impulse[k], links[k].motor.coulomb * dt) {
+                    qd[k] = 0.0;
+                    q[k] = start_q[k] + 0.5 * dt * start_v[k];
+                }
             }
-        }
+        })
     }
 }
 
