@@ -59,17 +59,34 @@ fn frames_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) {
     let trig = &ws.joint_trig[..n];
     let rot = &mut ws.rot[..=n];
     let pos = &mut ws.pos[..=n];
-    let mut r = Matrix3::identity();
-    let mut o = Vector3::zeros();
-    rot[0] = r;
-    pos[0] = o;
-    for (i, link) in links.iter().enumerate() {
+    rot[0] = Matrix3::identity();
+    pos[0] = Vector3::zeros();
+    // Frame 1 from the base's identity without its products by 0 and 1.
+    let [_, st, ct, d] = trig[0];
+    let mut o = Vector3::new(links[0].a * ct, links[0].a * st, d);
+    let mut r = first_rotation(st, ct, robot.alpha_trig(0));
+    rot[1] = r;
+    pos[1] = o;
+    for (i, link) in links.iter().enumerate().skip(1) {
         let [_, st, ct, d] = trig[i];
         o += origin_step(&r, link.a, st, ct, d);
         r = rotation_step(&r, st, ct, robot.alpha_trig(i));
         rot[i + 1] = r;
         pos[i + 1] = o;
     }
+}
+
+/// Rz(theta) Rx(alpha) for theta's (`st`, `ct`) and alpha's (sin, cos): frame 1's rotation
+/// ([`rotation_step`] from the identity).
+#[inline(always)]
+fn first_rotation(st: f64, ct: f64, (sa, ca): (f64, f64)) -> Matrix3<f64> {
+    #[rustfmt::skip]
+    let r = Matrix3::new(
+        ct, -st * ca, st * sa,
+        st, ct * ca, -ct * sa,
+        0.0, sa, ca,
+    );
+    r
 }
 
 /// R_{i-1} (a ct, a st, d): o_i - o_{i-1}.
@@ -117,9 +134,13 @@ fn tool_position_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64
     joint_trig_len(len, robot, q, &mut ws.joint_trig);
     let links = &robot.links()[..n];
     let trig = &ws.joint_trig[..n];
-    let mut r = Matrix3::identity();
-    let mut o = Vector3::zeros();
-    for (i, link) in links.iter().enumerate() {
+    let [_, st, ct, d] = trig[0];
+    let mut o = Vector3::new(links[0].a * ct, links[0].a * st, d);
+    if n == 1 {
+        return o;
+    }
+    let mut r = first_rotation(st, ct, robot.alpha_trig(0));
+    for (i, link) in links.iter().enumerate().skip(1) {
         let [_, st, ct, d] = trig[i];
         o += origin_step(&r, link.a, st, ct, d);
         // The last frame's rotation is not needed for its origin.
