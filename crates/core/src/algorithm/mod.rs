@@ -41,9 +41,9 @@ pub mod scara_ik;
 pub(crate) mod small;
 mod spatial;
 mod tool_acceleration;
+mod trig;
 
 pub use all_terms::all_terms;
-pub(crate) use chain::{joint_trig_len, joint_trig_near_len};
 pub(crate) use cholesky::solve_spd;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};
@@ -64,3 +64,4 @@ pub use motor_terms::motor_terms;
 pub use rnea::{inverse_dynamics, rnea};
 pub(crate) use small::{with_len, Len};
 pub use tool_acceleration::tool_acceleration;
+pub(crate) use trig::{joint_trig_len, joint_trig_near_len};

@@ -1,0 +1,167 @@
+//! Each joint's theta, d and one sine-cosine pair (`Workspace::joint_trig`), the kinematics of
+//! the joint-frame recursions (`chain.rs`): from the library, or for the later stages of an
+//! integration step from the step's start by the sum formulas.
+
+use super::small::{with_len, Len};
+use crate::math::sin_cos;
+use crate::model::{JointKind, Robot};
+
+/// theta_i, d_i and one sine-cosine pair per joint for `q`, into `out` (`[theta, sin, cos,
+/// d]`); a joint whose theta is the one already there (a prismatic joint always, a revolute one
+/// at the same q) keeps its pair, so each q costs its sines and cosines once.
+pub(crate) fn joint_trig(robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
+    with_len!(robot.dof(), len => joint_trig_len(len, robot, q, out))
+}
+
+/// [`joint_trig`] for n = `len` joints.
+#[inline(always)]
+pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
+    let n = len.get();
+    let links = &robot.links()[..n];
+    let (q, out) = (&q[..n], &mut out[..n]);
+    for (i, link) in links.iter().enumerate() {
+        let (theta, d) = match link.joint {
+            JointKind::Revolute => (link.theta + q[i], link.d),
+            JointKind::Prismatic => (link.theta, link.d + q[i]),
+        };
+        let t = &mut out[i];
+        // Bitwise: -0.0 and 0.0 have different sines.
+        if theta.to_bits() != t[0].to_bits() {
+            let (st, ct) = sin_cos(theta);
+            *t = [theta, st, ct, d];
+        } else {
+            t[3] = d;
+        }
+    }
+}
+
+/// Largest |theta - theta_0| whose sine and cosine [`joint_trig_near_len`] finds by the sum
+/// formulas; its series then leave a truncation error below 1e-20.
+const NEAR: f64 = 1.0 / 32.0;
+
+/// [`joint_trig_near_len`] for any number of joints (the tests').
+#[cfg(test)]
+pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: &mut [[f64; 4]]) {
+    with_len!(robot.dof(), len => joint_trig_near_len(len, robot, q, from, out))
+}
+
+/// [`joint_trig`] for n = `len` joints and a q near the one of `from` (its `[theta, sin, cos,
+/// d]`, as [`joint_trig`] leaves them): where theta moved by delta = theta - theta_0 with
+/// |delta| <= 1/32, sin and cos of theta come from the sum formulas with the series of sin
+/// delta and cos delta (a few products instead of a library call, within two units in the last
+/// place); a theta already in `out` keeps its pair, a farther one gets [`crate::math::sin_cos`]. For the stages of an
+/// integration step, `from` its start: each value is one short series away from the library's,
+/// never a chain of them.
+#[inline(always)]
+pub(crate) fn joint_trig_near_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    q: &[f64],
+    from: &[[f64; 4]],
+    out: &mut [[f64; 4]],
+) {
+    {
+        let n = len.get();
+        let links = &robot.links()[..n];
+        let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
+        for (i, link) in links.iter().enumerate() {
+            let (theta, d) = match link.joint {
+                JointKind::Revolute => (link.theta + q[i], link.d),
+                JointKind::Prismatic => (link.theta, link.d + q[i]),
+            };
+            let t = &mut out[i];
+            if theta.to_bits() == t[0].to_bits() {
+                t[3] = d;
+                continue;
+            }
+            let [theta_0, s0, c0, _] = from[i];
+            let delta = theta - theta_0;
+            let (st, ct) = if delta.abs() <= NEAR {
+                let (sd, cd) = small_sin_cos(delta);
+                (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+            } else {
+                sin_cos(theta)
+            };
+            *t = [theta, st, ct, d];
+        }
+    }
+}
+
+/// sin x and cos x for |x| <= 1/32 by their Taylor series to x^7 and x^8 (the next terms are
+/// below 1e-20 of the result).
+#[inline(always)]
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    // Products by the reciprocals (constants), not divisions.
+    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
+    let c = 1.0
+        - x2 * 0.5
+            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+    (s, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{presets, Orientation};
+
+    #[test]
+    fn nearby_sines_and_cosines_match_the_library_within_two_units_in_the_last_place() {
+        let robot = presets::puma560();
+        let n = robot.dof();
+        let mut from = alloc::vec![[0.0; 4]; n];
+        let mut near = alloc::vec![[0.0; 4]; n];
+        let mut exact = alloc::vec![[0.0; 4]; n];
+        let (mut series, mut far) = (0, 0);
+        for s in 0..400 {
+            let q0: alloc::vec::Vec<f64> =
+                (0..n).map(|k| 0.173 * (s * n + k) as f64 - 3.0).collect();
+            // Steps from tiny to past the series' range, both signs.
+            let step = 1e-9 * 1.13f64.powi(s as i32 % 200) * if s % 2 == 0 { 1.0 } else { -1.0 };
+            let q: alloc::vec::Vec<f64> = q0
+                .iter()
+                .enumerate()
+                .map(|(k, v)| v + step * (k as f64 + 1.0))
+                .collect();
+            joint_trig(&robot, &q0, &mut from);
+            near.copy_from_slice(&from);
+            joint_trig_near(&robot, &q, &from, &mut near);
+            joint_trig(&robot, &q, &mut exact);
+            for k in 0..n {
+                let delta = (near[k][0] - from[k][0]).abs();
+                if delta <= NEAR {
+                    series += 1
+                } else {
+                    far += 1
+                }
+                assert_eq!(near[k][0].to_bits(), exact[k][0].to_bits());
+                for c in 1..3 {
+                    let (a, b) = (near[k][c], exact[k][c]);
+                    // Two units in the last place of a number of magnitude up to 1.
+                    assert!(
+                        (a - b).abs() <= 2.0 * f64::EPSILON * b.abs().max(0.5),
+                        "joint {k} at {q:?}: {a} against {b}"
+                    );
+                }
+                assert_eq!(near[k][3], exact[k][3]);
+            }
+        }
+        assert!(series > 1000 && far > 100, "{series} series, {far} far");
+        // The lab's SCARA too (a prismatic joint's theta never moves).
+        let robot = presets::scara(Orientation::Horizontal);
+        let mut from = alloc::vec![[0.0; 4]; 3];
+        joint_trig(&robot, &[0.3, -0.6, 0.01], &mut from);
+        let mut near = from.clone();
+        joint_trig_near(&robot, &[0.3 + 1e-3, -0.6 - 2e-3, 0.02], &from, &mut near);
+        let mut exact = from.clone();
+        joint_trig(&robot, &[0.3 + 1e-3, -0.6 - 2e-3, 0.02], &mut exact);
+        for k in 0..3 {
+            for c in [0, 3] {
+                assert_eq!(near[k][c], exact[k][c]);
+            }
+            for c in 1..3 {
+                assert!((near[k][c] - exact[k][c]).abs() <= 2.0 * f64::EPSILON);
+            }
+        }
+    }
+}
