@@ -11,104 +11,10 @@
 
 use nalgebra::Vector3;
 
-use super::small::{cross, with_len, Len};
+use super::small::{cross, Len};
 use super::spatial::{JointTransform, JointTrig, SpatialInertia};
-use crate::math::sin_cos;
+pub(crate) use super::trig::{joint_trig, joint_trig_len};
 use crate::model::{JointKind, Robot, Workspace};
-
-/// theta_i, d_i and one sine-cosine pair per joint for `q`, into `out` (`[theta, sin, cos,
-/// d]`); a joint whose theta is the one already there (a prismatic joint always, a revolute one
-/// at the same q) keeps its pair, so each q costs its sines and cosines once.
-pub(crate) fn joint_trig(robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
-    with_len!(robot.dof(), len => joint_trig_len(len, robot, q, out))
-}
-
-/// [`joint_trig`] for n = `len` joints.
-#[inline(always)]
-pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut [[f64; 4]]) {
-    let n = len.get();
-    let links = &robot.links()[..n];
-    let (q, out) = (&q[..n], &mut out[..n]);
-    for (i, link) in links.iter().enumerate() {
-        let (theta, d) = match link.joint {
-            JointKind::Revolute => (link.theta + q[i], link.d),
-            JointKind::Prismatic => (link.theta, link.d + q[i]),
-        };
-        let t = &mut out[i];
-        // Bitwise: -0.0 and 0.0 have different sines.
-        if theta.to_bits() != t[0].to_bits() {
-            let (st, ct) = sin_cos(theta);
-            *t = [theta, st, ct, d];
-        } else {
-            t[3] = d;
-        }
-    }
-}
-
-/// Largest |theta - theta_0| whose sine and cosine [`joint_trig_near_len`] finds by the sum
-/// formulas; its series then leave a truncation error below 1e-20.
-const NEAR: f64 = 1.0 / 32.0;
-
-/// [`joint_trig_near_len`] for any number of joints (the tests').
-#[cfg(test)]
-pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: &mut [[f64; 4]]) {
-    with_len!(robot.dof(), len => joint_trig_near_len(len, robot, q, from, out))
-}
-
-/// [`joint_trig`] for n = `len` joints and a q near the one of `from` (its `[theta, sin, cos,
-/// d]`, as [`joint_trig`] leaves them): where theta moved by delta = theta - theta_0 with
-/// |delta| <= 1/32, sin and cos of theta come from the sum formulas with the series of sin
-/// delta and cos delta (a few products instead of a library call, within two units in the last
-/// place); a theta already in `out` keeps its pair, a farther one gets [`crate::math::sin_cos`]. For the stages of an
-/// integration step, `from` its start: each value is one short series away from the library's,
-/// never a chain of them.
-#[inline(always)]
-pub(crate) fn joint_trig_near_len<L: Len>(
-    len: L,
-    robot: &Robot,
-    q: &[f64],
-    from: &[[f64; 4]],
-    out: &mut [[f64; 4]],
-) {
-    {
-        let n = len.get();
-        let links = &robot.links()[..n];
-        let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
-        for (i, link) in links.iter().enumerate() {
-            let (theta, d) = match link.joint {
-                JointKind::Revolute => (link.theta + q[i], link.d),
-                JointKind::Prismatic => (link.theta, link.d + q[i]),
-            };
-            let t = &mut out[i];
-            if theta.to_bits() == t[0].to_bits() {
-                t[3] = d;
-                continue;
-            }
-            let [theta_0, s0, c0, _] = from[i];
-            let delta = theta - theta_0;
-            let (st, ct) = if delta.abs() <= NEAR {
-                let (sd, cd) = small_sin_cos(delta);
-                (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
-            } else {
-                sin_cos(theta)
-            };
-            *t = [theta, st, ct, d];
-        }
-    }
-}
-
-/// sin x and cos x for |x| <= 1/32 by their Taylor series to x^7 and x^8 (the next terms are
-/// below 1e-20 of the result).
-#[inline(always)]
-fn small_sin_cos(x: f64) -> (f64, f64) {
-    let x2 = x * x;
-    // Products by the reciprocals (constants), not divisions.
-    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
-    let c = 1.0
-        - x2 * 0.5
-            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
-    (s, c)
-}
 
 /// The transform of each joint frame from its parent's at `ws.joint_trig` (into
 /// `ws.joint_transform`): the kinematics of the joint-frame recursions.
@@ -139,9 +45,18 @@ fn joint_transform(k: usize, constants: &[[f64; 13]], joint: &[f64; 4]) -> Joint
     JointTransform::new(parent, &joint)
 }
 
+/// Where [`inverse_dynamics_and_mass`] puts D(q).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum MassInto {
+    /// `ws.d`.
+    D,
+    /// `ws.chol`, to be factored in place (the step's solve).
+    Factor,
+}
+
 /// Newton-Euler in joint frames: `ws.tau` = D qdd + C qd + phi for gravity `g` (qdd = None:
-/// the bias C qd + phi). Then, if `mass`, `ws.d` = D(q) by the composite rigid body algorithm.
-/// Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
+/// the bias C qd + phi). Then, if `mass` says where, D(q) by the composite rigid body
+/// algorithm. Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
 #[inline(always)]
 pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     len: L,
@@ -150,12 +65,27 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     qd: &[f64],
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
-    mass: bool,
+    mass: Option<MassInto>,
 ) {
-    newton_euler(len, robot, ws, qd, qdd, g);
-    if mass {
-        composite_inertia(len, robot, ws);
-    }
+    let n = len.get();
+    // Short chains keep the per-link transforms and forces on the stack (in registers once
+    // unrolled); longer ones use the workspace's buffers.
+    let mut local_transform = len.array([0.0; 7]);
+    let mut local_force = len.array([0.0; 6]);
+    let (transforms, force) = if local_transform.as_ref().len() == n {
+        (local_transform.as_mut(), local_force.as_mut())
+    } else {
+        (&mut ws.joint_transform[..n], &mut ws.spatial_force[..n])
+    };
+    let joints = &ws.joint_trig[..n];
+    let tau = &mut ws.tau.as_mut_slice()[..n];
+    newton_euler(len, robot, joints, transforms, force, qd, qdd, g, tau);
+    let d = match mass {
+        None => return,
+        Some(MassInto::D) => &mut ws.d,
+        Some(MassInto::Factor) => &mut ws.chol,
+    };
+    composite_inertia_into(len, robot, transforms, &mut d.as_mut_slice()[..n * n]);
 }
 
 /// The joint force of joint k from the spatial force (moment n, force f) on its frame.
@@ -167,57 +97,86 @@ fn along_axis(kind: JointKind, n: &Vector3<f64>, f: &Vector3<f64>) -> f64 {
     }
 }
 
-/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]), placing the joint
-/// transforms of [`joint_transforms`] on its way out.
+/// Newton-Euler in joint frames (see [`inverse_dynamics_and_mass`]) into `tau`, placing the
+/// joint transforms of [`joint_transforms`] in `transforms` on its way out (`force` is
+/// scratch).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn newton_euler<L: Len>(
     len: L,
     robot: &Robot,
-    ws: &mut Workspace,
+    joints: &[[f64; 4]],
+    transforms: &mut [[f64; 7]],
+    force: &mut [[f64; 6]],
     qd: &[f64],
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
+    tau: &mut [f64],
 ) {
     let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
-    let joints = &ws.joint_trig[..n];
-    let transforms = &mut ws.joint_transform[..n];
-    let force = &mut ws.spatial_force[..n];
-    let (qd, tau) = (&qd[..n], &mut ws.tau.as_mut_slice()[..n]);
-    // The base accelerates at -g so that gravity is included; it does not move, so the first
-    // joint frame sees (0, 0) and (0, Q^T (-g)).
-    let (mut w, mut v) = (Vector3::zeros(), Vector3::zeros());
-    let (mut wd, mut vd) = (Vector3::zeros(), -g);
+    let (joints, transforms, force) = (&joints[..n], &mut transforms[..n], &mut force[..n]);
+    let (qd, tau) = (&qd[..n], &mut tau[..n]);
+    // Each link's angular velocity and acceleration and its origin's linear acceleration, in
+    // its joint frame (Luh, Walker and Paul's recursion; with the first moment h = m c and the
+    // inertia I about the origin, f = m a + wd x h + w x (w x h) and n = I wd + w x I w + h x a,
+    // fewer products than the spatial-vector form and no linear velocity needed).
+    let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for k in 0..n {
         let x = joint_transform(k, constants, &joints[k]);
         x.store(&mut transforms[k]);
-        if k == 0 {
-            vd = x.in_child(&vd);
-        } else {
-            (w, v) = x.motion(&w, &v);
-            (wd, vd) = x.motion(&wd, &vd);
-        }
         let rate = qd[k];
         let accel = qdd.map_or(0.0, |a| a[k]);
-        // a_i = X a_{i-1} + s qdd + v_i x s qd, s = (z, 0) or (0, z).
+        let inertia = &SpatialInertia::load(&constants[k][3..]);
+        if k == 0 {
+            // The base does not move and accelerates at -g (so that gravity is included):
+            // the first joint frame sees its joint's motion alone, the zero terms left out.
+            a = x.in_child(&-g);
+            let (nk, fk) = match links[0].joint {
+                JointKind::Revolute => {
+                    w = Vector3::new(0.0, 0.0, rate);
+                    wd = Vector3::new(0.0, 0.0, accel);
+                    first_revolute(inertia, rate, accel, &a)
+                }
+                JointKind::Prismatic => {
+                    a[2] += accel;
+                    // w = wd = 0: f = m a, n = h x a.
+                    (cross(&inertia.h, &a), inertia.m * a)
+                }
+            };
+            force[0] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
+            continue;
+        }
+        // The parent's point at this origin: a + wd x p + w x (w x p), in this frame.
+        let wp = cross(&w, &x.p);
+        let a_point = x.in_child(&(a + cross(&wd, &x.p) + cross(&w, &wp)));
+        let (w_in, wd_in) = (x.in_child(&w), x.in_child(&wd));
         match links[k].joint {
             JointKind::Revolute => {
-                wd += Vector3::new(w[1] * rate, -w[0] * rate, accel);
-                vd += Vector3::new(v[1] * rate, -v[0] * rate, 0.0);
-                w[2] += rate;
+                // w = w' + z qd, wd = wd' + w' x z qd + z qdd.
+                w = Vector3::new(w_in[0], w_in[1], w_in[2] + rate);
+                wd = Vector3::new(
+                    wd_in[0] + w_in[1] * rate,
+                    wd_in[1] - w_in[0] * rate,
+                    wd_in[2] + accel,
+                );
+                a = a_point;
             }
             JointKind::Prismatic => {
-                vd += Vector3::new(w[1] * rate, -w[0] * rate, accel);
-                v[2] += rate;
+                // a = a' + 2 w x z qd + z qdd.
+                (w, wd) = (w_in, wd_in);
+                let two_rate = 2.0 * rate;
+                a = Vector3::new(
+                    a_point[0] + w[1] * two_rate,
+                    a_point[1] - w[0] * two_rate,
+                    a_point[2] + accel,
+                );
             }
         }
-        // f_i = I a_i + v_i x* I v_i.
-        let inertia = &SpatialInertia::load(&constants[k][3..]);
-        let (n1, f1) = inertia.apply(&w, &v);
-        let (n2, f2) = inertia.apply(&wd, &vd);
-        let nk = n2 + cross(&w, &n1) + cross(&v, &f1);
-        let fk = f2 + cross(&w, &f1);
+        let (i, h, m) = (&inertia.i, &inertia.h, inertia.m);
+        let fk = m * a + cross(&wd, h) + cross(&w, &cross(&w, h));
+        let nk = i.mul(&wd) + cross(&w, &i.mul(&w)) + cross(h, &a);
         force[k] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
     }
     // Backward: tau_i = s_i . f_i, the parent takes X^T f_i.
@@ -227,8 +186,41 @@ fn newton_euler<L: Len>(
         let nk = Vector3::new(fk[0], fk[1], fk[2]) + n_acc;
         let fk = Vector3::new(fk[3], fk[4], fk[5]) + f_acc;
         tau[k] = along_axis(links[k].joint, &nk, &fk);
-        (n_acc, f_acc) = JointTransform::load(&transforms[k]).force(&nk, &fk);
+        if k > 0 {
+            (n_acc, f_acc) = JointTransform::load(&transforms[k]).force(&nk, &fk);
+        }
     }
+}
+
+/// The force on a first link on a revolute joint: w = (0, 0, rate), wd = (0, 0, accel) and
+/// its origin's acceleration vd, the zero products left out.
+#[inline(always)]
+fn first_revolute(
+    inertia: &SpatialInertia,
+    rate: f64,
+    accel: f64,
+    vd: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (i, h, m) = (&inertia.i, &inertia.h, inertia.m);
+    // I (w, 0) = (I w, -h x w) and I (wd, vd) = (I wd + h x vd, m vd - h x wd), w, wd on z.
+    let n1 = Vector3::new(i.xz * rate, i.yz * rate, i.zz * rate);
+    let f1 = Vector3::new(-h[1] * rate, h[0] * rate, 0.0);
+    let hv = cross(h, vd);
+    let n2 = Vector3::new(
+        i.xz * accel + hv[0],
+        i.yz * accel + hv[1],
+        i.zz * accel + hv[2],
+    );
+    let f2 = Vector3::new(
+        m * vd[0] - h[1] * accel,
+        m * vd[1] + h[0] * accel,
+        m * vd[2],
+    );
+    // + w x n1 and w x f1 (w on z; v = 0).
+    (
+        Vector3::new(n2[0] - rate * n1[1], n2[1] + rate * n1[0], n2[2]),
+        Vector3::new(f2[0] - rate * f1[1], f2[1] + rate * f1[0], f2[2]),
+    )
 }
 
 /// D(q) by the composite rigid body algorithm in joint frames, into `ws.d`; needs
@@ -236,10 +228,21 @@ fn newton_euler<L: Len>(
 #[inline(always)]
 pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspace) {
     let n = len.get();
+    composite_inertia_into(
+        len,
+        robot,
+        &ws.joint_transform[..n],
+        &mut ws.d.as_mut_slice()[..n * n],
+    );
+}
+
+/// [`composite_inertia`] from the joint transforms `transforms` into the column-major `d`.
+#[inline(always)]
+fn composite_inertia_into<L: Len>(len: L, robot: &Robot, transforms: &[[f64; 7]], d: &mut [f64]) {
+    let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
-    let transforms = &ws.joint_transform[..n];
-    let d = &mut ws.d.as_mut_slice()[..n * n];
+    let (transforms, d) = (&transforms[..n], &mut d[..n * n]);
     // Composite inertias from the tip: I^c_i = I_i + X_{i+1}^T I^c_{i+1} X_{i+1}.
     let mut child: Option<SpatialInertia> = None;
     for k in (0..n).rev() {
@@ -270,71 +273,5 @@ pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspac
         } else {
             None
         };
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::{presets, Orientation};
-
-    #[test]
-    fn nearby_sines_and_cosines_match_the_library_within_two_units_in_the_last_place() {
-        let robot = presets::puma560();
-        let n = robot.dof();
-        let mut from = alloc::vec![[0.0; 4]; n];
-        let mut near = alloc::vec![[0.0; 4]; n];
-        let mut exact = alloc::vec![[0.0; 4]; n];
-        let (mut series, mut far) = (0, 0);
-        for s in 0..400 {
-            let q0: alloc::vec::Vec<f64> =
-                (0..n).map(|k| 0.173 * (s * n + k) as f64 - 3.0).collect();
-            // Steps from tiny to past the series' range, both signs.
-            let step = 1e-9 * 1.13f64.powi(s as i32 % 200) * if s % 2 == 0 { 1.0 } else { -1.0 };
-            let q: alloc::vec::Vec<f64> = q0
-                .iter()
-                .enumerate()
-                .map(|(k, v)| v + step * (k as f64 + 1.0))
-                .collect();
-            joint_trig(&robot, &q0, &mut from);
-            near.copy_from_slice(&from);
-            joint_trig_near(&robot, &q, &from, &mut near);
-            joint_trig(&robot, &q, &mut exact);
-            for k in 0..n {
-                let delta = (near[k][0] - from[k][0]).abs();
-                if delta <= NEAR {
-                    series += 1
-                } else {
-                    far += 1
-                }
-                assert_eq!(near[k][0].to_bits(), exact[k][0].to_bits());
-                for c in 1..3 {
-                    let (a, b) = (near[k][c], exact[k][c]);
-                    // Two units in the last place of a number of magnitude up to 1.
-                    assert!(
-                        (a - b).abs() <= 2.0 * f64::EPSILON * b.abs().max(0.5),
-                        "joint {k} at {q:?}: {a} against {b}"
-                    );
-                }
-                assert_eq!(near[k][3], exact[k][3]);
-            }
-        }
-        assert!(series > 1000 && far > 100, "{series} series, {far} far");
-        // The lab's SCARA too (a prismatic joint's theta never moves).
-        let robot = presets::scara(Orientation::Horizontal);
-        let mut from = alloc::vec![[0.0; 4]; 3];
-        joint_trig(&robot, &[0.3, -0.6, 0.01], &mut from);
-        let mut near = from.clone();
-        joint_trig_near(&robot, &[0.3 + 1e-3, -0.6 - 2e-3, 0.02], &from, &mut near);
-        let mut exact = from.clone();
-        joint_trig(&robot, &[0.3 + 1e-3, -0.6 - 2e-3, 0.02], &mut exact);
-        for k in 0..3 {
-            for c in [0, 3] {
-                assert_eq!(near[k][c], exact[k][c]);
-            }
-            for c in 1..3 {
-                assert!((near[k][c] - exact[k][c]).abs() <= 2.0 * f64::EPSILON);
-            }
-        }
     }
 }
