@@ -475,3 +475,46 @@ fn values_past_the_bounds_are_refused_by_field() {
     };
     assert!(ok.build().is_ok(), "wn = WN_MAX is allowed");
 }
+
+#[test]
+fn a_session_given_joint_speeds_starts_moving_with_them_and_bad_speeds_are_refused() {
+    // Under the joint PIDs (computed torque feeds B qd forward, which the plant's braking
+    // current, slew-limited from 0 A, does not yet meet in the first millisecond: see
+    // docs/simtwo-engine.md).
+    let s = Scenario {
+        robot: RobotPreset::ScaraHorizontal,
+        q0: vec![0.3, -0.5, 0.05],
+        controller: ControllerSpec {
+            kind: ControllerKind::Pid,
+            ..ControllerSpec::default()
+        },
+        ..Scenario::default()
+    };
+    let mut session = s.build().unwrap();
+    let qd = [0.8, -1.2, 0.01];
+    session.set_joint_speeds(&qd).unwrap();
+    assert_eq!(session.qd(), qd);
+    assert_eq!(session.q(), [0.3, -0.5, 0.05]);
+    // Refused, the speeds kept: a wrong count, a NaN, a speed past the divergence bound.
+    let e = session.set_joint_speeds(&[1.0, 2.0]).unwrap_err();
+    assert!(e.to_string().contains("speeds"), "{e}");
+    for bad in [f64::NAN, f64::INFINITY, 1e12] {
+        assert!(session.set_joint_speeds(&[0.0, bad, 0.0]).is_err(), "{bad}");
+        assert_eq!(session.qd(), qd);
+    }
+    // One millisecond on, each joint has moved qd dt (within 2 %) more than the same session's
+    // joints at rest.
+    let mut at_rest = s.build().unwrap();
+    let dt = session.config().dt_s;
+    session.step().unwrap();
+    at_rest.step().unwrap();
+    for k in 0..3 {
+        let moved = session.q()[k] - at_rest.q()[k];
+        assert!(
+            (moved - qd[k] * dt).abs() < 0.02 * (qd[k] * dt).abs(),
+            "joint {}: moved {moved} more, qd dt {}",
+            k + 1,
+            qd[k] * dt
+        );
+    }
+}

@@ -1,12 +1,12 @@
 //! The ghost run ("compare with"), without the DOM: a second session of the page's plant, from
-//! the main arm's pose, towards the set point and wn in force, under another controller (the
+//! the main arm's state, towards the set point and wn in force, under another controller (the
 //! joint PIDs, the built-in computed torque, or a second script), stepped in step with the main
 //! run (the same physics steps). It is the [`Scenario`] `idlab simulate` runs for the same
 //! settings ([`Ghost::scenario`]), so its metrics are simulate's.
 //!
 //! It restarts whenever the main run does (Reset) or changes what it runs (ID on or off, a new
-//! set point, wn, orientation, plant or control period): from the main arm's pose at that moment,
-//! at rest, on the main run's clock from then on. A ghost script that fails stops the ghost alone;
+//! set point, wn, orientation, plant or control period): from the main arm's state at that
+//! moment (its pose and its joint speeds), on the main run's clock from then on. A ghost script that fails stops the ghost alone;
 //! its message is kept and the main run goes on.
 
 use idlab_core::lab::scenario::{
@@ -209,7 +209,16 @@ impl Ghost {
         let main = lab.session();
         let q0: Vec<f64> = main.q().to_vec();
         let scenario = Ghost::scenario(lab, kind, &q0);
-        let session = match scenario.build_with_log(LOG_CAPACITY) {
+        // From the main arm's state: its pose and its speeds (at rest after Reset; moving when
+        // ID is switched or a setting changes mid-run).
+        let built = scenario
+            .build_with_log(LOG_CAPACITY)
+            .map_err(|e| e.to_string())
+            .and_then(|mut s| match s.set_joint_speeds(main.qd()) {
+                Ok(()) => Ok(s),
+                Err(e) => Err(e.to_string()),
+            });
+        let session = match built {
             Ok(s) => s,
             Err(e) => {
                 self.error = Some(format!("the ghost cannot start: {e}"));

@@ -133,6 +133,11 @@ fn reset_and_a_new_setting_restart_the_ghost_from_the_main_arm() {
     assert_eq!(ghost.generation(), g1 + 1);
     assert_eq!(ghost.session().unwrap().q(), lab.session().q());
     assert_eq!(ghost.t0_s(), Some(lab.session().t_s()));
+    // ... and from its speeds: the arm was moving under the PIDs' step towards the new
+    // reference, and the ghost starts with the same joint speeds.
+    let moving = lab.session().qd().iter().any(|v| v.abs() > 1e-3);
+    assert!(moving, "the main arm moves: {:?}", lab.session().qd());
+    assert_eq!(ghost.session().unwrap().qd(), lab.session().qd());
     // A moving main arm alone does not restart it.
     advance(&mut lab, &mut ghost, 300);
     assert_eq!(ghost.generation(), g1 + 1);

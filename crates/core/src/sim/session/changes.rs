@@ -40,6 +40,28 @@ impl Session {
         self.check_state()
     }
 
+    /// Sets the joint speeds (rad/s or m/s), keeping the positions: a session started at `q0`
+    /// (at rest) then starts from the state (q0, qd), as a second run started beside a moving
+    /// arm does. Refused, the speeds unchanged, for a wrong count or a speed that is not finite
+    /// or beyond [`crate::sim::DIVERGED_SPEED`].
+    pub fn set_joint_speeds(&mut self, qd: &[f64]) -> Result<(), SessionError> {
+        let n = self.plant.dof();
+        if qd.len() != n {
+            return Err(SessionError::JointCount {
+                what: "the joint speeds",
+                expected: n,
+                got: qd.len(),
+            });
+        }
+        let before = self.qd.clone();
+        self.qd.copy_from_slice(qd);
+        let checked = self.check_state();
+        if checked.is_err() {
+            self.qd = before;
+        }
+        checked
+    }
+
     /// Switches controller; it takes over at the next physics step.
     pub fn set_controller(&mut self, controller: Controller) {
         self.controller = controller;
