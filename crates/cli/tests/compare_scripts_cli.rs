@@ -9,15 +9,6 @@ mod common;
 use common::*;
 use serde_json::Value;
 
-const PER_JOINT: [&str; 6] = [
-    "final_error",
-    "rms_error",
-    "max_abs_error",
-    "settling_time_s",
-    "max_abs_u",
-    "saturated_s",
-];
-
 fn shipped(name: &str) -> String {
     format!("{}/../../assets/scripts/{name}", env!("CARGO_MANIFEST_DIR"))
 }

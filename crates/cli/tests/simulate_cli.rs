@@ -9,14 +9,6 @@ use common::*;
 use serde_json::Value;
 
 const CIRCLE: &str = "circle:0.6,0.2,0.15,4";
-const PER_JOINT: [&str; 6] = [
-    "final_error",
-    "rms_error",
-    "max_abs_error",
-    "settling_time_s",
-    "max_abs_u",
-    "saturated_s",
-];
 
 #[test]
 fn output_has_every_metric_per_joint() {

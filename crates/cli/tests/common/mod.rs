@@ -8,6 +8,16 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde_json::Value;
 
+/// The per-joint metrics `idlab simulate` prints, each an array of one value per joint.
+pub const PER_JOINT: [&str; 6] = [
+    "final_error",
+    "rms_error",
+    "max_abs_error",
+    "settling_time_s",
+    "max_abs_u",
+    "saturated_s",
+];
+
 pub fn idlab(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_idlab"))
         .args(args)
