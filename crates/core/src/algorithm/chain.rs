@@ -12,7 +12,7 @@
 use nalgebra::Vector3;
 
 use super::small::{cross, Len};
-use super::spatial::{JointTransform, JointTrig, SpatialInertia};
+use super::spatial::{AnyAxes, Axes, JointTransform, JointTrig, SpatialInertia};
 pub(crate) use super::trig::{joint_trig, joint_trig_len};
 use crate::model::{JointKind, Robot, Workspace};
 
@@ -25,13 +25,17 @@ pub(crate) fn joint_transforms<L: Len>(len: L, robot: &Robot, ws: &mut Workspace
     let joints = &ws.joint_trig[..n];
     let transforms = &mut ws.joint_transform[..n];
     for k in 0..n {
-        joint_transform(k, constants, &joints[k]).store(&mut transforms[k]);
+        joint_transform::<AnyAxes>(k, constants, &joints[k]).store(&mut transforms[k]);
     }
 }
 
 /// Joint k's transform from its parent's joint frame, for its `[theta, sin, cos, d]`.
 #[inline(always)]
-fn joint_transform(k: usize, constants: &[[f64; 13]], joint: &[f64; 4]) -> JointTransform {
+fn joint_transform<A: Axes>(
+    k: usize,
+    constants: &[[f64; 13]],
+    joint: &[f64; 4],
+) -> JointTransform<A> {
     let parent = if k == 0 {
         None
     } else {
@@ -58,8 +62,10 @@ pub(crate) enum MassInto {
 /// the bias C qd + phi). Then, if `mass` says where, D(q) by the composite rigid body
 /// algorithm. Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
 #[inline(always)]
-pub(crate) fn inverse_dynamics_and_mass<L: Len>(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inverse_dynamics_and_mass<L: Len, A: Axes>(
     len: L,
+    axes: A,
     robot: &Robot,
     ws: &mut Workspace,
     qd: &[f64],
@@ -79,13 +85,13 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len>(
     };
     let joints = &ws.joint_trig[..n];
     let tau = &mut ws.tau.as_mut_slice()[..n];
-    newton_euler(len, robot, joints, transforms, force, qd, qdd, g, tau);
+    newton_euler(len, axes, robot, joints, transforms, force, qd, qdd, g, tau);
     let d = match mass {
         None => return,
         Some(MassInto::D) => &mut ws.d,
         Some(MassInto::Factor) => &mut ws.chol,
     };
-    composite_inertia_into(len, robot, transforms, &mut d.as_mut_slice()[..n * n]);
+    composite_inertia_into(len, axes, robot, transforms, &mut d.as_mut_slice()[..n * n]);
 }
 
 /// The joint force of joint k from the spatial force (moment n, force f) on its frame.
@@ -102,8 +108,9 @@ fn along_axis(kind: JointKind, n: &Vector3<f64>, f: &Vector3<f64>) -> f64 {
 /// scratch).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn newton_euler<L: Len>(
+fn newton_euler<L: Len, A: Axes>(
     len: L,
+    _axes: A,
     robot: &Robot,
     joints: &[[f64; 4]],
     transforms: &mut [[f64; 7]],
@@ -124,7 +131,7 @@ fn newton_euler<L: Len>(
     // fewer products than the spatial-vector form and no linear velocity needed).
     let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for k in 0..n {
-        let x = joint_transform(k, constants, &joints[k]);
+        let x = joint_transform::<A>(k, constants, &joints[k]);
         x.store(&mut transforms[k]);
         let rate = qd[k];
         let accel = qdd.map_or(0.0, |a| a[k]);
@@ -187,7 +194,7 @@ fn newton_euler<L: Len>(
         let fk = Vector3::new(fk[3], fk[4], fk[5]) + f_acc;
         tau[k] = along_axis(links[k].joint, &nk, &fk);
         if k > 0 {
-            (n_acc, f_acc) = JointTransform::load(&transforms[k]).force(&nk, &fk);
+            (n_acc, f_acc) = JointTransform::<A>::load(&transforms[k]).force(&nk, &fk);
         }
     }
 }
@@ -230,6 +237,7 @@ pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspac
     let n = len.get();
     composite_inertia_into(
         len,
+        AnyAxes,
         robot,
         &ws.joint_transform[..n],
         &mut ws.d.as_mut_slice()[..n * n],
@@ -238,7 +246,13 @@ pub(crate) fn composite_inertia<L: Len>(len: L, robot: &Robot, ws: &mut Workspac
 
 /// [`composite_inertia`] from the joint transforms `transforms` into the column-major `d`.
 #[inline(always)]
-fn composite_inertia_into<L: Len>(len: L, robot: &Robot, transforms: &[[f64; 7]], d: &mut [f64]) {
+fn composite_inertia_into<L: Len, A: Axes>(
+    len: L,
+    _axes: A,
+    robot: &Robot,
+    transforms: &[[f64; 7]],
+    d: &mut [f64],
+) {
     let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
@@ -263,15 +277,91 @@ fn composite_inertia_into<L: Len>(len: L, robot: &Robot, transforms: &[[f64; 7]]
         };
         d[k + k * n] = along_axis(links[k].joint, &fn_, &ff);
         for j in (0..k).rev() {
-            (fn_, ff) = JointTransform::load(&transforms[j + 1]).force(&fn_, &ff);
+            (fn_, ff) = JointTransform::<A>::load(&transforms[j + 1]).force(&fn_, &ff);
             let v = along_axis(links[j].joint, &fn_, &ff);
             d[j + k * n] = v;
             d[k + j * n] = v;
         }
         child = if k > 0 {
-            Some(JointTransform::load(&transforms[k]).inertia(&c))
+            Some(JointTransform::<A>::load(&transforms[k]).inertia(&c))
         } else {
             None
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithm::small::Fixed;
+    use crate::algorithm::spatial::ParallelAxes;
+    use crate::model::{presets, Link, Orientation};
+
+    /// Newton-Euler and D(q) of `robot` at a state, compiled for `axes`.
+    fn terms<A: Axes>(robot: &Robot, axes: A, q: &[f64], qd: &[f64], qdd: &[f64]) -> [f64; 12] {
+        let mut ws = Workspace::new(robot);
+        joint_trig(robot, q, &mut ws.joint_trig);
+        let (len, g) = (Fixed::<3>, robot.gravity());
+        inverse_dynamics_and_mass(
+            len,
+            axes,
+            robot,
+            &mut ws,
+            qd,
+            Some(qdd),
+            &g,
+            Some(MassInto::D),
+        );
+        let mut out = [0.0; 12];
+        out[..3].copy_from_slice(&ws.tau.as_slice()[..3]);
+        out[3..].copy_from_slice(&ws.d.as_slice()[..9]);
+        out
+    }
+
+    #[test]
+    fn parallel_axes_short_form_equals_the_general_one() {
+        let scara = presets::scara(Orientation::Vertical);
+        let pi = core::f64::consts::PI;
+        // Revolute and prismatic joints, twists 0, pi and -pi, offsets along every axis.
+        let variants: alloc::vec::Vec<Robot> = [(0.0, pi, 0.0), (pi, -pi, pi), (-pi, 0.0, pi)]
+            .iter()
+            .enumerate()
+            .map(|(v, &(a0, a1, a2))| {
+                let mut links: alloc::vec::Vec<Link> = scara.links().to_vec();
+                for (k, alpha) in [a0, a1, a2].into_iter().enumerate() {
+                    links[k].alpha = alpha;
+                    links[k].d = 0.05 * (v + k) as f64;
+                    links[k].com += nalgebra::Vector3::new(0.01, -0.02 * k as f64, 0.03);
+                }
+                links.swap(v % 2, 2);
+                Robot::new("parallel", scara.gravity(), links).unwrap()
+            })
+            .collect();
+        for robot in &variants {
+            assert!(robot.parallel_axes());
+            for s in 0..50 {
+                let x = |k: usize| (0.37 * (s * 9 + k) as f64).sin();
+                let (q, qd, qdd) = ([x(0), x(1), x(2)], [x(3), x(4), x(5)], [x(6), x(7), x(8)]);
+                let short = terms(robot, ParallelAxes, &q, &qd, &qdd);
+                let general = terms(robot, AnyAxes, &q, &qd, &qdd);
+                // Equal but for the general form's rounding (its products with sin alpha
+                // add exact zeros; its inertia rotation rounds zz = yy + zz - yy').
+                let scale = general.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (a, b) in short.iter().zip(&general) {
+                    assert!(
+                        (a - b).abs() <= 4.0 * f64::EPSILON * scale,
+                        "{a} vs {b} at {q:?}"
+                    );
+                }
+                assert!(short.iter().any(|v| *v != 0.0));
+            }
+        }
+        // A twist a hair from pi is not parallel.
+        let mut links = scara.links().to_vec();
+        links[0].alpha = pi + 1e-9;
+        assert!(!Robot::new("near", scara.gravity(), links)
+            .unwrap()
+            .parallel_axes());
+        assert!(!presets::puma560().parallel_axes());
     }
 }

@@ -5,6 +5,7 @@ use super::chain::{inverse_dynamics_and_mass, MassInto};
 use super::cholesky::{cholesky_in_place_len, cholesky_solve, cholesky_solve_len};
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
+use super::spatial::with_axes;
 use crate::model::{Robot, Workspace};
 
 /// Whether the motors' damping B qd is part of the solve.
@@ -115,15 +116,16 @@ fn solve_len<L: Len>(
     damping: MotorDamping,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
-    inverse_dynamics_and_mass(
+    with_axes!(robot, n, axes => inverse_dynamics_and_mass(
         len,
+        axes,
         robot,
         ws,
         qd,
         None,
         &robot.gravity(),
         Some(MassInto::D),
-    );
+    ));
     let (d, b) = (&ws.d.as_slice()[..n * n], &mut ws.b.as_mut_slice()[..n * n]);
     // B (motor_terms); M = D + J is formed by the solve.
     b.fill(0.0);
@@ -156,7 +158,8 @@ pub(crate) fn solve_for_step(
     assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
     with_len!(n, len => {
         let mass = Some(MassInto::Factor);
-        inverse_dynamics_and_mass(len, robot, ws, qd, None, &robot.gravity(), mass);
+        let g = robot.gravity();
+        with_axes!(robot, n, axes => inverse_dynamics_and_mass(len, axes, robot, ws, qd, None, &g, mass));
         factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
     })
 }

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 use super::chain::{inverse_dynamics_and_mass, joint_trig_len};
 use super::small::{cross, dot, mat_vec};
+use super::spatial::AnyAxes;
 use crate::model::Workspace;
 use crate::model::{JointKind, Robot};
 
@@ -133,6 +134,6 @@ pub fn inverse_dynamics(robot: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64]
         assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
         assert_eq!(qdd.len(), n, "qdd has {} values for {} joints", qdd.len(), n);
         joint_trig_len(len, robot, q, &mut ws.joint_trig);
-        inverse_dynamics_and_mass(len, robot, ws, qd, Some(qdd), &robot.gravity(), None);
+        inverse_dynamics_and_mass(len, AnyAxes, robot, ws, qd, Some(qdd), &robot.gravity(), None);
     })
 }

@@ -2,9 +2,54 @@
 //! inertias about a frame's origin and the transform between consecutive joint frames, each
 //! written out for the hot loops.
 
+use core::marker::PhantomData;
+
 use nalgebra::Vector3;
 
 use super::small::{cross, dot};
+
+/// The link twists a kernel is compiled for, as [`super::small::Len`] is its length: any
+/// ([`AnyAxes`]), or every sin alpha exactly 0 ([`ParallelAxes`]: all joint axes parallel, as
+/// in a SCARA or a planar arm), where the twist's rotation Rx(alpha) is diag(1, +-1, +-1) and
+/// its products with sin alpha, being zeros, are left out. The same source and the same
+/// results up to rounding (the short form skips some of the general one's: a product with a
+/// zero sine adds an exact zero, but its inertia rotation's zz = yy + zz - yy' rounds);
+/// [`with_axes!`] picks one.
+pub(crate) trait Axes: Copy {
+    const PARALLEL: bool;
+}
+
+/// Any link twists.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AnyAxes;
+
+impl Axes for AnyAxes {
+    const PARALLEL: bool = false;
+}
+
+/// Every link twist a multiple of pi ([`crate::model::Robot::parallel_axes`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ParallelAxes;
+
+impl Axes for ParallelAxes {
+    const PARALLEL: bool = true;
+}
+
+/// `with_axes!(robot, n, axes => body)`: runs `body` with `axes` a [`ParallelAxes`] for a
+/// chain of at most 4 joints whose axes are all parallel, an [`AnyAxes`] otherwise (the short
+/// form is compiled only where it pays: the lab's arms).
+macro_rules! with_axes {
+    ($robot:expr, $n:expr, $axes:ident => $body:expr) => {
+        if $n <= 4 && $robot.parallel_axes() {
+            let $axes = $crate::algorithm::spatial::ParallelAxes;
+            $body
+        } else {
+            let $axes = $crate::algorithm::spatial::AnyAxes;
+            $body
+        }
+    };
+}
+pub(crate) use with_axes;
 
 /// A symmetric 3x3 matrix by its six entries.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -59,12 +104,13 @@ pub(super) struct JointTrig {
 /// The transform from joint frame i-1 to joint frame i: Q = Rx(alpha_{i-1}) Rz(theta_i) by its
 /// sines and cosines, and the offset p of frame i's origin in frame i-1.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct JointTransform {
+pub(super) struct JointTransform<A: Axes> {
     pub(super) ct: f64,
     pub(super) st: f64,
     pub(super) ca: f64,
     pub(super) sa: f64,
     pub(super) p: Vector3<f64>,
+    axes: PhantomData<A>,
 }
 
 impl Sym3 {
@@ -94,7 +140,15 @@ impl Sym3 {
 
     /// Rx S Rx^T for Rx the rotation by (c, s) about x.
     #[inline(always)]
-    pub(super) fn rot_x(&self, c: f64, s: f64) -> Sym3 {
+    pub(super) fn rot_x<A: Axes>(&self, c: f64, s: f64) -> Sym3 {
+        if A::PARALLEL {
+            // s = 0, c = +-1: only the products of x with one other axis change sign.
+            return Sym3 {
+                xy: c * self.xy,
+                xz: c * self.xz,
+                ..*self
+            };
+        }
         let (cc, ss, cs) = (c * c, s * s, c * s);
         let yy = cc * self.yy - 2.0 * cs * self.yz + ss * self.zz;
         Sym3 {
@@ -122,15 +176,17 @@ impl SpatialInertia {
     }
 }
 
-impl JointTransform {
+impl<A: Axes> JointTransform<A> {
     #[inline(always)]
-    pub(super) fn load(a: &[f64; 7]) -> JointTransform {
+    pub(super) fn load(a: &[f64; 7]) -> JointTransform<A> {
         JointTransform {
             ct: a[0],
             st: a[1],
             ca: a[2],
             sa: a[3],
-            p: Vector3::new(a[4], a[5], a[6]),
+            // With parallel axes the offset has no y (-sin alpha d).
+            p: Vector3::new(a[4], if A::PARALLEL { 0.0 } else { a[5] }, a[6]),
+            axes: PhantomData,
         }
     }
 
@@ -142,23 +198,35 @@ impl JointTransform {
     }
 
     #[inline(always)]
-    pub(super) fn new(parent: Option<&[f64; 13]>, joint: &JointTrig) -> JointTransform {
+    pub(super) fn new(parent: Option<&[f64; 13]>, joint: &JointTrig) -> JointTransform<A> {
         // The parent's [a, sin alpha, cos alpha]; the base is frame 0 itself.
         let (a, sa, ca) = parent.map_or((0.0, 0.0, 1.0), |l| (l[0], l[1], l[2]));
+        let p = if A::PARALLEL {
+            Vector3::new(a, 0.0, ca * joint.d)
+        } else {
+            Vector3::new(a, -sa * joint.d, ca * joint.d)
+        };
         JointTransform {
             ct: joint.ct,
             st: joint.st,
             ca,
             sa,
-            p: Vector3::new(a, -sa * joint.d, ca * joint.d),
+            p,
+            axes: PhantomData,
         }
     }
 
     /// Q^T x: parent coordinates to child coordinates.
     #[inline(always)]
     pub(super) fn in_child(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        let y1 = self.ca * x[1] + self.sa * x[2];
-        let y2 = self.ca * x[2] - self.sa * x[1];
+        let (y1, y2) = if A::PARALLEL {
+            (self.ca * x[1], self.ca * x[2])
+        } else {
+            (
+                self.ca * x[1] + self.sa * x[2],
+                self.ca * x[2] - self.sa * x[1],
+            )
+        };
         Vector3::new(
             self.ct * x[0] + self.st * y1,
             self.ct * y1 - self.st * x[0],
@@ -171,6 +239,9 @@ impl JointTransform {
     pub(super) fn in_parent(&self, x: &Vector3<f64>) -> Vector3<f64> {
         let y0 = self.ct * x[0] - self.st * x[1];
         let y1 = self.st * x[0] + self.ct * x[1];
+        if A::PARALLEL {
+            return Vector3::new(y0, self.ca * y1, self.ca * x[2]);
+        }
         Vector3::new(
             y0,
             self.ca * y1 - self.sa * x[2],
@@ -189,7 +260,7 @@ impl JointTransform {
     #[inline(always)]
     pub(super) fn inertia(&self, c: &SpatialInertia) -> SpatialInertia {
         let h = self.in_parent(&c.h);
-        let i = c.i.rot_z(self.ct, self.st).rot_x(self.ca, self.sa);
+        let i = c.i.rot_z(self.ct, self.st).rot_x::<A>(self.ca, self.sa);
         let (p, m) = (self.p, c.m);
         // Shift from p to the origin: I + (2 p.h + m |p|^2) 1 - (p h^T + h p^T + m p p^T).
         let diag = 2.0 * dot(&p, &h) + m * dot(&p, &p);

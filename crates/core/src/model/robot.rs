@@ -125,6 +125,20 @@ pub fn box_inertia(mass: f64, size: [f64; 3]) -> Matrix3<f64> {
     ))
 }
 
+/// Below this, the sine or cosine of a link twist is the library's rounding of an exact zero.
+const TWIST_ZERO: f64 = 1e-15;
+
+/// sin alpha and cos alpha of a link twist, a value below [`TWIST_ZERO`] taken as the exact 0 it
+/// rounds: at a multiple of a right angle (the twists DH tables use: 0, pi/2, pi, -pi/2) the
+/// frames' axes then map onto each other exactly, and the recursions take their short forms
+/// for sin alpha = 0 (`algorithm/spatial.rs`). The other value is then +-1 in floating point
+/// already.
+pub(crate) fn twist_sin_cos(alpha: f64) -> (f64, f64) {
+    let (s, c) = sin_cos(alpha);
+    let exact = |x: f64| if x.abs() < TWIST_ZERO { 0.0 } else { x };
+    (exact(s), exact(c))
+}
+
 /// A validated serial robot. Immutable: build a new one to change it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
@@ -137,6 +151,8 @@ pub struct Robot {
     joint_frame: Vec<[f64; 13]>,
     /// Per link, the motor's reflected inertia r^2 Jm and damping B, computed once.
     motor_terms: Vec<[f64; 2]>,
+    /// Whether every twist but the last has sin alpha = 0 ([`Robot::parallel_axes`]).
+    parallel_axes: bool,
 }
 
 /// Relative tolerance of the inertia checks (symmetry, semi-definiteness, triangle inequality).
@@ -175,7 +191,7 @@ impl Robot {
         for (i, link) in links.iter().enumerate() {
             validate_link(i + 1, link)?;
         }
-        let alpha_trig: Vec<(f64, f64)> = links.iter().map(|l| sin_cos(l.alpha)).collect();
+        let alpha_trig: Vec<(f64, f64)> = links.iter().map(|l| twist_sin_cos(l.alpha)).collect();
         let joint_frame = links
             .iter()
             .zip(&alpha_trig)
@@ -185,10 +201,15 @@ impl Robot {
             .iter()
             .map(|l| [l.motor.reflected_inertia(), l.motor.damping()])
             .collect();
+        // The last twist places only the tool: the joint frames never turn by it.
+        let parallel_axes = alpha_trig
+            .split_last()
+            .is_some_and(|(_, inner)| inner.iter().all(|&(sa, _)| sa == 0.0));
         Ok(Robot {
             name: name.into(),
             gravity,
             links,
+            parallel_axes,
             alpha_trig,
             joint_frame,
             motor_terms,
@@ -222,6 +243,13 @@ impl Robot {
     /// The links, from the base out.
     pub fn links(&self) -> &[Link] {
         &self.links
+    }
+
+    /// Whether all joint axes are parallel: every link twist but the last (which turns only the
+    /// tool frame) a multiple of pi, its sine exactly 0 (a SCARA, a planar arm). The
+    /// joint-frame recursions then take their short forms (`algorithm/spatial.rs`).
+    pub fn parallel_axes(&self) -> bool {
+        self.parallel_axes
     }
 
     /// (sin alpha_i, cos alpha_i) of link i (0-based).

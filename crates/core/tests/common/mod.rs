@@ -101,12 +101,34 @@ pub fn robots(seed: u64, count: usize) -> Vec<Robot> {
         .iter()
         .map(|n| idlab_core::presets::by_name(n).expect("preset"))
         .collect();
-    for _ in 0..count {
+    for i in 0..count {
         let n = 1 + rng.below(7);
         let damped = rng.below(2) == 0;
-        all.push(random_arm(&mut rng, n, damped));
+        let arm = random_arm(&mut rng, n, damped);
+        // Every third arm with all joint axes parallel (twists of 0, pi or -pi), which the
+        // joint-frame recursions compute in their short form (`Robot::parallel_axes`).
+        all.push(if i % 3 == 2 {
+            parallel_axes(&mut rng, &arm)
+        } else {
+            arm
+        });
     }
     all
+}
+
+/// `arm` with every twist 0, pi or -pi.
+pub fn parallel_axes(rng: &mut Rng, arm: &Robot) -> Robot {
+    let links = arm
+        .links()
+        .iter()
+        .map(|l| Link {
+            alpha: core::f64::consts::PI * (rng.below(3) as f64 - 1.0),
+            ..l.clone()
+        })
+        .collect();
+    let robot = Robot::new("random-parallel", arm.gravity(), links).expect("valid arm");
+    assert!(robot.parallel_axes());
+    robot
 }
 
 /// Largest absolute entry-wise difference.
