@@ -155,6 +155,14 @@ fn newton_euler<L: Len, A: Axes>(
             force[0] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
             continue;
         }
+        if A::PARALLEL {
+            let motion = [rate, accel];
+            let (wz, wdz, nk, fk) =
+                parallel_link(x, links[k].joint, inertia, [w[2], wd[2]], &mut a, motion);
+            (w, wd) = (Vector3::new(0.0, 0.0, wz), Vector3::new(0.0, 0.0, wdz));
+            force[k] = [nk[0], nk[1], nk[2], fk[0], fk[1], fk[2]];
+            continue;
+        }
         // The parent's point at this origin: a + wd x p + w x (w x p), in this frame.
         let wp = cross(&w, &x.p);
         let a_point = x.in_child(&(a + cross(&wd, &x.p) + cross(&w, &wp)));
@@ -197,6 +205,49 @@ fn newton_euler<L: Len, A: Axes>(
             (n_acc, f_acc) = JointTransform::<A>::load(&transforms[k]).force(&nk, &fk);
         }
     }
+}
+
+/// One link of the forward recursion of [`newton_euler`] when all joint axes are parallel
+/// ([`super::spatial::ParallelAxes`]): every angular velocity and acceleration is then along z
+/// (the general form's other components are exact zeros), so the products are written for
+/// w = (0, 0, wz) and wd = (0, 0, wdz), the parent's; and p = (p_x, 0, p_z). Updates the
+/// origin's acceleration `a` from the parent's to this link's; returns this link's wz and wdz
+/// and the moment and force on it.
+#[inline(always)]
+fn parallel_link<A: Axes>(
+    x: JointTransform<A>,
+    joint: JointKind,
+    inertia: &SpatialInertia,
+    [wz, wdz]: [f64; 2],
+    a: &mut Vector3<f64>,
+    [rate, accel]: [f64; 2],
+) -> (f64, f64, Vector3<f64>, Vector3<f64>) {
+    let px = x.p[0];
+    // a + wd x p + w x (w x p) = a + (-wz (wz p_x), wdz p_x, 0), in this frame.
+    let mut a_child = x.in_child(&Vector3::new(a[0] - wz * (wz * px), a[1] + wdz * px, a[2]));
+    // Turned by the twist (cos alpha = +-1), then the joint's own motion along z.
+    let (mut wz, mut wdz) = (x.ca * wz, x.ca * wdz);
+    match joint {
+        JointKind::Revolute => (wz, wdz) = (wz + rate, wdz + accel),
+        // w x z qd = 0: a = a' + z qdd.
+        JointKind::Prismatic => a_child[2] += accel,
+    }
+    *a = a_child;
+    let (i, h, m) = (&inertia.i, &inertia.h, inertia.m);
+    // f = m a + wd x h + w x (w x h).
+    let f = Vector3::new(
+        m * a[0] - wdz * h[1] - wz * (wz * h[0]),
+        m * a[1] + wdz * h[0] - wz * (wz * h[1]),
+        m * a[2],
+    );
+    // n = I wd + w x I w + h x a.
+    let ha = cross(h, a);
+    let n = Vector3::new(
+        i.xz * wdz - wz * (wz * i.yz) + ha[0],
+        i.yz * wdz + wz * (wz * i.xz) + ha[1],
+        i.zz * wdz + ha[2],
+    );
+    (wz, wdz, n, f)
 }
 
 /// The force on a first link on a revolute joint: w = (0, 0, rate), wd = (0, 0, accel) and
