@@ -137,31 +137,27 @@ fn solve_len<L: Len>(
     factor_and_solve(len, robot, ws, qd, u, damping, true)
 }
 
-/// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`], leaving
-/// only `ws.qdd`, the factor `ws.chol` and, if `keep_mass`, M in `ws.m` (what the step and its
-/// friction solve read; `ws.d`, `ws.b` and `ws.tau` are scratch).
-pub(crate) fn solve_for_step(
+/// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`] for a
+/// chain of `len` joints, leaving only `ws.qdd`, the factor `ws.chol` and, if `keep_mass`, M
+/// in `ws.m` (what the step and its friction solve read; `ws.d`, `ws.b` and `ws.tau` are
+/// scratch). One copy per chain length, called by the integrator's copy for that length, so
+/// the call has no dispatch on the length.
+///
+/// # Panics
+/// If a slice is shorter than the chain.
+#[inline(never)]
+pub(crate) fn solve_for_step<L: Len>(
+    len: L,
     robot: &Robot,
     ws: &mut Workspace,
     qd: &[f64],
     tau: &[f64],
     keep_mass: bool,
 ) -> Result<(), DynamicsError> {
-    let n = robot.dof();
-    assert_eq!(
-        tau.len(),
-        n,
-        "tau has {} values for {} joints",
-        tau.len(),
-        n
-    );
-    assert_eq!(qd.len(), n, "qd has {} values for {} joints", qd.len(), n);
-    with_len!(n, len => {
-        let mass = Some(MassInto::Factor);
-        let g = robot.gravity();
-        with_axes!(robot, n, axes => inverse_dynamics_and_mass(len, axes, robot, ws, qd, None, &g, mass));
-        factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
-    })
+    let n = len.get();
+    let (g, mass) = (robot.gravity(), Some(MassInto::Factor));
+    with_axes!(robot, n, axes => inverse_dynamics_and_mass(len, axes, robot, ws, qd, None, &g, mass));
+    factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
 }
 
 /// With D in `ws.chol` and C qd + phi in `ws.tau`: M = D + J (also into `ws.m` if

@@ -98,7 +98,7 @@ impl Session {
         // The arm's own solve also leaves the mass matrix factor the friction solve needs.
         if self.base.is_none() || stage == 0 {
             // M itself only for the friction solve of the first stage.
-            solve_for_step(&self.plant, &mut self.plant_ws, v, tau, stage == 0)?;
+            solve_for_step(len, &self.plant, &mut self.plant_ws, v, tau, stage == 0)?;
             b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
         }
         if let Some(base) = &mut self.base {
