@@ -253,7 +253,17 @@ impl<A: Axes> JointTransform<A> {
     #[inline(always)]
     pub(super) fn force(&self, n: &Vector3<f64>, f: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let f = self.in_parent(f);
-        (self.in_parent(n) + cross(&self.p, &f), f)
+        (self.in_parent(n) + self.offset_cross(&f), f)
+    }
+
+    /// p x f, for parallel axes with p = (p_x, 0, p_z) and the zero products left out.
+    #[inline(always)]
+    fn offset_cross(&self, f: &Vector3<f64>) -> Vector3<f64> {
+        let p = &self.p;
+        if A::PARALLEL {
+            return Vector3::new(-(p[2] * f[1]), p[2] * f[0] - p[0] * f[2], p[0] * f[1]);
+        }
+        cross(p, f)
     }
 
     /// The child's spatial inertia in the parent's frame about the parent's origin.
@@ -262,6 +272,9 @@ impl<A: Axes> JointTransform<A> {
         let h = self.in_parent(&c.h);
         let i = c.i.rot_z(self.ct, self.st).rot_x::<A>(self.ca, self.sa);
         let (p, m) = (self.p, c.m);
+        if A::PARALLEL {
+            return shift_parallel(i, h, m, [p[0], p[2]]);
+        }
         // Shift from p to the origin: I + (2 p.h + m |p|^2) 1 - (p h^T + h p^T + m p p^T).
         let diag = 2.0 * dot(&p, &h) + m * dot(&p, &p);
         let mp = m * p;
@@ -278,5 +291,26 @@ impl<A: Axes> JointTransform<A> {
                 yz: i.yz - off(1, 2),
             },
         }
+    }
+}
+
+/// [`JointTransform::inertia`]'s shift from p to the parent's origin for p = (p_x, 0, p_z)
+/// (parallel axes), the products with p_y = 0 left out: of rotational inertia `i`, first moment
+/// `h` and mass `m`, all in the parent's frame.
+#[inline(always)]
+fn shift_parallel(i: Sym3, h: Vector3<f64>, m: f64, [px, pz]: [f64; 2]) -> SpatialInertia {
+    let diag = 2.0 * (px * h[0] + pz * h[2]) + m * (px * px + pz * pz);
+    let (mx, mz) = (m * px, m * pz);
+    SpatialInertia {
+        m,
+        h: Vector3::new(h[0] + mx, h[1], h[2] + mz),
+        i: Sym3 {
+            xx: i.xx + diag - (px * h[0] + h[0] * px + mx * px),
+            yy: i.yy + diag,
+            zz: i.zz + diag - (pz * h[2] + h[2] * pz + mz * pz),
+            xy: i.xy - px * h[1],
+            xz: i.xz - (px * h[2] + h[0] * pz + mx * pz),
+            yz: i.yz - h[1] * pz,
+        },
     }
 }
