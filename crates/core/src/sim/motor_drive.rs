@@ -25,26 +25,98 @@ pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
 /// r Km I - r^2 Bm w, with w the joint speed (rad/s or m/s).
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
-    let r = motor.gear_ratio;
-    // Not clamp: a NaN (or a negative step, or a hand-made motor's odd limits) passes through
-    // to the session's state check, which names it, instead of panicking here.
-    let voltage = at_most(at_least(v_ref, -motor.v_max), motor.v_max);
-    let free = (voltage - motor.kb * r * w) / motor.resistance;
-    let mut current = if voltage.abs() > CURRENT_CLAMP_MIN_V {
-        at_most(at_least(free, -motor.i_max), motor.i_max)
-    } else {
-        free
-    };
-    let step = motor.current_rate_max * dt_s;
-    // An unknown (NaN) previous current leaves the slew out; the current is NaN here only
-    // when the speed is, and the torque then is NaN anyway.
-    current = within_bound(current, i_prev_a - step, i_prev_a + step);
-    let saturated = v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max;
+    let held = HeldDrive::new(motor, v_ref, 0.0, i_prev_a, dt_s);
+    let (current, free) = held.current(w);
     MotorOutput {
-        voltage,
+        voltage: held.voltage,
         current,
-        torque: r * motor.km * current - r * r * motor.bm * w,
-        saturated,
+        torque: held.motor_torque(current, w),
+        saturated: v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max,
+    }
+}
+
+/// What a motor's torque needs that stays the same through a physics step, whose command, axis
+/// voltages and last current are held: all of [`voltage_drive`] (and [`torque_drive`]) but the
+/// joint speed, worked out once per step for the integrator's four stages.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct HeldDrive {
+    /// The terminal voltage after the supply clamp.
+    voltage: f64,
+    /// Kb r, R, Imax and whether the current is clamped to +-Imax (|V| > 1e-3 V).
+    kb_r: f64,
+    resistance: f64,
+    i_max: f64,
+    clamped: bool,
+    /// The slew's bounds around the last current.
+    low: f64,
+    high: f64,
+    /// r Km and r^2 Bm.
+    r_km: f64,
+    r2_bm: f64,
+    /// A torque reference added on top (0 for none).
+    torque_ref: f64,
+}
+
+impl HeldDrive {
+    /// The motor `motor` at the voltage reference `v_ref` plus the torque reference
+    /// `torque_ref`, from its last current `i_prev_a`, for a step of `dt_s`.
+    #[inline(always)]
+    pub(crate) fn new(
+        motor: &Motor,
+        v_ref: f64,
+        torque_ref: f64,
+        i_prev_a: f64,
+        dt_s: f64,
+    ) -> HeldDrive {
+        let r = motor.gear_ratio;
+        // Not clamp: a NaN (or a negative step, or a hand-made motor's odd limits) passes
+        // through to the session's state check, which names it, instead of panicking here.
+        let voltage = at_most(at_least(v_ref, -motor.v_max), motor.v_max);
+        let step = motor.current_rate_max * dt_s;
+        HeldDrive {
+            voltage,
+            kb_r: motor.kb * r,
+            resistance: motor.resistance,
+            i_max: motor.i_max,
+            clamped: voltage.abs() > CURRENT_CLAMP_MIN_V,
+            low: i_prev_a - step,
+            high: i_prev_a + step,
+            r_km: r * motor.km,
+            r2_bm: r * r * motor.bm,
+            torque_ref,
+        }
+    }
+
+    /// The current at joint speed `w`, and the free current (V - Kb r w) / R before the
+    /// clamps.
+    #[inline(always)]
+    fn current(&self, w: f64) -> (f64, f64) {
+        let free = (self.voltage - self.kb_r * w) / self.resistance;
+        let current = if self.clamped {
+            at_most(at_least(free, -self.i_max), self.i_max)
+        } else {
+            free
+        };
+        // An unknown (NaN) previous current leaves the slew out; the current is NaN here only
+        // when the speed is, and the torque then is NaN anyway.
+        (within_bound(current, self.low, self.high), free)
+    }
+
+    /// r Km I - r^2 Bm w.
+    #[inline(always)]
+    fn motor_torque(&self, current: f64, w: f64) -> f64 {
+        self.r_km * current - self.r2_bm * w
+    }
+
+    /// The joint torque at joint speed `w`, the torque reference included.
+    #[inline(always)]
+    pub(crate) fn torque(&self, w: f64) -> f64 {
+        let torque = self.motor_torque(self.current(w).0, w);
+        if self.torque_ref == 0.0 {
+            torque
+        } else {
+            torque + self.torque_ref
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use crate::algorithm::{with_len, Len};
 use crate::control::{Command, CommandKind};
 use crate::model::Robot;
 use crate::sim::external_force::add_point_force;
-use crate::sim::motor_drive::{torque_drive, voltage_drive, MotorOutput};
+use crate::sim::motor_drive::{HeldDrive, MotorOutput};
 use crate::sim::SessionError;
 
 /// The integrator's stage buffers, reserved once.
@@ -24,6 +24,8 @@ pub(super) struct Rk4 {
     start_v: alloc::vec::Vec<f64>,
     /// The joints' `[theta, sin, cos, d]` at the step's start.
     start_trig: alloc::vec::Vec<[f64; 4]>,
+    /// The motors' drives, held through the step.
+    drive: alloc::vec::Vec<HeldDrive>,
 }
 
 impl Rk4 {
@@ -37,6 +39,7 @@ impl Rk4 {
             start_q: zeros.clone(),
             start_v: zeros,
             start_trig: alloc::vec![[0.0; 4]; n],
+            drive: alloc::vec![HeldDrive::default(); n],
         }
     }
 }
@@ -50,6 +53,7 @@ struct StageBuffers<'a> {
     start_trig: &'a mut [[f64; 4]],
     start_q: &'a mut [f64],
     start_v: &'a mut [f64],
+    drive: &'a mut [HeldDrive],
 }
 
 impl Session {
@@ -79,13 +83,10 @@ impl Session {
                 joint_trig_near_len(len, &self.plant, q, b.start_trig, trig);
             }
         }
-        drive_torques(
-            &self.plant,
-            (&self.command, Session::axis_voltages(&self.axes, self.t_s)),
-            &self.motor,
-            (v, dt),
-            tau,
-        );
+        let drive = &b.drive[..n];
+        for k in 0..n {
+            tau[k] = drive[k].torque(v[k]);
+        }
         if let Some(f) = self.force {
             add_point_force(&self.plant, &self.plant_ws, &f, v, tau);
         }
@@ -119,6 +120,7 @@ impl Session {
         let n = len.get();
         let mut local = [len.array(0.0); 12];
         let mut local_trig = len.array([0.0; 4]);
+        let mut local_drive = len.array(HeldDrive::default());
         if local_trig.as_ref().len() == n {
             let [sq, v0, v1, v2, v3, a0, a1, a2, a3, tau, q0, w0] = &mut local;
             let b = StageBuffers {
@@ -129,6 +131,7 @@ impl Session {
                 start_trig: local_trig.as_mut(),
                 start_q: q0.as_mut(),
                 start_v: w0.as_mut(),
+                drive: local_drive.as_mut(),
             };
             return self.integrate_with(len, b);
         }
@@ -144,6 +147,7 @@ impl Session {
             start_trig: &mut rk4.start_trig,
             start_q: &mut rk4.start_q,
             start_v: &mut rk4.start_v,
+            drive: &mut rk4.drive,
         };
         let result = self.integrate_with(len, b);
         self.rk4 = rk4;
@@ -208,6 +212,13 @@ impl Session {
         let wrap = |source| SessionError::Dynamics { t_s, source };
         b.start_q[..n].copy_from_slice(&self.q[..n]);
         b.start_v[..n].copy_from_slice(&self.qd[..n]);
+        held_drives(
+            &self.plant,
+            (&self.command, Session::axis_voltages(&self.axes, self.t_s)),
+            &self.motor,
+            dt,
+            &mut b.drive[..n],
+        );
         // Classical RK4 on (q, qd) with the command held over the step.
         // Four calls, not a loop: each stage's branches and indices fold.
         self.stage(len, 0, &mut b).map_err(wrap)?;
@@ -263,24 +274,19 @@ impl Session {
     }
 }
 
-/// The motors' joint torques at joint speeds `w` under `command` (and the axes' voltages when
-/// they decide them), each motor from its last current: [`Session::drive`]'s torque for every
-/// joint, with the command's kind and the axes looked at once.
+/// The motors' drives under `command` (and the axes' voltages when they decide them), each
+/// from its last current, held through the step: [`Session::drive`]'s torque for every joint
+/// at any speed, with the command's kind and the axes looked at once per step.
 #[inline(always)]
-fn drive_torques(
+fn held_drives(
     plant: &Robot,
     (command, axes): (&Command, Option<&[f64]>),
     motor: &[MotorOutput],
-    (w, dt): (&[f64], f64),
-    out: &mut [f64],
+    dt: f64,
+    out: &mut [HeldDrive],
 ) {
     let n = out.len();
-    let (links, motor, values, w) = (
-        &plant.links()[..n],
-        &motor[..n],
-        &command.values[..n],
-        &w[..n],
-    );
+    let (links, motor, values) = (&plant.links()[..n], &motor[..n], &command.values[..n]);
     let torque_command = command.kind == CommandKind::Torque;
     for k in 0..n {
         let (v, torque) = if torque_command {
@@ -289,12 +295,6 @@ fn drive_torques(
             (values[k], 0.0)
         };
         let v = axes.map_or(v, |a| a[k]);
-        let m = &links[k].motor;
-        let i_prev = motor[k].current;
-        out[k] = if torque == 0.0 {
-            voltage_drive(m, v, w[k], i_prev, dt).torque
-        } else {
-            torque_drive(m, torque, v, w[k], i_prev, dt).torque
-        };
+        out[k] = HeldDrive::new(&links[k].motor, v, torque, motor[k].current, dt);
     }
 }
