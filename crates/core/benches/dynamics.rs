@@ -274,20 +274,34 @@ fn bench_lab_step(mode: &Mode, filter: Option<&str>) {
         period_s: 4.0,
     };
     let reference = Reference::task(&model, circle, Elbow::Negative).expect("reachable");
+    let computed_torque = Controller::ComputedTorque(ComputedTorque::new(&[5.0; 3]));
+    // The last run as the page runs it: the arm on RotUp's hinge (at rest on its stop).
     let controllers = [
-        Controller::Pid(Pid::new(PidGains::critically_damped(
-            &model,
-            &[3.0, 4.0, 5.0],
-            &q0,
-        ))),
-        Controller::ComputedTorque(ComputedTorque::new(&[5.0; 3])),
-        Controller::Gravity(GravityCompensation),
-        Controller::PdGravity(PdGravity::from_wn(&model, &[5.0; 3], &q0)),
-        Controller::TaskSpace(TaskSpace::new([5.0; 3], 3)),
+        (
+            Controller::Pid(Pid::new(PidGains::critically_damped(
+                &model,
+                &[3.0, 4.0, 5.0],
+                &q0,
+            ))),
+            false,
+        ),
+        (computed_torque.clone(), false),
+        (Controller::Gravity(GravityCompensation), false),
+        (
+            Controller::PdGravity(PdGravity::from_wn(&model, &[5.0; 3], &q0)),
+            false,
+        ),
+        (Controller::TaskSpace(TaskSpace::new([5.0; 3], 3)), false),
+        (computed_torque, true),
     ];
     let robot = plant.name().to_string();
-    for controller in controllers {
-        let name = controller.name();
+    for (controller, on_rot_up) in controllers {
+        let name = if on_rot_up {
+            format!("{}-on-rot-up", controller.name())
+        } else {
+            controller.name().to_string()
+        };
+        let name = name.as_str();
         let wanted = match mode {
             Mode::Profile { robot, routine, .. } => robot == "lab" && routine == name,
             _ => filter.is_none_or(|p| "lab_step".contains(p) || name.contains(p)),
@@ -308,6 +322,12 @@ fn bench_lab_step(mode: &Mode, filter: Option<&str>) {
             &q0,
         )
         .expect("session");
+        if on_rot_up {
+            let hinge = idlab_core::lab::rot_up_hinge(plant.gravity().norm());
+            let base = idlab_core::sim::TurningBase::new(hinge, &plant, 0.0)
+                .expect("the arm on its hinge");
+            s.set_turning_base(Some(base));
+        }
         // Settle onto the circle before timing.
         let _ = s.run_for(2.0);
         let ns = mode.measure(|| {

@@ -39,8 +39,7 @@ pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut
 /// formulas; its series then leave a truncation error below 1e-20.
 const NEAR: f64 = 1.0 / 32.0;
 
-/// [`joint_trig_near_len`] for any number of joints (the tests').
-#[cfg(test)]
+/// [`joint_trig_near_len`] for any number of joints.
 pub(crate) fn joint_trig_near(robot: &Robot, q: &[f64], from: &[[f64; 4]], out: &mut [[f64; 4]]) {
     with_len!(robot.dof(), len => joint_trig_near_len(len, robot, q, from, out))
 }

@@ -11,6 +11,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::algorithm::{joint_trig, joint_trig_near, solve_for_step, with_len};
 use crate::control::Pid;
 use crate::model::{Limits, Link, ModelError, Robot, Workspace};
 use crate::sim::{voltage_drive, MotorOutput};
@@ -51,6 +52,8 @@ pub struct TurningBase {
     stage: (f64, f64),
     k_v: [f64; 4],
     k_a: [f64; 4],
+    /// The chain's joints' `[theta, sin, cos, d]` at the step's start.
+    start_trig: Vec<[f64; 4]>,
 }
 
 impl TurningBase {
@@ -74,6 +77,7 @@ impl TurningBase {
             stage: (angle, 0.0),
             k_v: [0.0; 4],
             k_a: [0.0; 4],
+            start_trig: vec![[0.0; 4]; n],
         })
     }
 
@@ -82,6 +86,7 @@ impl TurningBase {
         let mut b = self.clone();
         b.chain = chain(&self.hinge, arm)?;
         b.ws = Workspace::new(&b.chain);
+        b.start_trig = vec![[0.0; 4]; b.chain.dof()];
         Ok(b)
     }
 
@@ -174,13 +179,18 @@ impl TurningBase {
         self.q[1..].copy_from_slice(arm_q);
         self.v[1..].copy_from_slice(arm_v);
         self.tau[1..].copy_from_slice(arm_tau);
-        crate::algorithm::forward_dynamics_undamped(
-            &self.chain,
-            &mut self.ws,
-            &self.q,
-            &self.v,
-            &self.tau,
-        )?;
+        // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, with the
+        // joints' sines and cosines of the later stages from the step's start by the sum
+        // formulas (as the arm's own stages have them), and M left for the locked hinge.
+        let trig = &mut self.ws.joint_trig;
+        if stage == 0 {
+            joint_trig(&self.chain, &self.q, trig);
+            self.start_trig.copy_from_slice(trig);
+        } else {
+            joint_trig_near(&self.chain, &self.q, &self.start_trig, trig);
+        }
+        let (chain, ws, v, tau) = (&self.chain, &mut self.ws, &self.v, &self.tau);
+        with_len!(chain.dof(), len => solve_for_step(len, chain, ws, v, tau, true))?;
         self.k_v[stage] = rate;
         self.k_a[stage] = self.ws.qdd[0];
         arm_qdd.copy_from_slice(&self.ws.qdd.as_slice()[1..]);
