@@ -7,6 +7,7 @@ use super::error::DynamicsError;
 use super::small::{with_len, Len};
 use super::spatial::with_axes;
 use crate::model::{Robot, Workspace};
+use nalgebra::Vector3;
 
 /// Whether the motors' damping B qd is part of the solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -154,8 +155,22 @@ pub(crate) fn solve_for_step<L: Len>(
     tau: &[f64],
     keep_mass: bool,
 ) -> Result<(), DynamicsError> {
+    solve_for_step_in_gravity(len, robot, &robot.gravity(), ws, qd, tau, keep_mass)
+}
+
+/// [`solve_for_step`] with gravity `g` in the robot's base frame instead of its own.
+#[inline(always)]
+pub(crate) fn solve_for_step_in_gravity<L: Len>(
+    len: L,
+    robot: &Robot,
+    g: &Vector3<f64>,
+    ws: &mut Workspace,
+    qd: &[f64],
+    tau: &[f64],
+    keep_mass: bool,
+) -> Result<(), DynamicsError> {
     let n = len.get();
-    let (g, mass) = (robot.gravity(), Some(MassInto::Factor));
+    let (g, mass) = (*g, Some(MassInto::Factor));
     with_axes!(robot, n, axes => inverse_dynamics_and_mass(len, axes, robot, ws, qd, None, &g, mass));
     factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
 }

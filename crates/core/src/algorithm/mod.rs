@@ -44,16 +44,17 @@ mod tool_acceleration;
 mod trig;
 
 pub use all_terms::all_terms;
+pub(crate) use chain::inverse_dynamics_and_mass;
 pub(crate) use cholesky::solve_spd;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, IkError};
-pub(crate) use forward::solve_for_step;
 pub use forward::{
     forward_dynamics, forward_dynamics_undamped, solve_after_kinematics, solve_last_mass_matrix,
     MotorDamping,
 };
+pub(crate) use forward::{solve_for_step, solve_for_step_in_gravity};
 pub use gravity_torque::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;
@@ -63,5 +64,6 @@ pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
 pub use rnea::{inverse_dynamics, rnea};
 pub(crate) use small::{with_len, Len};
+pub(crate) use spatial::AnyAxes;
 pub use tool_acceleration::tool_acceleration;
 pub(crate) use trig::{joint_trig, joint_trig_len, joint_trig_near, joint_trig_near_len};

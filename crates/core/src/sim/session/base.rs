@@ -11,8 +11,15 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use crate::algorithm::{joint_trig, joint_trig_near, solve_for_step, with_len};
+use nalgebra::{Matrix3, Vector3};
+
+use crate::algorithm::small::Fixed;
+use crate::algorithm::{
+    inverse_dynamics_and_mass, joint_trig, joint_trig_near, solve_for_step,
+    solve_for_step_in_gravity, with_len, AnyAxes,
+};
 use crate::control::Pid;
+use crate::math::sin_cos;
 use crate::model::{Limits, Link, ModelError, Robot, Workspace};
 use crate::sim::{voltage_drive, MotorOutput};
 
@@ -54,6 +61,8 @@ pub struct TurningBase {
     k_a: [f64; 4],
     /// The chain's joints' `[theta, sin, cos, d]` at the step's start.
     start_trig: Vec<[f64; 4]>,
+    /// The last hinge angle [`TurningBase::arm_gravity`] was asked for, and its answer.
+    arm_gravity: (f64, Vector3<f64>),
 }
 
 impl TurningBase {
@@ -78,6 +87,7 @@ impl TurningBase {
             k_v: [0.0; 4],
             k_a: [0.0; 4],
             start_trig: vec![[0.0; 4]; n],
+            arm_gravity: (f64::NAN, Vector3::zeros()),
         })
     }
 
@@ -161,9 +171,15 @@ impl TurningBase {
 
     /// The chain's accelerations at this stage with the arm's joint forces `arm_tau`: the
     /// arm's land in `arm_qdd`, the hinge's is kept for the step.
+    ///
+    /// `arm` is the arm's own robot and `arm_ws` its workspace, with its joints' sines and
+    /// cosines at this stage: when the hinge rests on a stop, the arm's solve on a fixed base
+    /// ([`TurningBase::locked_arm`]) stands for the chain's.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn accelerate(
         &mut self,
         stage: usize,
+        (arm, arm_ws): (&Robot, &mut Workspace),
         arm_q: &[f64],
         arm_v: &[f64],
         arm_tau: &[f64],
@@ -179,9 +195,8 @@ impl TurningBase {
         self.q[1..].copy_from_slice(arm_q);
         self.v[1..].copy_from_slice(arm_v);
         self.tau[1..].copy_from_slice(arm_tau);
-        // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, with the
-        // joints' sines and cosines of the later stages from the step's start by the sum
-        // formulas (as the arm's own stages have them), and M left for the locked hinge.
+        // The chain's joints' sines and cosines, those of the later stages from the step's
+        // start by the sum formulas (as the arm's own stages have them).
         let trig = &mut self.ws.joint_trig;
         if stage == 0 {
             joint_trig(&self.chain, &self.q, trig);
@@ -189,6 +204,14 @@ impl TurningBase {
         } else {
             joint_trig_near(&self.chain, &self.q, &self.start_trig, trig);
         }
+        if self.locked_arm(arm, arm_ws, arm_v, arm_tau)? {
+            self.k_v[stage] = rate;
+            self.k_a[stage] = 0.0;
+            arm_qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..arm_qdd.len()]);
+            return Ok(());
+        }
+        // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, M left for
+        // the locked hinge.
         let (chain, ws, v, tau) = (&self.chain, &mut self.ws, &self.v, &self.tau);
         with_len!(chain.dof(), len => solve_for_step(len, chain, ws, v, tau, true))?;
         self.k_v[stage] = rate;
@@ -201,6 +224,70 @@ impl TurningBase {
             self.solve_arm_on_locked_hinge(arm_tau, arm_qdd);
         }
         Ok(())
+    }
+
+    /// When the hinge rests on a stop (at this stage: its speed exactly 0) under a three-joint
+    /// arm, the arm's accelerations on the locked hinge without the chain's solve: the arm on a
+    /// fixed base (its own solve, in the joint frames' short form when its axes are parallel)
+    /// with gravity turned into its base frame, the chain's arm rows at a resting hinge. They
+    /// land in `arm_ws.qdd` and true is returned when the stop holds, that is when the free
+    /// solve would push the hinge further in: the sign of its acceleration is that of tau_h -
+    /// ID_h, the hinge's torque less what the arm at those accelerations needs of it (the
+    /// chain's Newton-Euler at qdd = (0, qdd_arm)), since qdd_h = (tau_h - ID_h) / S with the
+    /// Schur complement S > 0. False (nothing else decided) otherwise, and the chain's solve
+    /// follows.
+    fn locked_arm(
+        &mut self,
+        arm: &Robot,
+        arm_ws: &mut Workspace,
+        arm_v: &[f64],
+        arm_tau: &[f64],
+    ) -> Result<bool, crate::algorithm::DynamicsError> {
+        let (angle, rate) = self.stage;
+        let Some(l) = self.hinge.link.limits else {
+            return Ok(false);
+        };
+        let eps = 1e-12;
+        let (at_max, at_min) = (angle >= l.max - eps, angle <= l.min + eps);
+        if arm.dof() != 3 || rate != 0.0 || !(at_max || at_min) {
+            return Ok(false);
+        }
+        let g = self.arm_gravity(angle);
+        let len = Fixed::<3>;
+        solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, false)?;
+        let mut qdd = [0.0; 4];
+        qdd[1..].copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
+        let (chain, ws, v) = (&self.chain, &mut self.ws, &self.v);
+        let g_chain = chain.gravity();
+        inverse_dynamics_and_mass(
+            Fixed::<4>,
+            AnyAxes,
+            chain,
+            ws,
+            v,
+            Some(&qdd),
+            &g_chain,
+            None,
+        );
+        let push = self.tau[0] - self.ws.tau[0];
+        Ok((at_max && push > 0.0) || (at_min && push < 0.0))
+    }
+
+    /// Gravity in the arm's base frame with the hinge at `angle`: the chain's gravity turned by
+    /// the hinge's DH rotation Rz(theta + angle) Rx(alpha) and the arm's offset Rz(arm_theta)
+    /// (the arm's base frame in the chain), kept for the last angle.
+    fn arm_gravity(&mut self, angle: f64) -> Vector3<f64> {
+        if self.arm_gravity.0.to_bits() != angle.to_bits() {
+            let (sh, ch) = sin_cos(self.hinge.link.theta + angle);
+            // The chain's first link is the hinge's.
+            let (sa, ca) = self.chain.alpha_trig(0);
+            let (so, co) = sin_cos(self.hinge.arm_theta);
+            let rz = |c: f64, s: f64| Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+            let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+            let r = rz(ch, sh) * rx * rz(co, so);
+            self.arm_gravity = (angle, r.transpose() * self.chain.gravity());
+        }
+        self.arm_gravity.1
     }
 
     /// True when the hinge sits on a stop and the free solve would push it further in.
@@ -263,3 +350,7 @@ fn chain(hinge: &BaseHinge, arm: &Robot) -> Result<Robot, ModelError> {
     }
     Robot::new("turning base", hinge.gravity, links)
 }
+
+#[cfg(test)]
+#[path = "base_tests.rs"]
+mod tests;

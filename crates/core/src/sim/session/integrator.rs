@@ -103,7 +103,8 @@ impl Session {
             b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
         }
         if let Some(base) = &mut self.base {
-            base.accelerate(stage, q, v, tau, &mut b.k_a[stage][..n], dt)?;
+            let arm = (&self.plant, &mut self.plant_ws);
+            base.accelerate(stage, arm, q, v, tau, &mut b.k_a[stage][..n], dt)?;
         }
         Ok(())
     }

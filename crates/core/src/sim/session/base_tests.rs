@@ -1,0 +1,77 @@
+//! The locked hinge's short cut against the chain's own solve.
+
+use super::*;
+use crate::algorithm::joint_trig;
+use crate::lab::rot_up_hinge;
+use crate::model::presets::{scara_plant, PlantOptions};
+use crate::model::Orientation;
+
+/// The chain's solve at the hinge's stage state and, when the stop holds it, the arm's rows on
+/// the locked hinge: (held, the arm's accelerations).
+fn by_the_chain(base: &mut TurningBase) -> (bool, [f64; 3]) {
+    joint_trig(&base.chain, &base.q, &mut base.ws.joint_trig);
+    let (chain, ws, v, tau) = (&base.chain, &mut base.ws, &base.v, &base.tau);
+    solve_for_step(Fixed::<4>, chain, ws, v, tau, true).expect("the chain's solve");
+    let mut qdd = [0.0; 3];
+    qdd.copy_from_slice(&base.ws.qdd.as_slice()[1..]);
+    let (angle, rate) = base.stage;
+    let held = base.held_at_stop(angle, rate);
+    if held {
+        let arm_tau = [base.tau[1], base.tau[2], base.tau[3]];
+        base.solve_arm_on_locked_hinge(&arm_tau, &mut qdd);
+    }
+    (held, qdd)
+}
+
+#[test]
+fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
+    let (mut holds, mut frees) = (0, 0);
+    for (orientation, angle) in [
+        (Orientation::Horizontal, 0.0),
+        (Orientation::Vertical, core::f64::consts::FRAC_PI_2),
+    ] {
+        let arm = scara_plant(orientation, PlantOptions::default()).expect("plant");
+        let mut arm_ws = Workspace::new(&arm);
+        let mut base = TurningBase::new(rot_up_hinge(9.81), &arm, angle).expect("base");
+        for s in 0..200 {
+            let x = |k: usize| (0.71 * (s * 11 + k) as f64).sin();
+            let q = [2.0 * x(0), 2.5 * x(1), 0.06 * x(2).abs()];
+            let v = [4.0 * x(3), 6.0 * x(4), 0.2 * x(5)];
+            let tau = [3.0 * x(6), 2.0 * x(7), 5.0 * x(8)];
+            // The hinge's own torque, both ways round: the stop holds or lets go.
+            let hinge_tau = 40.0 * x(9);
+            base.stage = (angle, 0.0);
+            base.q[0] = angle;
+            base.v[0] = 0.0;
+            base.tau[0] = hinge_tau;
+            base.q[1..].copy_from_slice(&q);
+            base.v[1..].copy_from_slice(&v);
+            base.tau[1..].copy_from_slice(&tau);
+            let (held, want) = by_the_chain(&mut base);
+            joint_trig(&arm, &q, &mut arm_ws.joint_trig);
+            joint_trig(&base.chain, &base.q, &mut base.ws.joint_trig);
+            let locked = base.locked_arm(&arm, &mut arm_ws, &v, &tau).expect("solve");
+            assert_eq!(
+                locked, held,
+                "{orientation:?} at {q:?}, hinge torque {hinge_tau}"
+            );
+            if held {
+                holds += 1;
+                let got = &arm_ws.qdd.as_slice()[..3];
+                for k in 0..3 {
+                    let scale = 1.0 + want[k].abs();
+                    assert!(
+                        (got[k] - want[k]).abs() <= 1e-9 * scale,
+                        "joint {k}: {} vs {} ({orientation:?} at {q:?})",
+                        got[k],
+                        want[k]
+                    );
+                }
+            } else {
+                frees += 1;
+            }
+        }
+    }
+    // Both outcomes were seen.
+    assert!(holds > 50 && frees > 50, "{holds} held, {frees} let go");
+}
