@@ -146,7 +146,7 @@ fn solve_len<L: Len>(
 ///
 /// # Panics
 /// If a slice is shorter than the chain.
-#[inline(never)]
+#[inline(always)]
 pub(crate) fn solve_for_step<L: Len>(
     len: L,
     robot: &Robot,
@@ -158,8 +158,9 @@ pub(crate) fn solve_for_step<L: Len>(
     solve_for_step_in_gravity(len, robot, &robot.gravity(), ws, qd, tau, keep_mass)
 }
 
-/// [`solve_for_step`] with gravity `g` in the robot's base frame instead of its own.
-#[inline(always)]
+/// [`solve_for_step`] with gravity `g` in the robot's base frame instead of its own (the one
+/// copy per chain length both call).
+#[inline(never)]
 pub(crate) fn solve_for_step_in_gravity<L: Len>(
     len: L,
     robot: &Robot,
