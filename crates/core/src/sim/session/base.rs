@@ -174,7 +174,8 @@ impl TurningBase {
     ///
     /// `arm` is the arm's own robot and `arm_ws` its workspace, with its joints' sines and
     /// cosines at this stage: when the hinge rests on a stop, the arm's solve on a fixed base
-    /// ([`TurningBase::locked_arm`]) stands for the chain's.
+    /// ([`TurningBase::locked_arm`]) stands for the chain's. True when that solve ran (its
+    /// mass matrix, at the first stage, then in `arm_ws` for the friction solve).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn accelerate(
         &mut self,
@@ -185,7 +186,7 @@ impl TurningBase {
         arm_tau: &[f64],
         arm_qdd: &mut [f64],
         dt: f64,
-    ) -> Result<(), crate::algorithm::DynamicsError> {
+    ) -> Result<bool, crate::algorithm::DynamicsError> {
         let (angle, rate) = self.stage;
         let motor = &self.hinge.link.motor;
         let drive = voltage_drive(motor, self.volts, rate, self.motor.current, dt);
@@ -204,11 +205,13 @@ impl TurningBase {
         } else {
             joint_trig_near(&self.chain, &self.q, &self.start_trig, trig);
         }
-        if self.locked_arm(arm, arm_ws, arm_v, arm_tau)? {
+        // The arm's own solve keeps M for the friction solve at the first stage.
+        let locked = self.locked_arm(arm, arm_ws, arm_v, arm_tau, stage == 0)?;
+        if locked == Some(true) {
             self.k_v[stage] = rate;
             self.k_a[stage] = 0.0;
             arm_qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..arm_qdd.len()]);
-            return Ok(());
+            return Ok(true);
         }
         // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, M left for
         // the locked hinge.
@@ -223,38 +226,40 @@ impl TurningBase {
             self.k_a[stage] = 0.0;
             self.solve_arm_on_locked_hinge(arm_tau, arm_qdd);
         }
-        Ok(())
+        Ok(locked.is_some())
     }
 
     /// When the hinge rests on a stop (at this stage: its speed exactly 0) under a three-joint
     /// arm, the arm's accelerations on the locked hinge without the chain's solve: the arm on a
     /// fixed base (its own solve, in the joint frames' short form when its axes are parallel)
     /// with gravity turned into its base frame, the chain's arm rows at a resting hinge. They
-    /// land in `arm_ws.qdd` and true is returned when the stop holds, that is when the free
+    /// land in `arm_ws.qdd` (with M in `arm_ws.m` if `keep_mass`) and Some(true) is returned
+    /// when the stop holds, that is when the free
     /// solve would push the hinge further in: the sign of its acceleration is that of tau_h -
     /// ID_h, the hinge's torque less what the arm at those accelerations needs of it (the
     /// chain's Newton-Euler at qdd = (0, qdd_arm)), since qdd_h = (tau_h - ID_h) / S with the
-    /// Schur complement S > 0. False (nothing else decided) otherwise, and the chain's solve
-    /// follows.
+    /// Schur complement S > 0; Some(false) when it lets go, None when the hinge is not resting
+    /// on a stop (the arm not solved). The chain's solve follows unless Some(true).
     fn locked_arm(
         &mut self,
         arm: &Robot,
         arm_ws: &mut Workspace,
         arm_v: &[f64],
         arm_tau: &[f64],
-    ) -> Result<bool, crate::algorithm::DynamicsError> {
+        keep_mass: bool,
+    ) -> Result<Option<bool>, crate::algorithm::DynamicsError> {
         let (angle, rate) = self.stage;
         let Some(l) = self.hinge.link.limits else {
-            return Ok(false);
+            return Ok(None);
         };
         let eps = 1e-12;
         let (at_max, at_min) = (angle >= l.max - eps, angle <= l.min + eps);
         if arm.dof() != 3 || rate != 0.0 || !(at_max || at_min) {
-            return Ok(false);
+            return Ok(None);
         }
         let g = self.arm_gravity(angle);
         let len = Fixed::<3>;
-        solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, false)?;
+        solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, keep_mass)?;
         let mut qdd = [0.0; 4];
         qdd[1..].copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
         let (chain, ws, v) = (&self.chain, &mut self.ws, &self.v);
@@ -270,7 +275,7 @@ impl TurningBase {
             None,
         );
         let push = self.tau[0] - self.ws.tau[0];
-        Ok((at_max && push > 0.0) || (at_min && push < 0.0))
+        Ok(Some((at_max && push > 0.0) || (at_min && push < 0.0)))
     }
 
     /// Gravity in the arm's base frame with the hinge at `angle`: the chain's gravity turned by

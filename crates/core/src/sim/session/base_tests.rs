@@ -50,9 +50,12 @@ fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
             let (held, want) = by_the_chain(&mut base);
             joint_trig(&arm, &q, &mut arm_ws.joint_trig);
             joint_trig(&base.chain, &base.q, &mut base.ws.joint_trig);
-            let locked = base.locked_arm(&arm, &mut arm_ws, &v, &tau).expect("solve");
+            let locked = base
+                .locked_arm(&arm, &mut arm_ws, &v, &tau, false)
+                .expect("solve");
             assert_eq!(
-                locked, held,
+                locked,
+                Some(held),
                 "{orientation:?} at {q:?}, hinge torque {hinge_tau}"
             );
             if held {

@@ -96,15 +96,19 @@ impl Session {
                 tau[k] += friction[k];
             }
         }
-        // The arm's own solve also leaves the mass matrix factor the friction solve needs.
-        if self.base.is_none() || stage == 0 {
-            // M itself only for the friction solve of the first stage.
-            solve_for_step(len, &self.plant, &mut self.plant_ws, v, tau, stage == 0)?;
-            b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
-        }
+        // On a turning base the chain decides the accelerations; the arm's own solve leaves the
+        // mass matrix (factor) the friction solve needs, at the first stage.
+        let mut arm_solved = false;
         if let Some(base) = &mut self.base {
             let arm = (&self.plant, &mut self.plant_ws);
-            base.accelerate(stage, arm, q, v, tau, &mut b.k_a[stage][..n], dt)?;
+            arm_solved = base.accelerate(stage, arm, q, v, tau, &mut b.k_a[stage][..n], dt)?;
+        }
+        if self.base.is_none() || (stage == 0 && !arm_solved) {
+            // M itself only for the friction solve of the first stage.
+            solve_for_step(len, &self.plant, &mut self.plant_ws, v, tau, stage == 0)?;
+            if self.base.is_none() {
+                b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
+            }
         }
         Ok(())
     }
