@@ -60,7 +60,9 @@ pub(crate) enum MassInto {
 
 /// Newton-Euler in joint frames: `ws.tau` = D qdd + C qd + phi for gravity `g` (qdd = None:
 /// the bias C qd + phi). Then, if `mass` says where, D(q) by the composite rigid body
-/// algorithm. Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics).
+/// algorithm. Needs `ws.joint_trig` at q ([`joint_trig`] or the kinematics). Returns the
+/// wrench (moment about the base frame's origin, force) the fixed base exerts on the first
+/// link, in the base frame.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn inverse_dynamics_and_mass<L: Len, A: Axes>(
@@ -72,7 +74,7 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len, A: Axes>(
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
     mass: Option<MassInto>,
-) {
+) -> (Vector3<f64>, Vector3<f64>) {
     let n = len.get();
     // Short chains keep the per-link transforms and forces on the stack (in registers once
     // unrolled); longer ones use the workspace's buffers.
@@ -85,13 +87,14 @@ pub(crate) fn inverse_dynamics_and_mass<L: Len, A: Axes>(
     };
     let joints = &ws.joint_trig[..n];
     let tau = &mut ws.tau.as_mut_slice()[..n];
-    newton_euler(len, axes, robot, joints, transforms, force, qd, qdd, g, tau);
+    let base = newton_euler(len, axes, robot, joints, transforms, force, qd, qdd, g, tau);
     let d = match mass {
-        None => return,
+        None => return base,
         Some(MassInto::D) => &mut ws.d,
         Some(MassInto::Factor) => &mut ws.chol,
     };
     composite_inertia_into(len, axes, robot, transforms, &mut d.as_mut_slice()[..n * n]);
+    base
 }
 
 /// The joint force of joint k from the spatial force (moment n, force f) on its frame.
@@ -119,7 +122,7 @@ fn newton_euler<L: Len, A: Axes>(
     qdd: Option<&[f64]>,
     g: &Vector3<f64>,
     tau: &mut [f64],
-) {
+) -> (Vector3<f64>, Vector3<f64>) {
     let n = len.get();
     let links = &robot.links()[..n];
     let constants = &robot.joint_frame()[..n];
@@ -201,10 +204,42 @@ fn newton_euler<L: Len, A: Axes>(
         let nk = Vector3::new(fk[0], fk[1], fk[2]) + n_acc;
         let fk = Vector3::new(fk[3], fk[4], fk[5]) + f_acc;
         tau[k] = along_axis(links[k].joint, &nk, &fk);
-        if k > 0 {
-            (n_acc, f_acc) = JointTransform::<A>::load(&transforms[k]).force(&nk, &fk);
-        }
+        // (At k = 0: the base's wrench on the first link, in the base frame; dropped, and so
+        // not computed, where it is not asked for.)
+        (n_acc, f_acc) = JointTransform::<A>::load(&transforms[k]).force(&nk, &fk);
     }
+    (n_acc, f_acc)
+}
+
+/// The force of joint 0 of `chain` while it rests and is held (no speed, no acceleration)
+/// under the rest of the chain, whose wrench from link 0 is (moment `n`, force `f`) in the
+/// rest's own base frame: a frame `offset` = (sin, cos, d) of a turn and a slide along joint
+/// 1's axis short of joint 1's joint frame (the rest's DH theta and d less its own). `trig0`
+/// is joint 0's `[theta, sin, cos, d]`. Link 0's own weight (its origin accelerating at -g)
+/// and that wrench carried to joint 0's frame: the chain's Newton-Euler of joint 0 at
+/// qd_0 = qdd_0 = 0 with the rest moving as it does.
+pub(crate) fn held_first_joint_force(
+    chain: &Robot,
+    trig0: &[f64; 4],
+    offset: [f64; 3],
+    n: &Vector3<f64>,
+    f: &Vector3<f64>,
+) -> f64 {
+    let constants = &chain.joint_frame()[..2];
+    let rest = JointTransform::<AnyAxes>::new(
+        Some(&constants[0]),
+        &JointTrig {
+            st: offset[0],
+            ct: offset[1],
+            d: offset[2],
+        },
+    );
+    let (n_rest, f_rest) = rest.force(n, f);
+    let own = joint_transform::<AnyAxes>(0, constants, trig0);
+    let a = own.in_child(&-chain.gravity());
+    let link = SpatialInertia::load(&constants[0][3..]);
+    let (n0, f0) = (cross(&link.h, &a) + n_rest, link.m * a + f_rest);
+    along_axis(chain.links()[0].joint, &n0, &f0)
 }
 
 /// One link of the forward recursion of [`newton_euler`] when all joint axes are parallel

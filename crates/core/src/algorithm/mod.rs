@@ -44,7 +44,7 @@ mod tool_acceleration;
 mod trig;
 
 pub use all_terms::all_terms;
-pub(crate) use chain::inverse_dynamics_and_mass;
+pub(crate) use chain::{held_first_joint_force, inverse_dynamics_and_mass};
 pub(crate) use cholesky::solve_spd;
 pub use christoffel::{christoffel, coriolis_matrix};
 pub use crba::{crba, mass_matrix};
@@ -64,6 +64,6 @@ pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
 pub use rnea::{inverse_dynamics, rnea};
 pub(crate) use small::{with_len, Len};
-pub(crate) use spatial::AnyAxes;
+pub(crate) use spatial::{with_axes, AnyAxes, ParallelAxes};
 pub use tool_acceleration::tool_acceleration;
 pub(crate) use trig::{joint_trig, joint_trig_len, joint_trig_near, joint_trig_near_len};

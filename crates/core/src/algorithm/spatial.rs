@@ -41,10 +41,10 @@ impl Axes for ParallelAxes {
 macro_rules! with_axes {
     ($robot:expr, $n:expr, $axes:ident => $body:expr) => {
         if $n <= 4 && $robot.parallel_axes() {
-            let $axes = $crate::algorithm::spatial::ParallelAxes;
+            let $axes = $crate::algorithm::ParallelAxes;
             $body
         } else {
-            let $axes = $crate::algorithm::spatial::AnyAxes;
+            let $axes = $crate::algorithm::AnyAxes;
             $body
         }
     };

@@ -15,8 +15,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::algorithm::small::Fixed;
 use crate::algorithm::{
-    inverse_dynamics_and_mass, joint_trig, joint_trig_near, solve_for_step,
-    solve_for_step_in_gravity, with_len, AnyAxes,
+    held_first_joint_force, inverse_dynamics_and_mass, joint_trig, joint_trig_near, solve_for_step,
+    solve_for_step_in_gravity, with_axes, with_len,
 };
 use crate::control::Pid;
 use crate::math::sin_cos;
@@ -63,6 +63,12 @@ pub struct TurningBase {
     start_trig: Vec<[f64; 4]>,
     /// The last hinge angle [`TurningBase::arm_gravity`] was asked for, and its answer.
     arm_gravity: (f64, Vector3<f64>),
+    /// The hinge's `[theta, sin, cos, d]` at that angle.
+    hinge_trig: [f64; 4],
+    /// sin and cos of `arm_theta`, and `arm_d`: the arm's base frame in the chain.
+    arm_offset: [f64; 3],
+    /// Whether `start_trig` holds this step's first stage (not when the hinge was locked then).
+    start_trig_fresh: bool,
 }
 
 impl TurningBase {
@@ -70,6 +76,7 @@ impl TurningBase {
     pub fn new(hinge: BaseHinge, arm: &Robot, angle: f64) -> Result<TurningBase, ModelError> {
         let chain = chain(&hinge, arm)?;
         let n = chain.dof();
+        let ((so, co), arm_d) = (sin_cos(hinge.arm_theta), hinge.arm_d);
         Ok(TurningBase {
             ws: Workspace::new(&chain),
             chain,
@@ -88,6 +95,9 @@ impl TurningBase {
             k_a: [0.0; 4],
             start_trig: vec![[0.0; 4]; n],
             arm_gravity: (f64::NAN, Vector3::zeros()),
+            hinge_trig: [0.0; 4],
+            arm_offset: [so, co, arm_d],
+            start_trig_fresh: false,
         })
     }
 
@@ -196,22 +206,29 @@ impl TurningBase {
         self.q[1..].copy_from_slice(arm_q);
         self.v[1..].copy_from_slice(arm_v);
         self.tau[1..].copy_from_slice(arm_tau);
-        // The chain's joints' sines and cosines, those of the later stages from the step's
-        // start by the sum formulas (as the arm's own stages have them).
-        let trig = &mut self.ws.joint_trig;
-        if stage == 0 {
-            joint_trig(&self.chain, &self.q, trig);
-            self.start_trig.copy_from_slice(trig);
-        } else {
-            joint_trig_near(&self.chain, &self.q, &self.start_trig, trig);
-        }
         // The arm's own solve keeps M for the friction solve at the first stage.
         let locked = self.locked_arm(arm, arm_ws, arm_v, arm_tau, stage == 0)?;
         if locked == Some(true) {
             self.k_v[stage] = rate;
             self.k_a[stage] = 0.0;
             arm_qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..arm_qdd.len()]);
+            if stage == 0 {
+                self.start_trig_fresh = false;
+            }
             return Ok(true);
+        }
+        // The chain's joints' sines and cosines, those of the later stages from the step's
+        // start by the sum formulas (as the arm's own stages have them) when the first
+        // stage's are there.
+        let trig = &mut self.ws.joint_trig;
+        if stage == 0 || !self.start_trig_fresh {
+            joint_trig(&self.chain, &self.q, trig);
+            if stage == 0 {
+                self.start_trig.copy_from_slice(trig);
+                self.start_trig_fresh = true;
+            }
+        } else {
+            joint_trig_near(&self.chain, &self.q, &self.start_trig, trig);
         }
         // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, M left for
         // the locked hinge.
@@ -260,21 +277,15 @@ impl TurningBase {
         let g = self.arm_gravity(angle);
         let len = Fixed::<3>;
         solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, keep_mass)?;
-        let mut qdd = [0.0; 4];
-        qdd[1..].copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
-        let (chain, ws, v) = (&self.chain, &mut self.ws, &self.v);
-        let g_chain = chain.gravity();
-        inverse_dynamics_and_mass(
-            Fixed::<4>,
-            AnyAxes,
-            chain,
-            ws,
-            v,
-            Some(&qdd),
-            &g_chain,
-            None,
-        );
-        let push = self.tau[0] - self.ws.tau[0];
+        let mut qdd = [0.0; 3];
+        qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
+        // The table's wrench on the arm at those accelerations, then what the hinge must hold.
+        let (n, f) = with_axes!(arm, 3, axes => {
+            inverse_dynamics_and_mass(len, axes, arm, arm_ws, arm_v, Some(&qdd), &g, None)
+        });
+        let (offset, trig0) = (self.arm_offset, self.hinge_trig);
+        let held_torque = held_first_joint_force(&self.chain, &trig0, offset, &n, &f);
+        let push = self.tau[0] - held_torque;
         Ok(Some((at_max && push > 0.0) || (at_min && push < 0.0)))
     }
 
@@ -283,10 +294,12 @@ impl TurningBase {
     /// (the arm's base frame in the chain), kept for the last angle.
     fn arm_gravity(&mut self, angle: f64) -> Vector3<f64> {
         if self.arm_gravity.0.to_bits() != angle.to_bits() {
-            let (sh, ch) = sin_cos(self.hinge.link.theta + angle);
+            let theta = self.hinge.link.theta + angle;
+            let (sh, ch) = sin_cos(theta);
+            self.hinge_trig = [theta, sh, ch, self.hinge.link.d];
             // The chain's first link is the hinge's.
             let (sa, ca) = self.chain.alpha_trig(0);
-            let (so, co) = sin_cos(self.hinge.arm_theta);
+            let [so, co, _] = self.arm_offset;
             let rz = |c: f64, s: f64| Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
             let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
             let r = rz(ch, sh) * rx * rz(co, so);

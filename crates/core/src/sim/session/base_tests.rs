@@ -1,7 +1,7 @@
 //! The locked hinge's short cut against the chain's own solve.
 
 use super::*;
-use crate::algorithm::joint_trig;
+use crate::algorithm::{joint_trig, AnyAxes};
 use crate::lab::rot_up_hinge;
 use crate::model::presets::{scara_plant, PlantOptions};
 use crate::model::Orientation;
@@ -77,4 +77,64 @@ fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
     }
     // Both outcomes were seen.
     assert!(holds > 50 && frees > 50, "{holds} held, {frees} let go");
+}
+
+#[test]
+fn the_held_hinge_torque_is_the_chains_newton_euler() {
+    let pi = core::f64::consts::PI;
+    for (orientation, angle) in [
+        (Orientation::Horizontal, 0.0),
+        (Orientation::Vertical, pi / 2.0),
+        (Orientation::Horizontal, 0.4),
+    ] {
+        let arm = scara_plant(orientation, PlantOptions::default()).expect("plant");
+        let mut arm_ws = Workspace::new(&arm);
+        let mut base = TurningBase::new(rot_up_hinge(9.81), &arm, angle).expect("base");
+        let g = base.arm_gravity(angle);
+        for s in 0..100 {
+            let x = |k: usize| (0.53 * (s * 13 + k) as f64).cos();
+            let q = [2.0 * x(0), 2.5 * x(1), 0.06 * x(2).abs()];
+            let v = [4.0 * x(3), 6.0 * x(4), 0.2 * x(5)];
+            let qdd = [30.0 * x(6), 50.0 * x(7), 2.0 * x(8)];
+            joint_trig(&arm, &q, &mut arm_ws.joint_trig);
+            let len = Fixed::<3>;
+            let (n, f) = inverse_dynamics_and_mass(
+                len,
+                AnyAxes,
+                &arm,
+                &mut arm_ws,
+                &v,
+                Some(&qdd),
+                &g,
+                None,
+            );
+            let (offset, trig0) = (base.arm_offset, base.hinge_trig);
+            let got = held_first_joint_force(&base.chain, &trig0, offset, &n, &f);
+            // The chain's own Newton-Euler at (angle, q), speeds (0, v), accelerations (0, qdd).
+            let (cq, cv, cqdd) = (
+                [angle, q[0], q[1], q[2]],
+                [0.0, v[0], v[1], v[2]],
+                [0.0, qdd[0], qdd[1], qdd[2]],
+            );
+            let chain = base.chain.clone();
+            joint_trig(&chain, &cq, &mut base.ws.joint_trig);
+            let gc = chain.gravity();
+            let four = Fixed::<4>;
+            inverse_dynamics_and_mass(
+                four,
+                AnyAxes,
+                &chain,
+                &mut base.ws,
+                &cv,
+                Some(&cqdd),
+                &gc,
+                None,
+            );
+            let want = base.ws.tau[0];
+            assert!(
+                (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                "{got} vs {want} ({orientation:?} at RotUp {angle}, q {q:?})"
+            );
+        }
+    }
 }
