@@ -21,7 +21,19 @@ pub struct PageBudgets {
     pub steps_per_second: f64,
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
+    /// Physics steps per second on the native bench's lab run ([`LAB_RUN`]): median and best
+    /// of [`LAB_RUN_BATCHES`] `idlab.step(4)` calls.
+    pub lab_run_steps_per_s: [f64; 2],
 }
+
+/// The native bench's lab row (`cargo bench -p idlab-core --bench dynamics -- lab`, computed
+/// torque): the horizontal SCARA on SimTwo's plant (friction on), computed torque at wn 5 and
+/// 40 ms, the pen down on a circle from (0.3, -0.6, 0.075), 1 ms steps, as a scenario. In the
+/// page the plant stands on RotUp's hinge, as every lab run does.
+pub const LAB_RUN: &str = r#"{"robot":"scara-horizontal","controller":{"kind":"computed-torque","wn":[5,5,5]},"reference":{"circle":{"center":[0.6,0.2],"z":-0.075,"radius":0.15,"period_s":4}},"q0":[0.3,-0.6,0.075],"duration_s":600}"#;
+
+/// Timed `idlab.step(4)` calls on [`LAB_RUN`] (after 2 s that settle it onto the circle).
+const LAB_RUN_BATCHES: usize = 7;
 
 /// Frames the frame-time measurement waits for.
 const MEASURED_FRAMES: usize = 120;
@@ -97,7 +109,19 @@ const started = performance.now();
         eprintln!("xtask: bench: unexpected step measurement `{steps}`");
         return Err(());
     }
+    let lab_run = browser.run(&format!(
+        "idlab.setRunning(false); idlab.loadScenario({LAB_RUN}); idlab.step(2); const r = []; \
+         for (let i = 0; i < {LAB_RUN_BATCHES}; i++) {{ const t0 = performance.now(); idlab.step(4); \
+         r.push(4000 / ((performance.now() - t0) / 1000)); }} r.sort((a, b) => a - b); \
+         return [r[r.length >> 1], r[r.length - 1]].join('|');"
+    ))?;
+    let l: Vec<f64> = lab_run.split('|').filter_map(|x| x.parse().ok()).collect();
+    if l.len() != 2 {
+        eprintln!("xtask: bench: unexpected lab-run measurement `{lab_run}`");
+        return Err(());
+    }
     Ok(PageBudgets {
+        lab_run_steps_per_s: [l[0], l[1]],
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -130,13 +154,15 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     if json {
         for (b, m) in backends.iter().zip(&measured) {
             println!(
-                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2}}}",
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0}}}",
                 gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
                 m.first_frame_ms,
                 m.frame_interval_ms,
                 m.frame_ms[0],
                 m.steps_per_second,
-                m.step_speed
+                m.step_speed,
+                m.lab_run_steps_per_s[0],
+                m.lab_run_steps_per_s[1]
             );
         }
         println!(
@@ -259,6 +285,17 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         "idlab.step(20) speed",
         &|m| format!("{:.1}x real time", m.step_speed),
         "",
+    );
+    row(
+        "lab run steps/s, median / best",
+        &|m| {
+            format!(
+                "{:.0} / {:.0} k",
+                m.lab_run_steps_per_s[0] / 1000.0,
+                m.lab_run_steps_per_s[1] / 1000.0
+            )
+        },
+        "native bench's run",
     );
     rows.push((
         "script control() call (1 ms)".into(),
