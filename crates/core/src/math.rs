@@ -3,9 +3,10 @@
 
 #[cfg(feature = "std")]
 mod imp {
-    /// std's `sin_cos` is `(sin, cos)`: natively LLVM joins the pair into one `sincos` call,
-    /// but wasm32 has no such call and pays two argument reductions; the `libm` crate's
-    /// `sincos` shares one (38 against 65 ns per pair in V8, same results bit for bit).
+    /// std's `sin_cos` is `(sin, cos)`, two argument reductions; on wasm32 (where std's `sin`
+    /// and `cos` are the `libm` code anyway) the `libm` crate's `sincos` shares one: about
+    /// 20-38 against 30-65 ns per pair in V8, the lab step 2-3 % faster (README "The step in
+    /// the browser").
     #[cfg(target_arch = "wasm32")]
     #[inline]
     pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
