@@ -16,7 +16,11 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
     let n = len.get();
     // Column-major: (i, j) at i + j n.
     let a = &mut a[..n * n];
-    let scale = (0..n).map(|k| a[k + k * n].abs()).fold(0.0, f64::max);
+    // The largest |a_kk| by comparisons (as f64::max, a NaN passed over), not f64::max's
+    // library call on wasm32.
+    let scale = (0..n)
+        .map(|k| a[k + k * n].abs())
+        .fold(0.0, |m, x| if x > m { x } else { m });
     for j in 0..n {
         let (done, rest) = a.split_at_mut(j * n);
         let col_j = &mut rest[..n];
