@@ -2,9 +2,46 @@
 
 use super::*;
 use crate::algorithm::{joint_trig, AnyAxes};
-use crate::lab::rot_up_hinge;
+use crate::control::PidGains;
 use crate::model::presets::{scara_plant, PlantOptions};
 use crate::model::Orientation;
+use crate::model::{box_inertia, JointKind, Motor};
+
+/// A hinge like the lab's RotUp (axis horizontal, stops at 0 and 90 deg, the arm's axes
+/// perpendicular to it), its table's centre off the axis so that its weight has a moment.
+fn rot_up_hinge(g: f64) -> BaseHinge {
+    let half_pi = core::f64::consts::FRAC_PI_2;
+    BaseHinge {
+        link: Link {
+            joint: JointKind::Revolute,
+            theta: 0.0,
+            d: 0.0,
+            a: 0.01,
+            alpha: -half_pi,
+            mass: 2.0,
+            com: Vector3::new(0.1, -0.05, -0.03),
+            inertia: box_inertia(2.0, [1.2, 1.2, 0.1]),
+            motor: Motor {
+                resistance: 0.1,
+                i_max: 40.0,
+                coulomb: 0.0,
+                ..Motor::SIMTWO
+            },
+            limits: Some(Limits {
+                min: 0.0,
+                max: half_pi,
+            }),
+        },
+        arm_theta: -half_pi,
+        arm_d: -0.06,
+        gravity: Vector3::new(0.0, -g, 0.0),
+        pid: Pid::new(PidGains {
+            kp: vec![20.0],
+            ki: vec![0.0],
+            kd: vec![200.0],
+        }),
+    }
+}
 
 /// The chain's solve at the hinge's stage state and, when the stop holds it, the arm's rows on
 /// the locked hinge: (held, the arm's accelerations).
