@@ -66,4 +66,4 @@ pub use rnea::{inverse_dynamics, rnea};
 pub(crate) use small::{with_len, Len};
 pub(crate) use spatial::{with_axes, AnyAxes, ParallelAxes};
 pub use tool_acceleration::tool_acceleration;
-pub(crate) use trig::{joint_trig, joint_trig_len, joint_trig_near, joint_trig_near_len};
+pub(crate) use trig::{joint_trig, joint_trig_anchored_len, joint_trig_near};

@@ -59,30 +59,78 @@ pub(crate) fn joint_trig_near_len<L: Len>(
     from: &[[f64; 4]],
     out: &mut [[f64; 4]],
 ) {
-    {
-        let n = len.get();
-        let links = &robot.links()[..n];
-        let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
-        for (i, link) in links.iter().enumerate() {
-            let (theta, d) = match link.joint {
-                JointKind::Revolute => (link.theta + q[i], link.d),
-                JointKind::Prismatic => (link.theta, link.d + q[i]),
-            };
-            let t = &mut out[i];
-            if theta.to_bits() == t[0].to_bits() {
-                t[3] = d;
-                continue;
-            }
-            let [theta_0, s0, c0, _] = from[i];
-            let delta = theta - theta_0;
-            let (st, ct) = if delta.abs() <= NEAR {
-                let (sd, cd) = small_sin_cos(delta);
-                (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
-            } else {
-                sin_cos(theta)
-            };
-            *t = [theta, st, ct, d];
+    let n = len.get();
+    let links = &robot.links()[..n];
+    let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
+    for (i, link) in links.iter().enumerate() {
+        let (theta, d) = theta_and_d(link, q[i]);
+        let t = &mut out[i];
+        if theta.to_bits() == t[0].to_bits() {
+            t[3] = d;
+            continue;
         }
+        let (st, ct) = near(theta, &from[i]).unwrap_or_else(|| sin_cos(theta));
+        *t = [theta, st, ct, d];
+    }
+}
+
+/// [`joint_trig_len`] by way of an `anchor` per joint (its `[theta, sin, cos, d]` from the
+/// library) that follows q: a theta within 1/32 of its anchor's gets its sine and cosine from
+/// the anchor's by the sum formulas (as [`joint_trig_near_len`]), a farther one the library's
+/// pair, which becomes its anchor (a NaN anchor, as at the start, is always far). A theta
+/// already in `out` keeps its pair. Each value is so one short series away from the library's,
+/// never a chain of them, however many steps share an anchor: a joint turning at 1 rad/s with
+/// 1 ms steps calls the library once in 31 steps instead of every step.
+#[inline(always)]
+pub(crate) fn joint_trig_anchored_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    q: &[f64],
+    anchor: &mut [[f64; 4]],
+    out: &mut [[f64; 4]],
+) {
+    let n = len.get();
+    let links = &robot.links()[..n];
+    let (q, anchor, out) = (&q[..n], &mut anchor[..n], &mut out[..n]);
+    for (i, link) in links.iter().enumerate() {
+        let (theta, d) = theta_and_d(link, q[i]);
+        let t = &mut out[i];
+        if theta.to_bits() == t[0].to_bits() {
+            t[3] = d;
+            continue;
+        }
+        let (st, ct) = match near(theta, &anchor[i]) {
+            Some(pair) => pair,
+            None => {
+                let (st, ct) = sin_cos(theta);
+                anchor[i] = [theta, st, ct, d];
+                (st, ct)
+            }
+        };
+        *t = [theta, st, ct, d];
+    }
+}
+
+/// A joint's DH theta and d at its coordinate `q`.
+#[inline(always)]
+fn theta_and_d(link: &crate::model::Link, q: f64) -> (f64, f64) {
+    match link.joint {
+        JointKind::Revolute => (link.theta + q, link.d),
+        JointKind::Prismatic => (link.theta, link.d + q),
+    }
+}
+
+/// sin and cos of `theta` from those of `from` (`[theta_0, sin, cos, _]`) by the sum formulas
+/// when |theta - theta_0| <= [`NEAR`]; None when it is farther (or either is NaN).
+#[inline(always)]
+fn near(theta: f64, from: &[f64; 4]) -> Option<(f64, f64)> {
+    let [theta_0, s0, c0, _] = *from;
+    let delta = theta - theta_0;
+    if delta.abs() <= NEAR {
+        let (sd, cd) = small_sin_cos(delta);
+        Some((s0 * cd + c0 * sd, c0 * cd - s0 * sd))
+    } else {
+        None
     }
 }
 
@@ -102,6 +150,7 @@ fn small_sin_cos(x: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::small::Fixed;
     use crate::model::{presets, Orientation};
 
     #[test]
@@ -162,5 +211,62 @@ mod tests {
                 assert!((near[k][c] - exact[k][c]).abs() <= 2.0 * f64::EPSILON);
             }
         }
+    }
+
+    #[test]
+    fn anchored_sines_and_cosines_stay_within_two_units_of_the_library_along_a_walk() {
+        // A walk of small steps (a joint turning at up to 5 rad/s with 1 ms steps) and a few
+        // jumps: every value stays one series away from the library's, never drifting, and
+        // the library is called only when a joint leaves its anchor's range.
+        let robot = presets::scara(Orientation::Vertical);
+        let n = robot.dof();
+        let mut anchor = alloc::vec![[f64::NAN; 4]; n];
+        let mut out = alloc::vec![[0.0; 4]; n];
+        let mut exact = alloc::vec![[0.0; 4]; n];
+        let mut q = alloc::vec![0.4, -1.1, 0.02];
+        let (mut moves, mut anchored, mut path, mut jumps) = (0, 0, 0.0, 0);
+        for s in 0..20_000 {
+            let t = s as f64 * 1e-3;
+            let step = [5e-3 * (0.7 * t).sin(), -3e-3 * (1.3 * t).cos()];
+            path += step[0].abs() + step[1].abs();
+            q[0] += step[0];
+            q[1] += step[1];
+            q[2] = 0.02 + 0.01 * (t).sin();
+            if s % 5000 == 4999 {
+                q[0] += 0.5;
+                jumps += 1;
+            }
+            let before = anchor.clone();
+            joint_trig_anchored_len(Fixed::<3>, &robot, &q, &mut anchor, &mut out);
+            joint_trig(&robot, &q, &mut exact);
+            for k in 0..n {
+                assert_eq!(out[k][0].to_bits(), exact[k][0].to_bits());
+                assert_eq!(out[k][3], exact[k][3]);
+                for c in 1..3 {
+                    let (a, b) = (out[k][c], exact[k][c]);
+                    assert!(
+                        (a - b).abs() <= 2.0 * f64::EPSILON * b.abs().max(0.5),
+                        "step {s}, joint {k}: {a} against {b}"
+                    );
+                }
+                // An anchor holds the library's own pair at its theta.
+                if anchor[k][0].to_bits() != before[k][0].to_bits() {
+                    anchored += 1;
+                    assert_eq!(anchor[k][1..3], exact[k][1..3]);
+                }
+                if robot.links()[k].joint == JointKind::Revolute {
+                    moves += 1;
+                }
+            }
+        }
+        // Two revolute joints moving every step; the library only when a joint has gone
+        // farther than 1/32 from its anchor (or jumped), and at the start.
+        let most = (path / NEAR).ceil() as usize + jumps + 2;
+        assert!(moves == 40_000, "{moves}");
+        assert!(
+            anchored <= most && anchored > jumps + 2,
+            "{anchored} anchors, {most} at most"
+        );
+        assert!(most < moves / 10, "{most} of {moves}");
     }
 }

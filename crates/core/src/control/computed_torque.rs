@@ -77,7 +77,12 @@ pub fn outer_loop(
     }
 }
 
-/// u = M(q) aq + C(q, qd) qd + B qd + phi(q); leaves M, C, B, phi of (q, qd) in `ws`.
+/// u = M(q) aq + C(q, qd) qd + B qd + phi(q) = (D aq + C qd + phi) + J aq + B qd: Newton-Euler
+/// at qdd = aq ([`crate::algorithm::inverse_dynamics`]) and the motors' diagonal J and B, the
+/// same u as the sheet's terms give ([`inner_loop_torque`] after
+/// [`crate::algorithm::all_terms`]) up to rounding, without forming C or its Christoffel
+/// symbols (the sheet's readouts compute those for themselves). Leaves D aq + C qd + phi in
+/// `ws.tau`.
 pub(crate) fn inner_loop(
     model: &Robot,
     ws: &mut Workspace,
@@ -86,8 +91,12 @@ pub(crate) fn inner_loop(
     aq: &[f64],
     u: &mut [f64],
 ) {
-    crate::algorithm::all_terms(model, ws, q, qd);
-    inner_loop_torque(ws, qd, aq, u);
+    crate::algorithm::inverse_dynamics(model, ws, q, qd, aq);
+    let n = model.dof();
+    let (terms, tau) = (&model.motor_terms()[..n], &ws.tau.as_slice()[..n]);
+    for (k, [j, b]) in terms.iter().enumerate() {
+        u[k] = tau[k] + j * aq[k] + b * qd[k];
+    }
 }
 
 /// The inner loop's u = M aq + C qd + B qd + phi from the matrices already in `ws`
@@ -100,5 +109,45 @@ pub fn inner_loop_torque(ws: &Workspace, qd: &[f64], aq: &[f64], u: &mut [f64]) 
             s += ws.m[(k, j)] * aq[j];
         }
         u[k] = s;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithm::all_terms;
+    use crate::model::{presets, Orientation};
+
+    #[test]
+    fn the_inner_loop_by_newton_euler_equals_the_sheets_terms() {
+        // u by Newton-Euler at qdd = aq against u = M aq + C qd + B qd + phi from the
+        // Christoffel symbols and the Jacobians (the lab's own way).
+        for robot in [
+            presets::scara(Orientation::Vertical),
+            presets::scara(Orientation::Horizontal),
+            presets::puma560(),
+        ] {
+            let n = robot.dof();
+            let (mut fast, mut sheet) = (Workspace::new(&robot), Workspace::new(&robot));
+            for s in 0..50 {
+                let x = |k: usize, f: f64| ((s * n + k) as f64 * f).sin();
+                let q: Vec<f64> = (0..n).map(|k| 1.5 * x(k, 0.71)).collect();
+                let qd: Vec<f64> = (0..n).map(|k| 3.0 * x(k, 1.37)).collect();
+                let aq: Vec<f64> = (0..n).map(|k| 20.0 * x(k, 0.53)).collect();
+                let (mut u, mut expected) = (vec![0.0; n], vec![0.0; n]);
+                inner_loop(&robot, &mut fast, &q, &qd, &aq, &mut u);
+                all_terms(&robot, &mut sheet, &q, &qd);
+                inner_loop_torque(&sheet, &qd, &aq, &mut expected);
+                let scale = expected.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for k in 0..n {
+                    assert!(
+                        (u[k] - expected[k]).abs() <= 1e-12 * scale,
+                        "joint {k} at {q:?}: {} against {}",
+                        u[k],
+                        expected[k]
+                    );
+                }
+            }
+        }
     }
 }

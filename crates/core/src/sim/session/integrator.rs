@@ -3,8 +3,7 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, joint_trig_len, joint_trig_near_len, solve_for_step, tool_position,
-    DynamicsError,
+    forward_kinematics, joint_trig_anchored_len, solve_for_step, tool_position, DynamicsError,
 };
 use crate::algorithm::{with_len, Len};
 use crate::control::{Command, CommandKind};
@@ -22,8 +21,6 @@ pub(super) struct Rk4 {
     tau: alloc::vec::Vec<f64>,
     start_q: alloc::vec::Vec<f64>,
     start_v: alloc::vec::Vec<f64>,
-    /// The joints' `[theta, sin, cos, d]` at the step's start.
-    start_trig: alloc::vec::Vec<[f64; 4]>,
     /// The motors' drives, held through the step.
     drive: alloc::vec::Vec<HeldDrive>,
 }
@@ -38,7 +35,6 @@ impl Rk4 {
             tau: zeros.clone(),
             start_q: zeros.clone(),
             start_v: zeros,
-            start_trig: alloc::vec![[0.0; 4]; n],
             drive: alloc::vec![HeldDrive::default(); n],
         }
     }
@@ -50,7 +46,6 @@ struct StageBuffers<'a> {
     k_v: [&'a mut [f64]; 4],
     k_a: [&'a mut [f64]; 4],
     tau: &'a mut [f64],
-    start_trig: &'a mut [[f64; 4]],
     start_q: &'a mut [f64],
     start_v: &'a mut [f64],
     drive: &'a mut [HeldDrive],
@@ -73,15 +68,10 @@ impl Session {
             forward_kinematics(&self.plant, &mut self.plant_ws, q);
         } else {
             // The joint-frame solve needs only the joints' sines and cosines: those of the
-            // step's start (still there from the pen or the last stage when q is the same),
-            // then the later stages' from them by the sum formulas.
+            // step's start are still there from the last step's end, the later stages' come
+            // from the anchors by the sum formulas.
             let trig = &mut self.plant_ws.joint_trig;
-            if stage == 0 {
-                joint_trig_len(len, &self.plant, q, trig);
-                b.start_trig[..n].copy_from_slice(&trig[..n]);
-            } else {
-                joint_trig_near_len(len, &self.plant, q, b.start_trig, trig);
-            }
+            joint_trig_anchored_len(len, &self.plant, q, &mut self.trig_anchor, trig);
         }
         let drive = &b.drive[..n];
         for k in 0..n {
@@ -124,16 +114,14 @@ impl Session {
     fn integrate_len<L: Len>(&mut self, len: L) -> Result<(), SessionError> {
         let n = len.get();
         let mut local = [len.array(0.0); 12];
-        let mut local_trig = len.array([0.0; 4]);
         let mut local_drive = len.array(HeldDrive::default());
-        if local_trig.as_ref().len() == n {
+        if local_drive.as_ref().len() == n {
             let [sq, v0, v1, v2, v3, a0, a1, a2, a3, tau, q0, w0] = &mut local;
             let b = StageBuffers {
                 stage_q: sq.as_mut(),
                 k_v: [v0.as_mut(), v1.as_mut(), v2.as_mut(), v3.as_mut()],
                 k_a: [a0.as_mut(), a1.as_mut(), a2.as_mut(), a3.as_mut()],
                 tau: tau.as_mut(),
-                start_trig: local_trig.as_mut(),
                 start_q: q0.as_mut(),
                 start_v: w0.as_mut(),
                 drive: local_drive.as_mut(),
@@ -149,7 +137,6 @@ impl Session {
             k_v: [v0, v1, v2, v3],
             k_a: [a0, a1, a2, a3],
             tau: &mut rk4.tau,
-            start_trig: &mut rk4.start_trig,
             start_q: &mut rk4.start_q,
             start_v: &mut rk4.start_v,
             drive: &mut rk4.drive,
@@ -230,11 +217,6 @@ impl Session {
         self.stage(len, 1, &mut b).map_err(wrap)?;
         self.stage(len, 2, &mut b).map_err(wrap)?;
         self.stage(len, 3, &mut b).map_err(wrap)?;
-        if self.force.is_none() {
-            // The start's own values, so that the next step's (and the pen's) come from the
-            // library again, never from a chain of sum formulas.
-            self.plant_ws.joint_trig[..n].copy_from_slice(&b.start_trig[..n]);
-        }
         let (kv, ka) = (&b.k_v, &b.k_a);
         let (q, qd) = (&mut self.q[..n], &mut self.qd[..n]);
         let (v0, v1, v2, v3) = (&kv[0][..n], &kv[1][..n], &kv[2][..n], &kv[3][..n]);
@@ -263,6 +245,11 @@ impl Session {
         }
         self.t_s = (self.steps + 1) as f64 * dt;
         self.steps += 1;
+        if self.force.is_none() {
+            // The end's sines and cosines, for the pen and the next step's first stage.
+            let trig = &mut self.plant_ws.joint_trig;
+            joint_trig_anchored_len(len, &self.plant, &self.q, &mut self.trig_anchor, trig);
+        }
         self.update_pen();
         Ok(())
     }

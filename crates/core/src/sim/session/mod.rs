@@ -53,6 +53,9 @@ pub struct Session {
     saturated_s: Vec<f64>,
     force: Option<PointForce>,
     rk4: Rk4,
+    /// The plant's joints' `[theta, sin, cos, d]` from the library that the step's sines and
+    /// cosines are found from (`joint_trig_anchored_len`).
+    trig_anchor: Vec<[f64; 4]>,
     friction: CoulombFriction,
     pen: PenTrace,
     log: Log,
@@ -111,6 +114,7 @@ impl Session {
             saturated_s: zeros,
             force: None,
             rk4: Rk4::new(n),
+            trig_anchor: vec![[f64::NAN; 4]; n],
             pen,
             friction: CoulombFriction::new(n),
             log,

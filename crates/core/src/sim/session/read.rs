@@ -56,7 +56,8 @@ impl Session {
     pub fn reference_sample(&self) -> &ReferenceSample {
         &self.sample
     }
-    /// The controller's workspace: M, C, B, phi of the last sample.
+    /// The controller's workspace, as its last sample left it (the computed-torque laws leave
+    /// D aq + C qd + phi in `tau`; [`crate::algorithm::all_terms`] gives the sheet's terms).
     pub fn model_workspace(&self) -> &Workspace {
         &self.model_ws
     }
