@@ -7,10 +7,13 @@ use super::small::{with_len, Len};
 /// Smallest pivot accepted, relative to the largest diagonal entry.
 const PIVOT_RTOL: f64 = 1e-14;
 
-/// Overwrites the lower triangle of the column-major n x n `a` (n = `len`) with its
-/// L D L^T factors: L unit lower triangular below the diagonal, D on the diagonal. No square
-/// roots, and the solve's divisions by D are independent of each other (a Cholesky L L^T
-/// puts a square root and a division per pivot on the chain).
+/// Overwrites the column-major n x n `a` (n = `len`; only its lower triangle is read) with its
+/// L D L^T factors: L unit lower triangular below the diagonal, 1 / D on the diagonal, and
+/// L D (the scaled column, L_ij D_j) mirrored above it. No square roots, and one division per
+/// pivot: each column's entries are products by its pivot's reciprocal, and the solve
+/// multiplies by them too (a Cholesky L L^T puts a square root and a division per pivot on
+/// the chain; dividing each entry puts n (n + 1) / 2 divisions in the factor and n more in each
+/// solve).
 #[inline(always)]
 pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), DynamicsError> {
     let n = len.get();
@@ -22,13 +25,10 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
         .map(|k| a[k + k * n].abs())
         .fold(0.0, |m, x| if x > m { x } else { m });
     for j in 0..n {
-        let (done, rest) = a.split_at_mut(j * n);
-        let col_j = &mut rest[..n];
-        // L_jk D_k for the columns k < j done.
-        let mut diag = col_j[j];
+        // D_j = a_jj - sum_k L_jk (L_jk D_k), with L_jk D_k at (k, j) above the diagonal.
+        let mut diag = a[j + j * n];
         for k in 0..j {
-            let l_jk = done[j + k * n];
-            diag -= l_jk * l_jk * done[k + k * n];
+            diag -= a[j + k * n] * a[k + j * n];
         }
         if !diag.is_finite() || !scale.is_finite() {
             return Err(DynamicsError::NonFinite { joint: j + 1 });
@@ -36,13 +36,16 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
         if diag <= PIVOT_RTOL * scale {
             return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
         }
-        col_j[j] = diag;
+        let inv = 1.0 / diag;
+        a[j + j * n] = inv;
         for i in (j + 1)..n {
-            let mut s = col_j[i];
+            // L_ij D_j = a_ij - sum_k L_ik (L_jk D_k).
+            let mut s = a[i + j * n];
             for k in 0..j {
-                s -= done[i + k * n] * done[j + k * n] * done[k + k * n];
+                s -= a[i + k * n] * a[k + j * n];
             }
-            col_j[i] = s / diag;
+            a[j + i * n] = s;
+            a[i + j * n] = s * inv;
         }
     }
     Ok(())
@@ -67,9 +70,9 @@ pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
         }
         b[i] = s;
     }
-    // D z = y.
+    // D z = y, by the reciprocals on the diagonal.
     for i in 0..n {
-        b[i] /= l[i + i * n];
+        b[i] *= l[i + i * n];
     }
     // Back: L^T x = z, column i of L below the diagonal is l[i n + k], k > i.
     for i in (0..n).rev() {
@@ -94,4 +97,48 @@ pub(crate) fn solve_spd(a: &mut [f64], b: &mut [f64]) -> bool {
         cholesky_solve_len(len, a, b);
         true
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    #[test]
+    fn the_factor_solves_as_nalgebras_cholesky_and_refuses_a_singular_matrix() {
+        for n in 1..=7 {
+            for s in 0..20 {
+                // A = B B^T + n I / 10, from a deterministic B.
+                let b = DMatrix::from_fn(n, n, |i, j| ((s * 31 + i * 7 + j * 3) as f64).sin());
+                let a = &b * b.transpose() + DMatrix::identity(n, n) * (0.1 * n as f64);
+                let rhs = DVector::from_fn(n, |i, _| ((s + i) as f64 * 0.37).cos());
+                let want = a.clone().cholesky().expect("SPD").solve(&rhs);
+                let mut factor = a.as_slice().to_vec();
+                with_len!(n, len => cholesky_in_place_len(len, &mut factor)).expect("factor");
+                let mut x = rhs.as_slice().to_vec();
+                with_len!(n, len => cholesky_solve_len(len, &factor, &mut x));
+                let scale = want.amax().max(1.0);
+                for i in 0..n {
+                    assert!(
+                        (x[i] - want[i]).abs() <= 1e-11 * scale,
+                        "n {n}: {x:?} against {want}"
+                    );
+                }
+                // The same through solve_spd, which leaves the factor in `a`.
+                let (mut a2, mut x2) = (a.as_slice().to_vec(), rhs.as_slice().to_vec());
+                assert!(solve_spd(&mut a2, &mut x2));
+                assert_eq!(x2, x);
+            }
+            // Rank n - 1: refused at the last pivot, not divided by.
+            let v = DVector::from_fn(n, |i, _| 1.0 + i as f64);
+            let mut singular = (&v * v.transpose()).as_slice().to_vec();
+            let got = with_len!(n, len => cholesky_in_place_len(len, &mut singular));
+            if n > 1 {
+                assert!(
+                    matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
+                    "{got:?}"
+                );
+            }
+        }
+    }
 }
