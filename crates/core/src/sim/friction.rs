@@ -88,6 +88,8 @@ impl CoulombFriction {
         let n = len.get();
         let mm = &ws.m.as_slice()[..n * n];
         let links = plant.links();
+        // Forces are impulses times 1 / dt (one division, not one per joint on the chain).
+        let per_dt = 1.0 / dt;
         self.force.fill(0.0);
         if links.iter().all(|l| l.motor.coulomb == 0.0) {
             return;
@@ -108,7 +110,7 @@ impl CoulombFriction {
         if all_stick {
             // qdd_0 += M^-1 lambda / dt by one solve: the sweeps, and so M^-1, are not needed.
             for k in 0..n {
-                self.force[k] = self.impulse[k] / dt;
+                self.force[k] = self.impulse[k] * per_dt;
             }
             self.column.copy_from_slice(&self.force);
             solve_last_mass_matrix(ws, &mut self.column);
@@ -131,7 +133,7 @@ impl CoulombFriction {
         self.impulse.fill(0.0);
         self.sweep(plant, qd, qdd_0, dt);
         for k in 0..n {
-            self.force[k] = self.impulse[k] / dt;
+            self.force[k] = self.impulse[k] * per_dt;
         }
         for k in 0..n {
             for j in 0..n {
@@ -163,6 +165,7 @@ impl CoulombFriction {
         let n = len.get();
         let links = &plant.links()[..n];
         let mm = &ws.m.as_slice()[..n * n];
+        let per_dt = 1.0 / dt;
         let (qd, qdd_0) = (&qd[..n], &mut qdd_0[..n]);
         let (w, delta) = (&mut self.column[..n], &mut self.delta[..n]);
         let (impulse, stuck) = (&mut self.impulse[..n], &self.stuck[..n]);
@@ -230,8 +233,8 @@ impl CoulombFriction {
         }
         let force = &mut self.force[..n];
         for k in 0..n {
-            force[k] = impulse[k] / dt;
-            qdd_0[k] += delta[k] / dt;
+            force[k] = impulse[k] * per_dt;
+            qdd_0[k] += delta[k] * per_dt;
         }
         true
     }

@@ -25,14 +25,7 @@ pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
 /// r Km I - r^2 Bm w, with w the joint speed (rad/s or m/s).
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
-    let held = HeldDrive::new(motor, v_ref, 0.0, i_prev_a, dt_s);
-    let (current, free) = held.current(w);
-    MotorOutput {
-        voltage: held.voltage,
-        current,
-        torque: held.motor_torque(current, w),
-        saturated: v_ref.abs() >= motor.v_max || free.abs() >= motor.i_max,
-    }
+    HeldDrive::new(motor, v_ref, 0.0, i_prev_a, dt_s).output(w)
 }
 
 /// What a motor's torque needs that stays the same through a physics step, whose command, axis
@@ -42,9 +35,9 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
 pub(crate) struct HeldDrive {
     /// The terminal voltage after the supply clamp.
     voltage: f64,
-    /// Kb r, R, Imax and whether the current is clamped to +-Imax (|V| > 1e-3 V).
+    /// Kb r, 1 / R, Imax and whether the current is clamped to +-Imax (|V| > 1e-3 V).
     kb_r: f64,
-    resistance: f64,
+    conductance: f64,
     i_max: f64,
     clamped: bool,
     /// The slew's bounds around the last current.
@@ -55,6 +48,8 @@ pub(crate) struct HeldDrive {
     r2_bm: f64,
     /// A torque reference added on top (0 for none).
     torque_ref: f64,
+    /// Whether the voltage reference is at or past the supply's limit.
+    v_saturated: bool,
 }
 
 impl HeldDrive {
@@ -76,7 +71,9 @@ impl HeldDrive {
         HeldDrive {
             voltage,
             kb_r: motor.kb * r,
-            resistance: motor.resistance,
+            // One division per step; the four stages' currents multiply by it (a division
+            // each would sit on the stages' chain).
+            conductance: 1.0 / motor.resistance,
             i_max: motor.i_max,
             clamped: voltage.abs() > CURRENT_CLAMP_MIN_V,
             low: i_prev_a - step,
@@ -84,6 +81,20 @@ impl HeldDrive {
             r_km: r * motor.km,
             r2_bm: r * r * motor.bm,
             torque_ref,
+            v_saturated: v_ref.abs() >= motor.v_max,
+        }
+    }
+
+    /// What the motor does at joint speed `w`: [`voltage_drive`] (with the torque reference on
+    /// top, as [`torque_drive`]).
+    #[inline(always)]
+    pub(crate) fn output(&self, w: f64) -> MotorOutput {
+        let (current, free) = self.current(w);
+        MotorOutput {
+            voltage: self.voltage,
+            current,
+            torque: self.with_reference(self.motor_torque(current, w)),
+            saturated: self.v_saturated || free.abs() >= self.i_max,
         }
     }
 
@@ -91,7 +102,7 @@ impl HeldDrive {
     /// clamps.
     #[inline(always)]
     fn current(&self, w: f64) -> (f64, f64) {
-        let free = (self.voltage - self.kb_r * w) / self.resistance;
+        let free = (self.voltage - self.kb_r * w) * self.conductance;
         let current = if self.clamped {
             at_most(at_least(free, -self.i_max), self.i_max)
         } else {
@@ -111,7 +122,12 @@ impl HeldDrive {
     /// The joint torque at joint speed `w`, the torque reference included.
     #[inline(always)]
     pub(crate) fn torque(&self, w: f64) -> f64 {
-        let torque = self.motor_torque(self.current(w).0, w);
+        self.with_reference(self.motor_torque(self.current(w).0, w))
+    }
+
+    /// `torque` with the torque reference added (exactly `torque` when there is none).
+    #[inline(always)]
+    fn with_reference(&self, torque: f64) -> f64 {
         if self.torque_ref == 0.0 {
             torque
         } else {
@@ -190,7 +206,8 @@ mod tests {
         // At a steady speed, the braking current sits at -Kb w / R while that is within Imax:
         // the model's B exactly.
         let w = 2.0;
-        let free = -m.kb * m.gear_ratio * w / m.resistance;
+        // (The model multiplies by the conductance 1 / R.)
+        let free = -m.kb * m.gear_ratio * w * (1.0 / m.resistance);
         let out = torque_drive(&m, 1.5, 0.0, w, free, dt);
         assert_eq!(out.current, free);
         let b = m.gear_ratio * m.gear_ratio * (m.bm + m.kb * m.km / m.resistance);
@@ -198,7 +215,7 @@ mod tests {
         // At 0 V SimTwo does not clamp to Imax: past Imax R / (Kb r) the braking current is
         // still the full back-EMF one once the slew has caught up ...
         let w = 2.0 * m.i_max * m.resistance / (m.kb * m.gear_ratio);
-        let free = -m.kb * m.gear_ratio * w / m.resistance;
+        let free = -m.kb * m.gear_ratio * w * (1.0 / m.resistance);
         let out = torque_drive(&m, 0.0, 0.0, w, free, dt);
         assert_eq!(out.current, free);
         assert!(free < -m.i_max);

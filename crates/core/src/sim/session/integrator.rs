@@ -236,8 +236,9 @@ impl Session {
         if let Some(base) = &mut self.base {
             base.finish_step(dt);
         }
+        // The motors at the step's end speeds, from the drives held through it.
         for k in 0..n {
-            let out = self.drive(k, self.qd[k], dt);
+            let out = b.drive[k].output(self.qd[k]);
             if out.saturated {
                 self.saturated_s[k] += dt;
             }
