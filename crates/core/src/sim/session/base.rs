@@ -69,6 +69,9 @@ pub struct TurningBase {
     arm_offset: [f64; 3],
     /// Whether `start_trig` holds this step's first stage (not when the hinge was locked then).
     start_trig_fresh: bool,
+    /// Whether the stop held the hinge at this step's first stage: it then holds it through
+    /// the step (decided once a step, as the friction's stick or slip).
+    held_this_step: bool,
 }
 
 impl TurningBase {
@@ -98,6 +101,7 @@ impl TurningBase {
             hinge_trig: [0.0; 4],
             arm_offset: [so, co, arm_d],
             start_trig_fresh: false,
+            held_this_step: false,
         })
     }
 
@@ -200,14 +204,11 @@ impl TurningBase {
         let (angle, rate) = self.stage;
         let motor = &self.hinge.link.motor;
         let drive = voltage_drive(motor, self.volts, rate, self.motor.current, dt);
-        self.q[0] = angle;
-        self.v[0] = rate;
-        self.tau[0] = drive.torque;
-        self.q[1..].copy_from_slice(arm_q);
-        self.v[1..].copy_from_slice(arm_v);
-        self.tau[1..].copy_from_slice(arm_tau);
         // The arm's own solve keeps M for the friction solve at the first stage.
-        let locked = self.locked_arm(arm, arm_ws, arm_v, arm_tau, stage == 0)?;
+        let locked = self.locked_arm(stage, arm, arm_ws, (arm_v, arm_tau), drive.torque)?;
+        if stage == 0 {
+            self.held_this_step = locked == Some(true);
+        }
         if locked == Some(true) {
             self.k_v[stage] = rate;
             self.k_a[stage] = 0.0;
@@ -217,6 +218,12 @@ impl TurningBase {
             }
             return Ok(true);
         }
+        self.q[0] = angle;
+        self.v[0] = rate;
+        self.tau[0] = drive.torque;
+        self.q[1..].copy_from_slice(arm_q);
+        self.v[1..].copy_from_slice(arm_v);
+        self.tau[1..].copy_from_slice(arm_tau);
         // The chain's joints' sines and cosines, those of the later stages from the step's
         // start by the sum formulas (as the arm's own stages have them) when the first
         // stage's are there.
@@ -257,14 +264,21 @@ impl TurningBase {
     /// chain's Newton-Euler at qdd = (0, qdd_arm)), since qdd_h = (tau_h - ID_h) / S with the
     /// Schur complement S > 0; Some(false) when it lets go, None when the hinge is not resting
     /// on a stop (the arm not solved). The chain's solve follows unless Some(true).
+    ///
+    /// That push is weighed at the step's first stage (`stage` 0, where M is kept in `arm_ws`
+    /// for the friction solve); when the stop held then, it holds through the step's later
+    /// stages, the hinge still resting there (its speed and acceleration 0), without weighing
+    /// again: a hinge leaves its stop at a step's start, as a joint that friction held slips.
+    /// `hinge_torque` is the hinge motor's torque at this stage.
     fn locked_arm(
         &mut self,
+        stage: usize,
         arm: &Robot,
         arm_ws: &mut Workspace,
-        arm_v: &[f64],
-        arm_tau: &[f64],
-        keep_mass: bool,
+        (arm_v, arm_tau): (&[f64], &[f64]),
+        hinge_torque: f64,
     ) -> Result<Option<bool>, crate::algorithm::DynamicsError> {
+        let keep_mass = stage == 0;
         let (angle, rate) = self.stage;
         let Some(l) = self.hinge.link.limits else {
             return Ok(None);
@@ -277,6 +291,9 @@ impl TurningBase {
         let g = self.arm_gravity(angle);
         let len = Fixed::<3>;
         solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, keep_mass)?;
+        if stage > 0 && self.held_this_step {
+            return Ok(Some(true));
+        }
         let mut qdd = [0.0; 3];
         qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
         // The table's wrench on the arm at those accelerations, then what the hinge must hold.
@@ -285,7 +302,7 @@ impl TurningBase {
         });
         let (offset, trig0) = (self.arm_offset, self.hinge_trig);
         let held_torque = held_first_joint_force(&self.chain, &trig0, offset, &n, &f);
-        let push = self.tau[0] - held_torque;
+        let push = hinge_torque - held_torque;
         Ok(Some((at_max && push > 0.0) || (at_min && push < 0.0)))
     }
 

@@ -88,7 +88,7 @@ fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
             joint_trig(&arm, &q, &mut arm_ws.joint_trig);
             joint_trig(&base.chain, &base.q, &mut base.ws.joint_trig);
             let locked = base
-                .locked_arm(&arm, &mut arm_ws, &v, &tau, false)
+                .locked_arm(0, &arm, &mut arm_ws, (&v, &tau), hinge_tau)
                 .expect("solve");
             assert_eq!(
                 locked,
