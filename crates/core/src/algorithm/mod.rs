@@ -62,6 +62,7 @@ pub use kinematics::forward_kinematics;
 pub(crate) use kinematics::{frames, tool_position};
 pub use motor_inverse_dynamics::motor_inverse_dynamics;
 pub use motor_terms::motor_terms;
+pub(crate) use rnea::inverse_dynamics_one_copy;
 pub use rnea::{inverse_dynamics, rnea};
 pub(crate) use small::{with_len, Len};
 pub(crate) use spatial::{with_axes, AnyAxes, ParallelAxes};

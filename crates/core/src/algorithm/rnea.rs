@@ -1,6 +1,6 @@
 //! Recursive Newton-Euler inverse dynamics (Spong 6.5; Featherstone ch. 5), in frame 0.
 
-use super::small::{with_len, Len};
+use super::small::{with_len, Dynamic, Len};
 use nalgebra::Vector3;
 
 use super::chain::{inverse_dynamics_and_mass, joint_trig_len};
@@ -136,4 +136,33 @@ pub fn inverse_dynamics(robot: &Robot, ws: &mut Workspace, q: &[f64], qd: &[f64]
         joint_trig_len(len, robot, q, &mut ws.joint_trig);
         inverse_dynamics_and_mass(len, AnyAxes, robot, ws, qd, Some(qdd), &robot.gravity(), None);
     })
+}
+
+/// [`inverse_dynamics`] in one copy for any number of joints (no unrolled copy per length): for
+/// callers that run once per control sample, where the page's size counts more than the
+/// unrolling.
+pub(crate) fn inverse_dynamics_one_copy(
+    robot: &Robot,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    let len = Dynamic(robot.dof());
+    let n = len.get();
+    assert!(
+        q.len() == n && qd.len() == n && qdd.len() == n,
+        "{n} joints"
+    );
+    joint_trig_len(len, robot, q, &mut ws.joint_trig);
+    inverse_dynamics_and_mass(
+        len,
+        AnyAxes,
+        robot,
+        ws,
+        qd,
+        Some(qdd),
+        &robot.gravity(),
+        None,
+    );
 }

@@ -91,7 +91,7 @@ pub(crate) fn inner_loop(
     aq: &[f64],
     u: &mut [f64],
 ) {
-    crate::algorithm::inverse_dynamics(model, ws, q, qd, aq);
+    crate::algorithm::inverse_dynamics_one_copy(model, ws, q, qd, aq);
     let n = model.dof();
     let (terms, tau) = (&model.motor_terms()[..n], &ws.tau.as_slice()[..n]);
     for (k, [j, b]) in terms.iter().enumerate() {
