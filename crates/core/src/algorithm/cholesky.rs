@@ -86,6 +86,36 @@ pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
     }
 }
 
+/// Solves the leading m x m block of the factored n x n matrix (n = `len`, m = `b.len()` <= n)
+/// in place: an L D L^T factor's leading block is the factor of the matrix's leading block (its
+/// entries are the same operations on the same entries), so a system in the first m unknowns
+/// alone needs no factor of its own. The same bits as [`solve_spd`] on that block.
+#[inline(always)]
+pub(super) fn cholesky_solve_leading_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
+    let (n, m) = (len.get(), b.len());
+    let l = &l[..n * n];
+    assert!(m <= n, "a block of {m} in a factor of {n}");
+    for i in 0..m {
+        let mut s = b[i];
+        for (k, bk) in b[..i].iter().enumerate() {
+            s -= l[i + k * n] * bk;
+        }
+        b[i] = s;
+    }
+    for i in 0..m {
+        b[i] *= l[i + i * n];
+    }
+    for i in (0..m).rev() {
+        let col = &l[i * n..i * n + m];
+        let (head, tail) = b.split_at_mut(i + 1);
+        let mut s = head[i];
+        for (lk, bk) in col[i + 1..].iter().zip(tail.iter()) {
+            s -= lk * bk;
+        }
+        head[i] = s;
+    }
+}
+
 /// Solves the symmetric positive definite m x m system a x = b in place (b becomes x, a its
 /// factor), a column-major; false (b then unspecified) when a is not positive definite.
 pub(crate) fn solve_spd(a: &mut [f64], b: &mut [f64]) -> bool {
@@ -123,6 +153,16 @@ mod tests {
                         (x[i] - want[i]).abs() <= 1e-11 * scale,
                         "n {n}: {x:?} against {want}"
                     );
+                }
+                // Every leading block through the whole factor, bit for bit as its own.
+                for m in 1..=n {
+                    let block: alloc::vec::Vec<f64> =
+                        (0..m * m).map(|e| a[(e % m, e / m)]).collect();
+                    let (mut own, mut x_own) = (block, rhs.as_slice()[..m].to_vec());
+                    assert!(solve_spd(&mut own, &mut x_own));
+                    let mut x_lead = rhs.as_slice()[..m].to_vec();
+                    with_len!(n, len => cholesky_solve_leading_len(len, &factor, &mut x_lead));
+                    assert_eq!(x_lead, x_own, "n {n}, block {m}");
                 }
                 // The same through solve_spd, which leaves the factor in `a`.
                 let (mut a2, mut x2) = (a.as_slice().to_vec(), rhs.as_slice().to_vec());

@@ -2,7 +2,9 @@
 
 use super::chain::joint_trig;
 use super::chain::{inverse_dynamics_and_mass, MassInto};
-use super::cholesky::{cholesky_in_place_len, cholesky_solve, cholesky_solve_len};
+use super::cholesky::{
+    cholesky_in_place_len, cholesky_solve, cholesky_solve_leading_len, cholesky_solve_len,
+};
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
 use super::spatial::with_axes;
@@ -217,4 +219,12 @@ fn factor_and_solve<L: Len>(
 /// Needs a successful [`solve_after_kinematics`] (or forward dynamics) call on `ws`.
 pub fn solve_last_mass_matrix(ws: &Workspace, b: &mut [f64]) {
     cholesky_solve(&ws.chol, b);
+}
+
+/// Solves M_AA x = b in place for the leading block of the last factored M, A the first m =
+/// `b.len()` joints of a chain of `len` (the friction solve's slipping joints, when the stuck
+/// ones are the last), with that factor (see [`solve_last_mass_matrix`]): no factor of its own.
+#[inline(always)]
+pub(crate) fn solve_last_leading_block<L: Len>(len: L, ws: &Workspace, b: &mut [f64]) {
+    cholesky_solve_leading_len(len, ws.chol.as_slice(), b);
 }
