@@ -139,11 +139,11 @@ fn near(theta: f64, from: &[f64; 4]) -> Option<(f64, f64)> {
 #[inline(always)]
 fn small_sin_cos(x: f64) -> (f64, f64) {
     let x2 = x * x;
-    // Products by the reciprocals (constants), not divisions.
-    let s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
-    let c = 1.0
-        - x2 * 0.5
-            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+    // Horner in x^2 with the coefficients as constants (no divisions, one product and one sum
+    // per term); x^3 is formed beside the sine's polynomial, off its chain.
+    let x3 = x * x2;
+    let s = x + x3 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0)));
+    let c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0))));
     (s, c)
 }
 

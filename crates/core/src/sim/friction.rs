@@ -23,7 +23,8 @@ pub(super) struct CoulombFriction {
     column: Vec<f64>,
     /// The friction force lambda / dt of the coming step, per joint.
     pub(super) force: Vec<f64>,
-    /// The joints that stuck in the last step (the guess of `stick_as_before`).
+    /// The joints that stick in this step (`solve` leaves them; the step's end settles them, and
+    /// they are the next step's first guess, `stick_as_before`).
     stuck: Vec<bool>,
     /// The joints that do not stick in that guess.
     free: Vec<usize>,
@@ -265,6 +266,7 @@ impl CoulombFriction {
 
     /// A joint that friction stopped ends the step at rest, its position on the trapezoid of
     /// its start and end speeds (the round-off of the coupled stages would otherwise creep).
+    /// The joints are those [`CoulombFriction::solve`] found stuck for this step.
     pub(super) fn settle_stuck_joints(
         &self,
         plant: &Robot,
@@ -275,10 +277,10 @@ impl CoulombFriction {
     ) {
         with_len!(plant.dof(), len => {
             let n = len.get();
-            let (links, impulse) = (&plant.links()[..n], &self.impulse[..n]);
+            let stuck = &self.stuck[..n];
             let (start_q, start_v, q, qd) = (&start_q[..n], &start_v[..n], &mut q[..n], &mut qd[..n]);
             for k in 0..n {
-                if sticks(impulse[k], links[k].motor.coulomb * dt) {
+                if stuck[k] {
                     qd[k] = 0.0;
                     q[k] = start_q[k] + 0.5 * dt * start_v[k];
                 }
