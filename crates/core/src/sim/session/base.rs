@@ -202,10 +202,15 @@ impl TurningBase {
         dt: f64,
     ) -> Result<bool, crate::algorithm::DynamicsError> {
         let (angle, rate) = self.stage;
-        let motor = &self.hinge.link.motor;
-        let drive = voltage_drive(motor, self.volts, rate, self.motor.current, dt);
+        // The hinge motor's torque; the later stages of a step that the stop holds do not use
+        // it.
+        let hinge_torque = if stage > 0 && self.held_this_step {
+            0.0
+        } else {
+            self.hinge_torque(rate, dt)
+        };
         // The arm's own solve keeps M for the friction solve at the first stage.
-        let locked = self.locked_arm(stage, arm, arm_ws, (arm_v, arm_tau), drive.torque)?;
+        let locked = self.locked_arm(stage, arm, arm_ws, (arm_v, arm_tau), hinge_torque)?;
         if stage == 0 {
             self.held_this_step = locked == Some(true);
         }
@@ -220,7 +225,7 @@ impl TurningBase {
         }
         self.q[0] = angle;
         self.v[0] = rate;
-        self.tau[0] = drive.torque;
+        self.tau[0] = hinge_torque;
         self.q[1..].copy_from_slice(arm_q);
         self.v[1..].copy_from_slice(arm_v);
         self.tau[1..].copy_from_slice(arm_tau);
@@ -269,7 +274,8 @@ impl TurningBase {
     /// for the friction solve); when the stop held then, it holds through the step's later
     /// stages, the hinge still resting there (its speed and acceleration 0), without weighing
     /// again: a hinge leaves its stop at a step's start, as a joint that friction held slips.
-    /// `hinge_torque` is the hinge motor's torque at this stage.
+    /// `hinge_torque` is the hinge motor's torque at this stage (not read at those later
+    /// stages).
     fn locked_arm(
         &mut self,
         stage: usize,
@@ -279,6 +285,13 @@ impl TurningBase {
         hinge_torque: f64,
     ) -> Result<Option<bool>, crate::algorithm::DynamicsError> {
         let keep_mass = stage == 0;
+        let len = Fixed::<3>;
+        if stage > 0 && self.held_this_step {
+            // Still resting where the first stage left it (speed and acceleration 0).
+            let g = self.arm_gravity.1;
+            solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, false)?;
+            return Ok(Some(true));
+        }
         let (angle, rate) = self.stage;
         let Some(l) = self.hinge.link.limits else {
             return Ok(None);
@@ -289,11 +302,7 @@ impl TurningBase {
             return Ok(None);
         }
         let g = self.arm_gravity(angle);
-        let len = Fixed::<3>;
         solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, keep_mass)?;
-        if stage > 0 && self.held_this_step {
-            return Ok(Some(true));
-        }
         let mut qdd = [0.0; 3];
         qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
         // The table's wrench on the arm at those accelerations, then what the hinge must hold.
@@ -304,6 +313,12 @@ impl TurningBase {
         let held_torque = held_first_joint_force(&self.chain, &trig0, offset, &n, &f);
         let push = hinge_torque - held_torque;
         Ok(Some((at_max && push > 0.0) || (at_min && push < 0.0)))
+    }
+
+    /// The hinge motor's torque at speed `rate` under the held voltage, in a step of `dt`.
+    fn hinge_torque(&self, rate: f64, dt: f64) -> f64 {
+        let motor = &self.hinge.link.motor;
+        voltage_drive(motor, self.volts, rate, self.motor.current, dt).torque
     }
 
     /// Gravity in the arm's base frame with the hinge at `angle`: the chain's gravity turned by
