@@ -139,6 +139,9 @@ fn tool_position_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64
     if n == 1 {
         return o;
     }
+    if robot.parallel_axes() {
+        return parallel_tool_position(robot, trig, o);
+    }
     let mut r = first_rotation(st, ct, robot.alpha_trig(0));
     for (i, link) in links.iter().enumerate().skip(1) {
         let [_, st, ct, d] = trig[i];
@@ -146,6 +149,40 @@ fn tool_position_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64
         // The last frame's rotation is not needed for its origin.
         if i + 1 < n {
             r = rotation_step(&r, st, ct, robot.alpha_trig(i));
+        }
+    }
+    o
+}
+
+/// [`tool_position_len`]'s chain when every twist is a multiple of pi (sin alpha exactly 0,
+/// cos alpha +-1): each rotation is a turn about z with the z axis along +-z, so only x and y's
+/// first two entries and z's last move; the general form's other products are exact zeros,
+/// and the sums here are its sums without them (the same bits but for the sign of a zero).
+/// `o` is frame 1's origin.
+#[inline(always)]
+fn parallel_tool_position(robot: &Robot, trig: &[[f64; 4]], mut o: Vector3<f64>) -> Vector3<f64> {
+    let n = trig.len();
+    let links = &robot.links()[..n];
+    let [_, st, ct, _] = trig[0];
+    let ca = robot.alpha_trig(0).1;
+    // R's columns x = (x0, x1, 0), y = (y0, y1, 0), z = (0, 0, z2), from frame 1's.
+    let (mut x0, mut x1, mut y0, mut y1, mut z2) = (ct, st, -st * ca, ct * ca, ca);
+    for (i, link) in links.iter().enumerate().skip(1) {
+        let [_, st, ct, d] = trig[i];
+        let (act, ast) = (link.a * ct, link.a * st);
+        o[0] += x0 * act + y0 * ast;
+        o[1] += x1 * act + y1 * ast;
+        o[2] += z2 * d;
+        if i + 1 < n {
+            let ca = robot.alpha_trig(i).1;
+            let (m01, m11) = (-st * ca, ct * ca);
+            (x0, x1, y0, y1) = (
+                x0 * ct + y0 * st,
+                x1 * ct + y1 * st,
+                x0 * m01 + y0 * m11,
+                x1 * m01 + y1 * m11,
+            );
+            z2 *= ca;
         }
     }
     o
