@@ -93,7 +93,8 @@ impl CoulombFriction {
         let links = plant.links();
         // Forces are impulses times 1 / dt (one division, not one per joint on the chain).
         let per_dt = 1.0 / dt;
-        self.force.fill(0.0);
+        // (n known: stores, not a call.)
+        self.force[..n].fill(0.0);
         if links.iter().all(|l| l.motor.coulomb == 0.0) {
             return;
         }
