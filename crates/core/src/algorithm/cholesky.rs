@@ -57,13 +57,25 @@ pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
     with_len!(b.len(), len => cholesky_solve_len(len, l.as_slice(), b))
 }
 
-/// [`cholesky_solve`] with the column-major factors `l`, n = `len`.
+/// [`cholesky_solve`] with the column-major factors `l`, n = `len`: the whole matrix as its own
+/// leading block.
 #[inline(always)]
 pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
-    let n = len.get();
-    let (l, b) = (&l[..n * n], &mut b[..n]);
+    cholesky_solve_leading_len(len, l, &mut b[..len.get()]);
+}
+
+/// Solves the leading m x m block of the factored n x n matrix (n = `len`, m = `b.len()` <= n)
+/// in place (b becomes x), the factors as [`cholesky_in_place_len`] leaves them: an L D L^T
+/// factor's leading block is the factor of the matrix's leading block (its entries are the same
+/// operations on the same entries), so a system in the first m unknowns alone needs no factor
+/// of its own. The same bits as [`solve_spd`] on that block.
+#[inline(always)]
+pub(super) fn cholesky_solve_leading_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
+    let (n, m) = (len.get(), b.len());
+    let l = &l[..n * n];
+    assert!(m <= n, "a block of {m} in a factor of {n}");
     // Forward: L y = b, row i of L is l[i + k n], k < i (unit diagonal).
-    for i in 0..n {
+    for i in 0..m {
         let mut s = b[i];
         for (k, bk) in b[..i].iter().enumerate() {
             s -= l[i + k * n] * bk;
@@ -71,40 +83,10 @@ pub(super) fn cholesky_solve_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
         b[i] = s;
     }
     // D z = y, by the reciprocals on the diagonal.
-    for i in 0..n {
+    for i in 0..m {
         b[i] *= l[i + i * n];
     }
     // Back: L^T x = z, column i of L below the diagonal is l[i n + k], k > i.
-    for i in (0..n).rev() {
-        let col = &l[i * n..(i + 1) * n];
-        let (head, tail) = b.split_at_mut(i + 1);
-        let mut s = head[i];
-        for (lk, bk) in col[i + 1..].iter().zip(tail.iter()) {
-            s -= lk * bk;
-        }
-        head[i] = s;
-    }
-}
-
-/// Solves the leading m x m block of the factored n x n matrix (n = `len`, m = `b.len()` <= n)
-/// in place: an L D L^T factor's leading block is the factor of the matrix's leading block (its
-/// entries are the same operations on the same entries), so a system in the first m unknowns
-/// alone needs no factor of its own. The same bits as [`solve_spd`] on that block.
-#[inline(always)]
-pub(super) fn cholesky_solve_leading_len<L: Len>(len: L, l: &[f64], b: &mut [f64]) {
-    let (n, m) = (len.get(), b.len());
-    let l = &l[..n * n];
-    assert!(m <= n, "a block of {m} in a factor of {n}");
-    for i in 0..m {
-        let mut s = b[i];
-        for (k, bk) in b[..i].iter().enumerate() {
-            s -= l[i + k * n] * bk;
-        }
-        b[i] = s;
-    }
-    for i in 0..m {
-        b[i] *= l[i + i * n];
-    }
     for i in (0..m).rev() {
         let col = &l[i * n..i * n + m];
         let (head, tail) = b.split_at_mut(i + 1);

@@ -20,19 +20,27 @@ pub(crate) fn joint_trig_len<L: Len>(len: L, robot: &Robot, q: &[f64], out: &mut
     let links = &robot.links()[..n];
     let (q, out) = (&q[..n], &mut out[..n]);
     for (i, link) in links.iter().enumerate() {
-        let (theta, d) = match link.joint {
-            JointKind::Revolute => (link.theta + q[i], link.d),
-            JointKind::Prismatic => (link.theta, link.d + q[i]),
-        };
-        let t = &mut out[i];
-        // Bitwise: -0.0 and 0.0 have different sines.
-        if theta.to_bits() != t[0].to_bits() {
-            let (st, ct) = sin_cos(theta);
-            *t = [theta, st, ct, d];
-        } else {
-            t[3] = d;
-        }
+        set_joint(link, q[i], &mut out[i], sin_cos);
     }
+}
+
+/// One joint's `[theta, sin, cos, d]` at its coordinate `q` into `t`: its pair from `pair` of
+/// theta, unless theta is the one already there (bitwise: -0.0 and 0.0 have different sines),
+/// which keeps its pair.
+#[inline(always)]
+fn set_joint(
+    link: &crate::model::Link,
+    q: f64,
+    t: &mut [f64; 4],
+    pair: impl FnOnce(f64) -> (f64, f64),
+) {
+    let (theta, d) = theta_and_d(link, q);
+    if theta.to_bits() == t[0].to_bits() {
+        t[3] = d;
+        return;
+    }
+    let (st, ct) = pair(theta);
+    *t = [theta, st, ct, d];
 }
 
 /// Largest |theta - theta_0| whose sine and cosine [`joint_trig_near_len`] finds by the sum
@@ -63,18 +71,13 @@ pub(crate) fn joint_trig_near_len<L: Len>(
     let links = &robot.links()[..n];
     let (q, from, out) = (&q[..n], &from[..n], &mut out[..n]);
     for (i, link) in links.iter().enumerate() {
-        let (theta, d) = theta_and_d(link, q[i]);
-        let t = &mut out[i];
-        if theta.to_bits() == t[0].to_bits() {
-            t[3] = d;
-            continue;
-        }
-        let (st, ct) = near(theta, &from[i]).unwrap_or_else(|| sin_cos(theta));
-        *t = [theta, st, ct, d];
+        set_joint(link, q[i], &mut out[i], |theta| {
+            near(theta, &from[i]).unwrap_or_else(|| sin_cos(theta))
+        });
     }
 }
 
-/// [`joint_trig_len`] by way of an `anchor` per joint (its `[theta, sin, cos, d]` from the
+/// [`joint_trig_len`] by way of an `anchor` per joint (its `[theta, sin, cos, _]` from the
 /// library) that follows q: a theta within 1/32 of its anchor's gets its sine and cosine from
 /// the anchor's by the sum formulas (as [`joint_trig_near_len`]), a farther one the library's
 /// pair, which becomes its anchor (a NaN anchor, as at the start, is always far). A theta
@@ -93,21 +96,15 @@ pub(crate) fn joint_trig_anchored_len<L: Len>(
     let links = &robot.links()[..n];
     let (q, anchor, out) = (&q[..n], &mut anchor[..n], &mut out[..n]);
     for (i, link) in links.iter().enumerate() {
-        let (theta, d) = theta_and_d(link, q[i]);
-        let t = &mut out[i];
-        if theta.to_bits() == t[0].to_bits() {
-            t[3] = d;
-            continue;
-        }
-        let (st, ct) = match near(theta, &anchor[i]) {
-            Some(pair) => pair,
-            None => {
+        let anchor = &mut anchor[i];
+        set_joint(link, q[i], &mut out[i], |theta| {
+            near(theta, anchor).unwrap_or_else(|| {
                 let (st, ct) = sin_cos(theta);
-                anchor[i] = [theta, st, ct, d];
+                // (The anchor's d is never read.)
+                *anchor = [theta, st, ct, 0.0];
                 (st, ct)
-            }
-        };
-        *t = [theta, st, ct, d];
+            })
+        });
     }
 }
 
