@@ -118,22 +118,17 @@ fn rotation_step(r: &Matrix3<f64>, st: f64, ct: f64, (sa, ca): (f64, f64)) -> Ma
 }
 
 /// The last frame's origin in frame 0 (`ws.tool_position()` after [`frames`], the same bits)
-/// for `q`, without placing the frames: the pen's point each step. The joints' sines and
-/// cosines land in `ws.joint_trig` (and are reused from there, as in [`frames`]).
-///
-/// # Panics
-/// If `q.len()` differs from the robot's number of joints.
-pub(crate) fn tool_position(robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Vector3<f64> {
-    with_len!(robot.dof(), len => tool_position_len(len, robot, ws, q))
-}
-
+/// from the joints' `[theta, sin, cos, d]` already in `trig` ([`joint_trig_len`] at q, which
+/// the step's end has), without placing the frames: the pen's point each step.
 #[inline(always)]
-fn tool_position_len<L: Len>(len: L, robot: &Robot, ws: &mut Workspace, q: &[f64]) -> Vector3<f64> {
+pub(crate) fn tool_position_at_trig_len<L: Len>(
+    len: L,
+    robot: &Robot,
+    trig: &[[f64; 4]],
+) -> Vector3<f64> {
     let n = len.get();
-    assert_eq!(q.len(), n, "q has {} values for {} joints", q.len(), n);
-    joint_trig_len(len, robot, q, &mut ws.joint_trig);
     let links = &robot.links()[..n];
-    let trig = &ws.joint_trig[..n];
+    let trig = &trig[..n];
     let [_, st, ct, d] = trig[0];
     let mut o = Vector3::new(links[0].a * ct, links[0].a * st, d);
     if n == 1 {
@@ -203,7 +198,9 @@ mod tests {
                 let q: alloc::vec::Vec<f64> =
                     (0..n).map(|k| 0.37 * (s * n + k) as f64 - 1.9).collect();
                 frames(&robot, &mut ws, &q);
-                let p = tool_position(&robot, &mut other, &q);
+                crate::algorithm::joint_trig(&robot, &q, &mut other.joint_trig);
+                let p =
+                    with_len!(n, len => tool_position_at_trig_len(len, &robot, &other.joint_trig));
                 assert_eq!(p, ws.pos[n], "{} at {q:?}", robot.name());
                 assert_eq!(other.joint_trig[..n], ws.joint_trig[..n]);
             }

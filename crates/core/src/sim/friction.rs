@@ -5,9 +5,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
 
-use crate::algorithm::{
-    solve_last_leading_block, solve_last_mass_matrix, solve_spd, with_len, Len,
-};
+use crate::algorithm::{solve_last_leading_block, solve_last_mass_matrix, solve_spd, Len};
 use crate::model::{Robot, Workspace};
 
 /// Most projected Gauss-Seidel sweeps of the Coulomb friction impulse.
@@ -26,7 +24,8 @@ pub(super) struct CoulombFriction {
     /// The joints that stick in this step (`solve` leaves them; the step's end settles them, and
     /// they are the next step's first guess, `stick_as_before`).
     stuck: Vec<bool>,
-    /// The joints that do not stick in that guess.
+    /// The joints that do not stick in that guess (the first of them; a long chain's, short
+    /// chains keep theirs on the stack).
     free: Vec<usize>,
     /// M^-1 lambda.
     delta: Vec<f64>,
@@ -41,7 +40,7 @@ impl CoulombFriction {
             column: vec![0.0; n],
             force: vec![0.0; n],
             stuck: vec![false; n],
-            free: Vec::with_capacity(n),
+            free: vec![0; n],
             delta: vec![0.0; n],
             rhs: vec![0.0; n],
         }
@@ -58,23 +57,29 @@ impl CoulombFriction {
     /// When every joint can stick, M^-1 is not formed (one solve gives M^-1 lambda); nor when
     /// the joints that stuck in the last step stick again and the others slip (one solve of
     /// the slipping joints' block of M, `stick_as_before`); the sweeps are for the rest.
-    pub(super) fn solve(
+    ///
+    /// For the plant's n = `len` joints (the step's own length: no dispatch on it here).
+    #[inline(never)]
+    pub(super) fn solve<L: Len>(
         &mut self,
+        len: L,
         plant: &Robot,
         ws: &Workspace,
         qd: &[f64],
         qdd_0: &mut [f64],
         dt: f64,
     ) {
-        with_len!(plant.dof(), len => {
-            self.find(len, plant, ws, qd, qdd_0, dt);
-            // The next step's first guess (`stick_as_before`).
-            let n = len.get();
-            let (links, impulse, stuck) = (&plant.links()[..n], &self.impulse[..n], &mut self.stuck[..n]);
-            for k in 0..n {
-                stuck[k] = sticks(impulse[k], links[k].motor.coulomb * dt);
-            }
-        });
+        self.find(len, plant, ws, qd, qdd_0, dt);
+        // The next step's first guess (`stick_as_before`).
+        let n = len.get();
+        let (links, impulse, stuck) = (
+            &plant.links()[..n],
+            &self.impulse[..n],
+            &mut self.stuck[..n],
+        );
+        for k in 0..n {
+            stuck[k] = sticks(impulse[k], links[k].motor.coulomb * dt);
+        }
     }
 
     /// [`CoulombFriction::solve`] but for the guess it leaves.
@@ -90,12 +95,12 @@ impl CoulombFriction {
     ) {
         let n = len.get();
         let mm = &ws.m.as_slice()[..n * n];
-        let links = plant.links();
+        let links = &plant.links()[..n];
         // Forces are impulses times 1 / dt (one division, not one per joint on the chain).
         let per_dt = 1.0 / dt;
         // (n known: stores, not a call.)
         self.force[..n].fill(0.0);
-        if links.iter().all(|l| l.motor.coulomb == 0.0) {
+        if (0..n).all(|k| links[k].motor.coulomb == 0.0) {
             return;
         }
         // The common case at rest: every joint can stick, lambda = -M (qd + dt qdd_0).
@@ -173,7 +178,13 @@ impl CoulombFriction {
         let (qd, qdd_0) = (&qd[..n], &mut qdd_0[..n]);
         let (w, delta) = (&mut self.column[..n], &mut self.delta[..n]);
         let (impulse, stuck) = (&mut self.impulse[..n], &self.stuck[..n]);
-        self.free.clear();
+        let mut local_free = len.array(0usize);
+        let free = if local_free.as_ref().len() == n {
+            local_free.as_mut()
+        } else {
+            &mut self.free[..n]
+        };
+        let mut m = 0;
         for k in 0..n {
             w[k] = qd[k] + dt * qdd_0[k];
             let bound = links[k].motor.coulomb * dt;
@@ -190,11 +201,11 @@ impl CoulombFriction {
             } else {
                 return false;
             };
-            self.free.push(k);
+            free[m] = k;
+            m += 1;
         }
         // M_KK delta_K = lambda_K - M_KS delta_S.
-        let free = &self.free[..];
-        let m = free.len();
+        let free = &free[..m];
         let rhs = &mut self.rhs[..m];
         for (r, &k) in free.iter().enumerate() {
             let mut s = impulse[k];
@@ -268,25 +279,25 @@ impl CoulombFriction {
     /// A joint that friction stopped ends the step at rest, its position on the trapezoid of
     /// its start and end speeds (the round-off of the coupled stages would otherwise creep).
     /// The joints are those [`CoulombFriction::solve`] found stuck for this step.
-    pub(super) fn settle_stuck_joints(
+    /// For n = `len` joints.
+    #[inline(always)]
+    pub(super) fn settle_stuck_joints<L: Len>(
         &self,
-        plant: &Robot,
+        len: L,
         dt: f64,
         (start_q, start_v): (&[f64], &[f64]),
         q: &mut [f64],
         qd: &mut [f64],
     ) {
-        with_len!(plant.dof(), len => {
-            let n = len.get();
-            let stuck = &self.stuck[..n];
-            let (start_q, start_v, q, qd) = (&start_q[..n], &start_v[..n], &mut q[..n], &mut qd[..n]);
-            for k in 0..n {
-                if stuck[k] {
-                    qd[k] = 0.0;
-                    q[k] = start_q[k] + 0.5 * dt * start_v[k];
-                }
+        let n = len.get();
+        let stuck = &self.stuck[..n];
+        let (start_q, start_v, q, qd) = (&start_q[..n], &start_v[..n], &mut q[..n], &mut qd[..n]);
+        for k in 0..n {
+            if stuck[k] {
+                qd[k] = 0.0;
+                q[k] = start_q[k] + 0.5 * dt * start_v[k];
             }
-        })
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The friction solve's short cuts against the leading block's own factor and the sweeps.
 
 use super::*;
-use crate::algorithm::forward_dynamics_undamped;
+use crate::algorithm::{forward_dynamics_undamped, with_len};
 use crate::model::presets::{puma560, scara_plant, PlantOptions};
 use crate::model::Orientation;
 
@@ -75,7 +75,7 @@ fn the_short_cuts_find_the_impulse_the_sweeps_find() {
                 swept += 1
             }
             let mut found = qdd.clone();
-            fr.solve(&robot, &ws, &qd, &mut found, dt);
+            with_len!(n, len => fr.solve(len, &robot, &ws, &qd, &mut found, dt));
             // The sweeps alone, from M^-1.
             let mut by_sweeps = CoulombFriction::new(n);
             for j in 0..n {

@@ -3,7 +3,8 @@
 
 use super::Session;
 use crate::algorithm::{
-    forward_kinematics, joint_trig_anchored_len, solve_for_step, tool_position, DynamicsError,
+    forward_kinematics, joint_trig_anchored_len, joint_trig_len, solve_for_step,
+    tool_position_at_trig_len, DynamicsError,
 };
 use crate::algorithm::{with_len, Len};
 use crate::control::{Command, CommandKind};
@@ -103,7 +104,7 @@ impl Session {
         Ok(())
     }
 
-    /// One physics step of `config.dt_s`.
+    /// One physics step of `config.dt_s`, then the check that the state is still physical.
     pub(super) fn integrate(&mut self) -> Result<(), SessionError> {
         with_len!(self.plant.dof(), len => self.integrate_len(len))
     }
@@ -181,6 +182,7 @@ impl Session {
         self.acceleration(len, stage, b)?;
         if stage == 0 {
             self.friction.solve(
+                len,
                 &self.plant,
                 &self.plant_ws,
                 &self.qd[..n],
@@ -226,13 +228,13 @@ impl Session {
             qd[k] += dt / 6.0 * (a0[k] + 2.0 * a1[k] + 2.0 * a2[k] + a3[k]);
         }
         self.friction.settle_stuck_joints(
-            &self.plant,
+            len,
             dt,
             (b.start_q, b.start_v),
             &mut self.q,
             &mut self.qd,
         );
-        self.stop_at_limits();
+        self.stop_at_limits(len);
         if let Some(base) = &mut self.base {
             base.finish_step(dt);
         }
@@ -246,23 +248,28 @@ impl Session {
         }
         self.t_s = (self.steps + 1) as f64 * dt;
         self.steps += 1;
+        // The end's sines and cosines, for the pen and the next step's first stage (under a
+        // force, whose stages take the kinematics, from the library's pairs).
+        let trig = &mut self.plant_ws.joint_trig;
         if self.force.is_none() {
-            // The end's sines and cosines, for the pen and the next step's first stage.
-            let trig = &mut self.plant_ws.joint_trig;
             joint_trig_anchored_len(len, &self.plant, &self.q, &mut self.trig_anchor, trig);
+        } else {
+            joint_trig_len(len, &self.plant, &self.q, trig);
         }
-        self.update_pen();
-        Ok(())
+        self.update_pen(len);
+        self.check_state_len(len)
     }
 
-    fn update_pen(&mut self) {
-        let n = self.plant.dof();
+    /// The pen after the step, from the end's sines and cosines in the workspace.
+    #[inline(always)]
+    fn update_pen<L: Len>(&mut self, len: L) {
+        let n = len.get();
         let last = &self.plant.links()[n - 1];
         let touching = last.joint == crate::model::JointKind::Prismatic
             && self.q[n - 1] >= self.config.pen_contact_m;
-        let (plant, ws, q) = (&self.plant, &mut self.plant_ws, &self.q);
+        let (plant, trig) = (&self.plant, &self.plant_ws.joint_trig);
         self.pen.update(touching, self.config.trace_spacing_m, || {
-            tool_position(plant, ws, q)
+            tool_position_at_trig_len(len, plant, trig)
         });
     }
 }

@@ -3,37 +3,55 @@
 use alloc::format;
 
 use super::Session;
+use crate::algorithm::Len;
 use crate::sim::{SessionError, DIVERGED_POSITION, DIVERGED_SPEED};
 
 impl Session {
     /// Joint limits are hard, inelastic stops (the table under the pen, for one): a joint past
     /// a limit is put back on it and loses the speed that pushed it there.
-    pub(super) fn stop_at_limits(&mut self) {
-        for (k, link) in self.plant.links().iter().enumerate() {
-            if let Some(lim) = link.limits {
-                if self.q[k] > lim.max {
-                    self.q[k] = lim.max;
-                    self.qd[k] = self.qd[k].min(0.0);
-                } else if self.q[k] < lim.min {
-                    self.q[k] = lim.min;
-                    self.qd[k] = self.qd[k].max(0.0);
+    /// For n = `len` joints (the step's, unrolled for short chains).
+    #[inline(always)]
+    pub(super) fn stop_at_limits<L: Len>(&mut self, len: L) {
+        let n = len.get();
+        let (links, q, qd) = (
+            &self.plant.links()[..n],
+            &mut self.q[..n],
+            &mut self.qd[..n],
+        );
+        for k in 0..n {
+            if let Some(lim) = links[k].limits {
+                if q[k] > lim.max {
+                    q[k] = lim.max;
+                    qd[k] = qd[k].min(0.0);
+                } else if q[k] < lim.min {
+                    q[k] = lim.min;
+                    qd[k] = qd[k].max(0.0);
                 }
             }
         }
     }
 
-    /// An error naming the first joint whose position or speed is not finite or beyond the
-    /// divergence bounds.
-    pub(super) fn check_state(&self) -> Result<(), SessionError> {
-        // Every step's case first: all within the bounds (a NaN fails the comparison).
-        let within = self
-            .q
-            .iter()
-            .zip(&self.qd)
-            .all(|(q, v)| q.abs() <= DIVERGED_POSITION && v.abs() <= DIVERGED_SPEED);
+    /// [`Session::check_state`] for n = `len` joints, its every-step case (all within the
+    /// bounds) unrolled in the step for short chains.
+    #[inline(always)]
+    pub(super) fn check_state_len<L: Len>(&self, len: L) -> Result<(), SessionError> {
+        let n = len.get();
+        let (q, qd) = (&self.q[..n], &self.qd[..n]);
+        // A NaN fails the comparisons; `&`, not `&&`: no branch per joint.
+        let mut within = true;
+        for k in 0..n {
+            within &= q[k].abs() <= DIVERGED_POSITION;
+            within &= qd[k].abs() <= DIVERGED_SPEED;
+        }
         if within {
             return Ok(());
         }
+        self.check_state()
+    }
+
+    /// An error naming the first joint whose position or speed is not finite or beyond the
+    /// divergence bounds.
+    pub(super) fn check_state(&self) -> Result<(), SessionError> {
         for k in 0..self.q.len() {
             let (q, v) = (self.q[k], self.qd[k]);
             let what = if !q.is_finite() {

@@ -141,9 +141,8 @@ impl Session {
         } else {
             Ok(())
         };
-        let result = sampled
-            .and_then(|()| self.integrate())
-            .and_then(|()| self.check_state());
+        // The step checks its state at its end.
+        let result = sampled.and_then(|()| self.integrate());
         if let Err(e) = &result {
             self.error = Some(e.clone());
         }
