@@ -4,7 +4,11 @@
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
 
-/// Smallest pivot accepted, relative to the largest diagonal entry.
+/// Smallest pivot accepted, relative to its own diagonal entry: D_j / a_jj, the part of joint
+/// j's inertia that the earlier joints' do not explain (1 for a joint independent of them, 0
+/// for one that moves with them). Unlike a bound relative to the largest diagonal entry it
+/// does not change when a joint's unit does (a slide's kg beside a turn's kg m^2, a light
+/// wrist beside a heavy base), and it needs no pass over the diagonal first.
 const PIVOT_RTOL: f64 = 1e-14;
 
 /// Overwrites the column-major n x n `a` (n = `len`; only its lower triangle is read) with its
@@ -19,22 +23,21 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
     let n = len.get();
     // Column-major: (i, j) at i + j n.
     let a = &mut a[..n * n];
-    // The largest |a_kk| by comparisons (as f64::max, a NaN passed over), not f64::max's
-    // library call on wasm32.
-    let scale = (0..n)
-        .map(|k| a[k + k * n].abs())
-        .fold(0.0, |m, x| if x > m { x } else { m });
     for j in 0..n {
         // D_j = a_jj - sum_k L_jk (L_jk D_k), with L_jk D_k at (k, j) above the diagonal.
-        let mut diag = a[j + j * n];
+        let a_jj = a[j + j * n];
+        let mut diag = a_jj;
         for k in 0..j {
             diag -= a[j + k * n] * a[k + j * n];
         }
-        if !diag.is_finite() || !scale.is_finite() {
-            return Err(DynamicsError::NonFinite { joint: j + 1 });
-        }
-        if diag <= PIVOT_RTOL * scale {
-            return Err(DynamicsError::SingularMassMatrix { joint: j + 1 });
+        // One test on the way (a NaN fails it): with the earlier pivots positive D_j <= a_jj,
+        // so an a_jj <= 0 fails it too.
+        if !(diag > PIVOT_RTOL * a_jj && diag < f64::INFINITY) {
+            return Err(if diag.is_finite() {
+                DynamicsError::SingularMassMatrix { joint: j + 1 }
+            } else {
+                DynamicsError::NonFinite { joint: j + 1 }
+            });
         }
         let inv = 1.0 / diag;
         a[j + j * n] = inv;
@@ -114,6 +117,7 @@ pub(crate) fn solve_spd(a: &mut [f64], b: &mut [f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::small::Fixed;
     use nalgebra::{DMatrix, DVector};
 
     #[test]
@@ -159,6 +163,47 @@ mod tests {
                 assert!(
                     matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
                     "{got:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_pivot_test_does_not_depend_on_the_joints_units_and_names_what_is_not_finite() {
+        // Joints in very different units (S M S, S diagonal): accepted or refused alike, and
+        // the factor's reciprocal pivots scale as 1 / s_j^2.
+        let m = [2.0, 0.3, 0.1, 0.3, 1.5, 0.2, 0.1, 0.2, 0.9];
+        let near_singular = [1.0, 1.0, 0.0, 1.0, 1.0 + 1e-15, 0.0, 0.0, 0.0, 1.0];
+        for s in [[1.0, 1.0, 1.0], [1e-9, 1.0, 1e6], [1e8, 1e-7, 1.0]] {
+            let scaled =
+                |a: &[f64; 9]| -> [f64; 9] { core::array::from_fn(|e| a[e] * s[e % 3] * s[e / 3]) };
+            let mut f = scaled(&m);
+            cholesky_in_place_len(Fixed::<3>, &mut f).expect("positive definite in any units");
+            let mut own = m;
+            cholesky_in_place_len(Fixed::<3>, &mut own).expect("positive definite");
+            for j in 0..3 {
+                let want = own[j * 4] / (s[j] * s[j]);
+                assert!(
+                    (f[j * 4] - want).abs() <= 1e-12 * want.abs(),
+                    "{s:?}: {f:?}"
+                );
+            }
+            let mut f = scaled(&near_singular);
+            let got = cholesky_in_place_len(Fixed::<3>, &mut f);
+            assert!(
+                matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
+                "{s:?}: {got:?}"
+            );
+        }
+        // A NaN or an infinity anywhere in the lower triangle: not finite, at its column.
+        for (e, joint) in [(0, 1), (4, 2), (5, 3), (8, 3), (2, 3)] {
+            for bad in [f64::NAN, f64::INFINITY] {
+                let mut a = m;
+                a[e] = bad;
+                let got = cholesky_in_place_len(Fixed::<3>, &mut a);
+                assert!(
+                    matches!(got, Err(DynamicsError::NonFinite { joint: j }) if j == joint),
+                    "entry {e} = {bad}: {got:?}"
                 );
             }
         }
