@@ -54,6 +54,77 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
     Ok(())
 }
 
+/// [`cholesky_in_place_len`] the other way round: M = U D U^T with U unit upper triangular,
+/// from the last joint to the first (Featherstone's L^T D L). The composite rigid body
+/// algorithm finds M's columns from the tip, the last joint's first: so each pivot can start
+/// as soon as its column is there, while the algorithm still works on the ones nearer the
+/// base, and only the first joint's pivot is left when D_00 arrives (from the first joint,
+/// every pivot waits for D_00, the last entry found, and then for the pivot before it). The
+/// same pivot test. Reads the upper triangle; leaves 1 / D on the diagonal, U above it and
+/// U D mirrored below it.
+#[inline(always)]
+pub(super) fn udu_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = len.get();
+    let a = &mut a[..n * n];
+    for j in (0..n).rev() {
+        // D_j = a_jj - sum_k U_jk (U_jk D_k), k > j, with U_jk D_k at (k, j) below the
+        // diagonal; the sum first, a_jj last (the latest entry to arrive).
+        let a_jj = a[j + j * n];
+        let mut done = 0.0;
+        for k in (j + 1)..n {
+            done += a[j + k * n] * a[k + j * n];
+        }
+        let diag = a_jj - done;
+        if !(diag > PIVOT_RTOL * a_jj && diag < f64::INFINITY) {
+            return Err(if diag.is_finite() {
+                DynamicsError::SingularMassMatrix { joint: j + 1 }
+            } else {
+                DynamicsError::NonFinite { joint: j + 1 }
+            });
+        }
+        let inv = 1.0 / diag;
+        a[j + j * n] = inv;
+        for i in 0..j {
+            // U_ij D_j = a_ij - sum_k U_ik (U_jk D_k), k > j.
+            let mut done = 0.0;
+            for k in (j + 1)..n {
+                done += a[i + k * n] * a[k + j * n];
+            }
+            let s = a[i + j * n] - done;
+            a[j + i * n] = s;
+            a[i + j * n] = s * inv;
+        }
+    }
+    Ok(())
+}
+
+/// Solves U D U^T x = b in place (b becomes x), the factors as [`udu_in_place_len`] leaves
+/// them.
+#[inline(always)]
+pub(super) fn udu_solve_len<L: Len>(len: L, u: &[f64], b: &mut [f64]) {
+    let n = len.get();
+    let (u, b) = (&u[..n * n], &mut b[..n]);
+    // U y = b from the last row: y_i = b_i - sum_k U_ik y_k, k > i.
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= u[i + k * n] * b[k];
+        }
+        b[i] = s;
+    }
+    for i in 0..n {
+        b[i] *= u[i + i * n];
+    }
+    // U^T x = z from the first: x_i = z_i - sum_k U_ki x_k, k < i.
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= u[k + i * n] * b[k];
+        }
+        b[i] = s;
+    }
+}
+
 /// Solves L D L^T x = b in place (b becomes x), the factors as [`cholesky_in_place_len`]
 /// leaves them.
 pub(super) fn cholesky_solve(l: &nalgebra::DMatrix<f64>, b: &mut [f64]) {
@@ -163,6 +234,66 @@ mod tests {
                 assert!(
                     matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
                     "{got:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_factor_from_the_last_joint_solves_as_nalgebras_cholesky_and_refuses_a_singular_matrix() {
+        for n in 1..=7 {
+            for s in 0..20 {
+                let b = DMatrix::from_fn(n, n, |i, j| ((s * 29 + i * 5 + j * 11) as f64).cos());
+                let a = &b * b.transpose() + DMatrix::identity(n, n) * (0.1 * n as f64);
+                let rhs = DVector::from_fn(n, |i, _| ((s + 2 * i) as f64 * 0.41).sin());
+                let want = a.clone().cholesky().expect("SPD").solve(&rhs);
+                let mut factor = a.as_slice().to_vec();
+                with_len!(n, len => udu_in_place_len(len, &mut factor)).expect("factor");
+                let mut x = rhs.as_slice().to_vec();
+                with_len!(n, len => udu_solve_len(len, &factor, &mut x));
+                let scale = want.amax().max(1.0);
+                for i in 0..n {
+                    assert!(
+                        (x[i] - want[i]).abs() <= 1e-11 * scale,
+                        "n {n}: {x:?} against {want}"
+                    );
+                }
+            }
+            // Rank n - 1: refused at the second pivot from the last, not divided by.
+            let v = DVector::from_fn(n, |i, _| 1.0 + i as f64);
+            let mut singular = (&v * v.transpose()).as_slice().to_vec();
+            let got = with_len!(n, len => udu_in_place_len(len, &mut singular));
+            if n > 1 {
+                assert!(
+                    matches!(got, Err(DynamicsError::SingularMassMatrix { joint }) if joint == n - 1),
+                    "n {n}: {got:?}"
+                );
+            }
+        }
+        // The same pivot test in any joint units, and what is not finite named at its joint.
+        let m = [2.0, 0.3, 0.1, 0.3, 1.5, 0.2, 0.1, 0.2, 0.9];
+        let near_singular = [1.0, 1.0, 0.0, 1.0, 1.0 + 1e-15, 0.0, 0.0, 0.0, 1.0];
+        for s in [[1.0, 1.0, 1.0], [1e-9, 1.0, 1e6], [1e8, 1e-7, 1.0]] {
+            let scaled =
+                |a: &[f64; 9]| -> [f64; 9] { core::array::from_fn(|e| a[e] * s[e % 3] * s[e / 3]) };
+            let mut f = scaled(&m);
+            udu_in_place_len(Fixed::<3>, &mut f).expect("positive definite in any units");
+            let mut f = scaled(&near_singular);
+            let got = udu_in_place_len(Fixed::<3>, &mut f);
+            assert!(
+                matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 1 })),
+                "{s:?}: {got:?}"
+            );
+        }
+        // (Upper triangle: (i, j) at i + 3 j with i <= j.)
+        for (e, joint) in [(8, 3), (4, 2), (7, 2), (0, 1), (6, 1)] {
+            for bad in [f64::NAN, f64::INFINITY] {
+                let mut a = m;
+                a[e] = bad;
+                let got = udu_in_place_len(Fixed::<3>, &mut a);
+                assert!(
+                    matches!(got, Err(DynamicsError::NonFinite { joint: j }) if j == joint),
+                    "entry {e} = {bad}: {got:?}"
                 );
             }
         }

@@ -4,6 +4,7 @@ use super::chain::joint_trig;
 use super::chain::{inverse_dynamics_and_mass, MassInto};
 use super::cholesky::{
     cholesky_in_place_len, cholesky_solve, cholesky_solve_leading_len, cholesky_solve_len,
+    udu_in_place_len, udu_solve_len,
 };
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
@@ -141,9 +142,9 @@ fn solve_len<L: Len>(
 }
 
 /// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`] for a
-/// chain of `len` joints, leaving only `ws.qdd`, the factor `ws.chol` and, if `keep_mass`, M
-/// in `ws.m` (what the step and its friction solve read; `ws.d`, `ws.b` and `ws.tau` are
-/// scratch). One copy per chain length, called by the integrator's copy for that length, so
+/// chain of `len` joints, leaving only `ws.qdd` and, if `keep_mass`, M in `ws.m` and its
+/// L D L^T factor in `ws.chol` (what the step and its friction solve read; without it the
+/// factor is a U D U^T one, for this solve alone; `ws.d`, `ws.b` and `ws.tau` are scratch). One copy per chain length, called by the integrator's copy for that length, so
 /// the call has no dispatch on the length.
 ///
 /// # Panics
@@ -179,7 +180,8 @@ pub(crate) fn solve_for_step_in_gravity<L: Len>(
 }
 
 /// With D in `ws.chol` and C qd + phi in `ws.tau`: M = D + J (also into `ws.m` if
-/// `keep_mass`), its factor into `ws.chol`, qdd into `ws.qdd`.
+/// `keep_mass`), its factor into `ws.chol` (L D L^T if `keep_mass`, U D U^T otherwise), qdd
+/// into `ws.qdd`.
 #[inline(always)]
 fn factor_and_solve<L: Len>(
     len: L,
@@ -209,8 +211,16 @@ fn factor_and_solve<L: Len>(
         qdd[k] = u[k] - tau[k] - b_qd;
     }
     let chol = &mut ws.chol.as_mut_slice()[..n * n];
-    cholesky_in_place_len(len, chol)?;
-    cholesky_solve_len(len, chol, qdd);
+    // M kept means its factor is read again (the friction solve, `solve_last_mass_matrix`):
+    // L D L^T, whose leading blocks are their own factors. Otherwise (the later RK4 stages)
+    // nothing reads it but this solve, and U D U^T, from the last joint, has qdd sooner.
+    if keep_mass {
+        cholesky_in_place_len(len, chol)?;
+        cholesky_solve_len(len, chol, qdd);
+    } else {
+        udu_in_place_len(len, chol)?;
+        udu_solve_len(len, chol, qdd);
+    }
     Ok(())
 }
 
