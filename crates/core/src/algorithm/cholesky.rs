@@ -30,16 +30,7 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
         for k in 0..j {
             diag -= a[j + k * n] * a[k + j * n];
         }
-        // One test on the way (a NaN fails it): with the earlier pivots positive D_j <= a_jj,
-        // so an a_jj <= 0 fails it too.
-        if !(diag > PIVOT_RTOL * a_jj && diag < f64::INFINITY) {
-            return Err(if diag.is_finite() {
-                DynamicsError::SingularMassMatrix { joint: j + 1 }
-            } else {
-                DynamicsError::NonFinite { joint: j + 1 }
-            });
-        }
-        let inv = 1.0 / diag;
+        let inv = reciprocal_pivot(diag, a_jj, j)?;
         a[j + j * n] = inv;
         for i in (j + 1)..n {
             // L_ij D_j = a_ij - sum_k L_ik (L_jk D_k).
@@ -52,6 +43,20 @@ pub(super) fn cholesky_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(),
         }
     }
     Ok(())
+}
+
+/// 1 / D_j for the pivot D_j = `diag` of joint j (0-based) whose diagonal entry is `a_jj`, or
+/// why there is none: one test on the way (a NaN fails it); with the earlier pivots positive
+/// D_j <= a_jj, so an a_jj <= 0 fails it too.
+#[inline(always)]
+fn reciprocal_pivot(diag: f64, a_jj: f64, j: usize) -> Result<f64, DynamicsError> {
+    if diag > PIVOT_RTOL * a_jj && diag < f64::INFINITY {
+        Ok(1.0 / diag)
+    } else if diag.is_finite() {
+        Err(DynamicsError::SingularMassMatrix { joint: j + 1 })
+    } else {
+        Err(DynamicsError::NonFinite { joint: j + 1 })
+    }
 }
 
 /// [`cholesky_in_place_len`] the other way round: M = U D U^T with U unit upper triangular,
@@ -74,15 +79,7 @@ pub(super) fn udu_in_place_len<L: Len>(len: L, a: &mut [f64]) -> Result<(), Dyna
         for k in (j + 1)..n {
             done += a[j + k * n] * a[k + j * n];
         }
-        let diag = a_jj - done;
-        if !(diag > PIVOT_RTOL * a_jj && diag < f64::INFINITY) {
-            return Err(if diag.is_finite() {
-                DynamicsError::SingularMassMatrix { joint: j + 1 }
-            } else {
-                DynamicsError::NonFinite { joint: j + 1 }
-            });
-        }
-        let inv = 1.0 / diag;
+        let inv = reciprocal_pivot(a_jj - done, a_jj, j)?;
         a[j + j * n] = inv;
         for i in 0..j {
             // U_ij D_j = a_ij - sum_k U_ik (U_jk D_k), k > j.
@@ -192,7 +189,7 @@ mod tests {
     use nalgebra::{DMatrix, DVector};
 
     #[test]
-    fn the_factor_solves_as_nalgebras_cholesky_and_refuses_a_singular_matrix() {
+    fn both_factors_solve_as_nalgebras_cholesky_and_refuse_a_singular_matrix() {
         for n in 1..=7 {
             for s in 0..20 {
                 // A = B B^T + n I / 10, from a deterministic B.
@@ -204,12 +201,19 @@ mod tests {
                 with_len!(n, len => cholesky_in_place_len(len, &mut factor)).expect("factor");
                 let mut x = rhs.as_slice().to_vec();
                 with_len!(n, len => cholesky_solve_len(len, &factor, &mut x));
+                // And the other way round, from the last joint.
+                let mut factor_udu = a.as_slice().to_vec();
+                with_len!(n, len => udu_in_place_len(len, &mut factor_udu)).expect("factor");
+                let mut x_udu = rhs.as_slice().to_vec();
+                with_len!(n, len => udu_solve_len(len, &factor_udu, &mut x_udu));
                 let scale = want.amax().max(1.0);
                 for i in 0..n {
-                    assert!(
-                        (x[i] - want[i]).abs() <= 1e-11 * scale,
-                        "n {n}: {x:?} against {want}"
-                    );
+                    for (name, x) in [("L D L^T", &x), ("U D U^T", &x_udu)] {
+                        assert!(
+                            (x[i] - want[i]).abs() <= 1e-11 * scale,
+                            "{name}, n {n}: {x:?} against {want}"
+                        );
+                    }
                 }
                 // Every leading block through the whole factor, bit for bit as its own.
                 for m in 1..=n {
@@ -229,71 +233,17 @@ mod tests {
             // Rank n - 1: refused at the last pivot, not divided by.
             let v = DVector::from_fn(n, |i, _| 1.0 + i as f64);
             let mut singular = (&v * v.transpose()).as_slice().to_vec();
-            let got = with_len!(n, len => cholesky_in_place_len(len, &mut singular));
+            let got = with_len!(n, len => cholesky_in_place_len(len, &mut singular.clone()));
+            // From the last joint: refused at the second pivot from the last.
+            let got_udu = with_len!(n, len => udu_in_place_len(len, &mut singular));
             if n > 1 {
                 assert!(
                     matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
                     "{got:?}"
                 );
-            }
-        }
-    }
-
-    #[test]
-    fn the_factor_from_the_last_joint_solves_as_nalgebras_cholesky_and_refuses_a_singular_matrix() {
-        for n in 1..=7 {
-            for s in 0..20 {
-                let b = DMatrix::from_fn(n, n, |i, j| ((s * 29 + i * 5 + j * 11) as f64).cos());
-                let a = &b * b.transpose() + DMatrix::identity(n, n) * (0.1 * n as f64);
-                let rhs = DVector::from_fn(n, |i, _| ((s + 2 * i) as f64 * 0.41).sin());
-                let want = a.clone().cholesky().expect("SPD").solve(&rhs);
-                let mut factor = a.as_slice().to_vec();
-                with_len!(n, len => udu_in_place_len(len, &mut factor)).expect("factor");
-                let mut x = rhs.as_slice().to_vec();
-                with_len!(n, len => udu_solve_len(len, &factor, &mut x));
-                let scale = want.amax().max(1.0);
-                for i in 0..n {
-                    assert!(
-                        (x[i] - want[i]).abs() <= 1e-11 * scale,
-                        "n {n}: {x:?} against {want}"
-                    );
-                }
-            }
-            // Rank n - 1: refused at the second pivot from the last, not divided by.
-            let v = DVector::from_fn(n, |i, _| 1.0 + i as f64);
-            let mut singular = (&v * v.transpose()).as_slice().to_vec();
-            let got = with_len!(n, len => udu_in_place_len(len, &mut singular));
-            if n > 1 {
                 assert!(
-                    matches!(got, Err(DynamicsError::SingularMassMatrix { joint }) if joint == n - 1),
-                    "n {n}: {got:?}"
-                );
-            }
-        }
-        // The same pivot test in any joint units, and what is not finite named at its joint.
-        let m = [2.0, 0.3, 0.1, 0.3, 1.5, 0.2, 0.1, 0.2, 0.9];
-        let near_singular = [1.0, 1.0, 0.0, 1.0, 1.0 + 1e-15, 0.0, 0.0, 0.0, 1.0];
-        for s in [[1.0, 1.0, 1.0], [1e-9, 1.0, 1e6], [1e8, 1e-7, 1.0]] {
-            let scaled =
-                |a: &[f64; 9]| -> [f64; 9] { core::array::from_fn(|e| a[e] * s[e % 3] * s[e / 3]) };
-            let mut f = scaled(&m);
-            udu_in_place_len(Fixed::<3>, &mut f).expect("positive definite in any units");
-            let mut f = scaled(&near_singular);
-            let got = udu_in_place_len(Fixed::<3>, &mut f);
-            assert!(
-                matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 1 })),
-                "{s:?}: {got:?}"
-            );
-        }
-        // (Upper triangle: (i, j) at i + 3 j with i <= j.)
-        for (e, joint) in [(8, 3), (4, 2), (7, 2), (0, 1), (6, 1)] {
-            for bad in [f64::NAN, f64::INFINITY] {
-                let mut a = m;
-                a[e] = bad;
-                let got = udu_in_place_len(Fixed::<3>, &mut a);
-                assert!(
-                    matches!(got, Err(DynamicsError::NonFinite { joint: j }) if j == joint),
-                    "entry {e} = {bad}: {got:?}"
+                    matches!(got_udu, Err(DynamicsError::SingularMassMatrix { joint }) if joint == n - 1),
+                    "n {n}: {got_udu:?}"
                 );
             }
         }
@@ -301,41 +251,65 @@ mod tests {
 
     #[test]
     fn the_pivot_test_does_not_depend_on_the_joints_units_and_names_what_is_not_finite() {
-        // Joints in very different units (S M S, S diagonal): accepted or refused alike, and
-        // the factor's reciprocal pivots scale as 1 / s_j^2.
+        // Both factors: the nearly dependent pair (joints 1 and 2) is refused at the pair's
+        // second pivot in each one's order, and a NaN or an infinity in the triangle each
+        // reads is named at the first pivot it reaches.
+        type Factor = fn(Fixed<3>, &mut [f64]) -> Result<(), DynamicsError>;
+        // (name, factor, joint refused at, (entry, joint named) for a bad entry).
+        type Case = (&'static str, Factor, usize, [(usize, usize); 5]);
+        let factors: [Case; 2] = [
+            (
+                "L D L^T",
+                cholesky_in_place_len::<Fixed<3>>,
+                2,
+                // Lower triangle: (i, j) at i + 3 j with i >= j.
+                [(0, 1), (4, 2), (5, 3), (8, 3), (2, 3)],
+            ),
+            (
+                "U D U^T",
+                udu_in_place_len::<Fixed<3>>,
+                1,
+                // Upper triangle: i <= j.
+                [(8, 3), (4, 2), (7, 2), (0, 1), (6, 1)],
+            ),
+        ];
         let m = [2.0, 0.3, 0.1, 0.3, 1.5, 0.2, 0.1, 0.2, 0.9];
         let near_singular = [1.0, 1.0, 0.0, 1.0, 1.0 + 1e-15, 0.0, 0.0, 0.0, 1.0];
-        for s in [[1.0, 1.0, 1.0], [1e-9, 1.0, 1e6], [1e8, 1e-7, 1.0]] {
-            let scaled =
-                |a: &[f64; 9]| -> [f64; 9] { core::array::from_fn(|e| a[e] * s[e % 3] * s[e / 3]) };
-            let mut f = scaled(&m);
-            cholesky_in_place_len(Fixed::<3>, &mut f).expect("positive definite in any units");
+        for (name, factor, refused_at, bad_entries) in factors {
+            // Joints in very different units (S M S, S diagonal): accepted or refused alike,
+            // and the factor's reciprocal pivots scale as 1 / s_j^2.
             let mut own = m;
-            cholesky_in_place_len(Fixed::<3>, &mut own).expect("positive definite");
-            for j in 0..3 {
-                let want = own[j * 4] / (s[j] * s[j]);
+            factor(Fixed::<3>, &mut own).expect("positive definite");
+            for s in [[1.0, 1.0, 1.0], [1e-9, 1.0, 1e6], [1e8, 1e-7, 1.0]] {
+                let scaled = |a: &[f64; 9]| -> [f64; 9] {
+                    core::array::from_fn(|e| a[e] * s[e % 3] * s[e / 3])
+                };
+                let mut f = scaled(&m);
+                factor(Fixed::<3>, &mut f).expect("positive definite in any units");
+                for j in 0..3 {
+                    let want = own[j * 4] / (s[j] * s[j]);
+                    assert!(
+                        (f[j * 4] - want).abs() <= 1e-12 * want.abs(),
+                        "{name}, {s:?}: {f:?}"
+                    );
+                }
+                let mut f = scaled(&near_singular);
+                let got = factor(Fixed::<3>, &mut f);
                 assert!(
-                    (f[j * 4] - want).abs() <= 1e-12 * want.abs(),
-                    "{s:?}: {f:?}"
+                    matches!(got, Err(DynamicsError::SingularMassMatrix { joint }) if joint == refused_at),
+                    "{name}, {s:?}: {got:?}"
                 );
             }
-            let mut f = scaled(&near_singular);
-            let got = cholesky_in_place_len(Fixed::<3>, &mut f);
-            assert!(
-                matches!(got, Err(DynamicsError::SingularMassMatrix { joint: 2 })),
-                "{s:?}: {got:?}"
-            );
-        }
-        // A NaN or an infinity anywhere in the lower triangle: not finite, at its column.
-        for (e, joint) in [(0, 1), (4, 2), (5, 3), (8, 3), (2, 3)] {
-            for bad in [f64::NAN, f64::INFINITY] {
-                let mut a = m;
-                a[e] = bad;
-                let got = cholesky_in_place_len(Fixed::<3>, &mut a);
-                assert!(
-                    matches!(got, Err(DynamicsError::NonFinite { joint: j }) if j == joint),
-                    "entry {e} = {bad}: {got:?}"
-                );
+            for (e, joint) in bad_entries {
+                for bad in [f64::NAN, f64::INFINITY] {
+                    let mut a = m;
+                    a[e] = bad;
+                    let got = factor(Fixed::<3>, &mut a);
+                    assert!(
+                        matches!(got, Err(DynamicsError::NonFinite { joint: j }) if j == joint),
+                        "{name}, entry {e} = {bad}: {got:?}"
+                    );
+                }
             }
         }
     }
