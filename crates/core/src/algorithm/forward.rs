@@ -144,8 +144,9 @@ fn solve_len<L: Len>(
 /// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`] for a
 /// chain of `len` joints, leaving only `ws.qdd` and, if `keep_mass`, M in `ws.m` and its
 /// L D L^T factor in `ws.chol` (what the step and its friction solve read; without it the
-/// factor is a U D U^T one, for this solve alone; `ws.d`, `ws.b` and `ws.tau` are scratch). One copy per chain length, called by the integrator's copy for that length, so
-/// the call has no dispatch on the length.
+/// factor is a U D U^T one, for this solve alone; `ws.d`, `ws.b` and `ws.tau` are scratch).
+/// One copy per chain length, called by the integrator's copy for that length, so the call
+/// has no dispatch on the length.
 ///
 /// # Panics
 /// If a slice is shorter than the chain.

@@ -24,8 +24,8 @@ pub(super) struct CoulombFriction {
     /// The joints that stick in this step (`solve` leaves them; the step's end settles them, and
     /// they are the next step's first guess, `stick_as_before`).
     stuck: Vec<bool>,
-    /// The joints that do not stick in that guess (the first of them; a long chain's, short
-    /// chains keep theirs on the stack).
+    /// The joints that do not stick in that guess, for a long chain (a short chain keeps them
+    /// on the stack).
     free: Vec<usize>,
     /// M^-1 lambda.
     delta: Vec<f64>,
