@@ -1,5 +1,6 @@
-//! The mass matrix's L D L^T factorisation (a square-root-free Cholesky), in place, for the
-//! forward dynamics solve.
+//! The mass matrix's square-root-free Cholesky factorisations, in place, for the forward
+//! dynamics solve: L D L^T from the first joint, and U D U^T from the last (the step's later
+//! RK4 stages, whose factor nothing reads again).
 
 use super::error::DynamicsError;
 use super::small::{with_len, Len};
