@@ -166,3 +166,66 @@ pub fn srgb_to_linear(c: f32) -> f32 {
         ((c + 0.055) / 1.055).powf(2.4)
     }
 }
+
+/// What a [`Frame`] shows, kept from one frame to the next: two frames that match the same key
+/// draw the same picture. The traces are matched by generation and length (they only grow
+/// between generations, as the renderer uploads them); everything else by value. A float that
+/// is NaN never matches, so such a frame is always drawn. Kept by the page to skip drawing a
+/// frame that would repaint the one on screen (a paused lab under a still camera): the canvas
+/// keeps showing the last picture presented.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameKey {
+    table: Option<Table>,
+    bodies: Vec<Body>,
+    rot_up_rad: f32,
+    trace: (u64, usize),
+    trace_dot_m: f32,
+    axes: Vec<Axes>,
+    ghost: Option<(u64, usize)>,
+    ghost_bodies: Vec<Body>,
+    camera: Option<Camera>,
+    background: Rgba,
+}
+
+impl FrameKey {
+    /// True when `frame` shows what the key was last [`FrameKey::set`] to; never before that.
+    pub fn matches(&self, frame: &Frame<'_>) -> bool {
+        let ghost = frame.ghost.as_ref();
+        self.table == Some(frame.table)
+            && self.bodies == frame.bodies
+            && self.rot_up_rad == frame.rot_up_rad
+            && self.trace == (frame.trace_generation, frame.trace.len())
+            && self.trace_dot_m == frame.trace_dot_m
+            && self.axes == frame.axes
+            && self.ghost == ghost.map(|g| (g.trace_generation, g.trace.len()))
+            && self.ghost_bodies == ghost.map_or(&[][..], |g| g.bodies)
+            && self.camera == Some(frame.camera)
+            && self.background == frame.background
+    }
+
+    /// Keeps what `frame` shows (in the key's own buffers: no allocation once they are big
+    /// enough).
+    pub fn set(&mut self, frame: &Frame<'_>) {
+        let ghost = frame.ghost.as_ref();
+        self.table = Some(frame.table);
+        self.bodies.clear();
+        self.bodies.extend_from_slice(frame.bodies);
+        self.rot_up_rad = frame.rot_up_rad;
+        self.trace = (frame.trace_generation, frame.trace.len());
+        self.trace_dot_m = frame.trace_dot_m;
+        self.axes.clear();
+        self.axes.extend_from_slice(frame.axes);
+        self.ghost = ghost.map(|g| (g.trace_generation, g.trace.len()));
+        self.ghost_bodies.clear();
+        self.ghost_bodies
+            .extend_from_slice(ghost.map_or(&[][..], |g| g.bodies));
+        self.camera = Some(frame.camera);
+        self.background = frame.background;
+    }
+
+    /// Forgets the frame kept: the next frame matches nothing (after the surface was resized
+    /// or lost).
+    pub fn clear(&mut self) {
+        self.table = None;
+    }
+}

@@ -41,8 +41,8 @@ pub use camera::{
     Camera, Viewport, MAX_DISTANCE_M, MAX_PITCH_RAD, MIN_DISTANCE_M, ORBIT_RAD_PER_PX,
 };
 pub use frame::{
-    pose_origin, srgb_to_linear, world_from_lab, Body, Frame, GhostFrame, Rgba, Shape, Table,
-    TracePoint,
+    pose_origin, srgb_to_linear, world_from_lab, Body, Frame, FrameKey, GhostFrame, Rgba, Shape,
+    Table, TracePoint,
 };
 pub use pick::{ray_obb, Pick};
 pub use renderer::{

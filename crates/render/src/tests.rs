@@ -4,7 +4,10 @@ use core::f32::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix4, Point3, Rotation3, Vector3};
 
-use crate::{ray_obb, world_from_lab, Body, Camera, Frame, Table, Viewport};
+use crate::{
+    ray_obb, world_from_lab, Axes, Body, Camera, Frame, FrameKey, GhostFrame, Table, TracePoint,
+    Viewport,
+};
 
 /// Pixel agreement between projecting a point and casting a ray back through it.
 const PIXEL_TOL: f32 = 1e-2;
@@ -264,4 +267,190 @@ fn the_drawing_surface_sits_on_the_table_top() {
     let top = table.surface_pose().transform_point(&Point3::origin());
     assert!((top - Point3::new(0.0, 0.0, -0.1)).norm() < 1e-6);
     assert_eq!(table.size, [1.2, 1.2, 0.1]);
+}
+
+/// A frame matches the key set from an equal frame, and every change of what it shows (each
+/// field, a grown or rewritten trace, a ghost) breaks the match; clear forgets it.
+#[test]
+fn a_frame_key_matches_only_the_picture_it_kept() {
+    let link = Body::cuboid(
+        [0.6, 0.04, 0.04],
+        translation(0.3, 0.0, 0.0),
+        [0.9, 0.4, 0.1, 1.0],
+    );
+    let bodies = [
+        link,
+        Body::cylinder(0.05, 0.1, translation(0.6, 0.0, 0.0), [1.0; 4]),
+    ];
+    let dot = |x: f32| TracePoint {
+        x,
+        y: 0.1,
+        rgb: [0.0; 3],
+    };
+    let trace = [dot(0.0), dot(0.01), dot(0.02)];
+    let axes = [Axes::new(translation(0.0, 0.0, 0.1), 0.1, 0.01)];
+    let ghost_bodies = [link];
+    let base = Frame {
+        trace: &trace[..2],
+        trace_generation: 3,
+        ..frame(&bodies, 0.0)
+    };
+    let mut key = FrameKey::default();
+    assert!(!key.matches(&base), "an empty key matched");
+    key.set(&base);
+    assert!(key.matches(&base));
+    // The same picture built again (other buffers, equal values) matches.
+    let copies = bodies;
+    assert!(key.matches(&Frame {
+        bodies: &copies,
+        ..base
+    }));
+
+    let mut moved = bodies;
+    moved[1].pose[(0, 3)] += 1e-6;
+    let mut camera = base.camera;
+    camera.yaw_rad += 0.01;
+    let mut table = base.table;
+    table.surface_color[0] = 0.5;
+    let mut nan = bodies;
+    nan[0].size[0] = f32::NAN;
+    let ghost = GhostFrame {
+        bodies: &ghost_bodies,
+        trace: &trace[..1],
+        trace_generation: 0,
+    };
+    let changed: [(&str, Frame<'_>); 14] = [
+        (
+            "a body moved",
+            Frame {
+                bodies: &moved,
+                ..base
+            },
+        ),
+        (
+            "a body fewer",
+            Frame {
+                bodies: &bodies[..1],
+                ..base
+            },
+        ),
+        ("the camera", Frame { camera, ..base }),
+        ("the table", Frame { table, ..base }),
+        (
+            "RotUp",
+            Frame {
+                rot_up_rad: 0.5,
+                ..base
+            },
+        ),
+        (
+            "a trace dot more",
+            Frame {
+                trace: &trace,
+                ..base
+            },
+        ),
+        (
+            "the trace rewritten",
+            Frame {
+                trace_generation: 4,
+                ..base
+            },
+        ),
+        (
+            "the dot size",
+            Frame {
+                trace_dot_m: 0.005,
+                ..base
+            },
+        ),
+        (
+            "the DH frames",
+            Frame {
+                axes: &axes,
+                ..base
+            },
+        ),
+        (
+            "a ghost",
+            Frame {
+                ghost: Some(ghost),
+                ..base
+            },
+        ),
+        (
+            "the background",
+            Frame {
+                background: [0.1, 0.0, 0.0, 1.0],
+                ..base
+            },
+        ),
+        (
+            "a NaN",
+            Frame {
+                bodies: &nan,
+                ..base
+            },
+        ),
+        ("no trace", Frame { trace: &[], ..base }),
+        (
+            "a body more",
+            Frame {
+                bodies: &[link, link, link],
+                ..base
+            },
+        ),
+    ];
+    for (what, f) in &changed {
+        assert!(!key.matches(f), "{what}: still matched");
+    }
+    // With a ghost kept, its trace and its bodies count too.
+    let with_ghost = Frame {
+        ghost: Some(ghost),
+        ..base
+    };
+    key.set(&with_ghost);
+    assert!(key.matches(&with_ghost) && !key.matches(&base));
+    let ghost_moved = [moved[1]];
+    for (what, g) in [
+        (
+            "a ghost dot more",
+            GhostFrame {
+                trace: &trace[..2],
+                ..ghost
+            },
+        ),
+        (
+            "the ghost's trace rewritten",
+            GhostFrame {
+                trace_generation: 1,
+                ..ghost
+            },
+        ),
+        (
+            "the ghost moved",
+            GhostFrame {
+                bodies: &ghost_moved,
+                ..ghost
+            },
+        ),
+    ] {
+        assert!(
+            !key.matches(&Frame {
+                ghost: Some(g),
+                ..base
+            }),
+            "{what}: still matched"
+        );
+    }
+    // A NaN frame kept never matches itself: it is drawn every time.
+    let nan_frame = Frame {
+        bodies: &nan,
+        ..base
+    };
+    key.set(&nan_frame);
+    assert!(!key.matches(&nan_frame));
+    key.set(&base);
+    key.clear();
+    assert!(!key.matches(&base), "a cleared key matched");
 }

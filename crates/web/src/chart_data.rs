@@ -277,6 +277,40 @@ impl Columns {
     }
 }
 
+/// What a chart was last handed: the page hands it new columns only when they differ, so that
+/// the charts of a paused lab are not redrawn ten times a second with the same numbers.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Shown {
+    last: Option<Columns>,
+}
+
+impl Shown {
+    /// True if `columns` differ from those last kept (always before the first), bit for bit
+    /// (a gap's NaN equals itself), and keeps them (in its own buffer: no allocation once it
+    /// is big enough).
+    pub fn changed(&mut self, columns: &Columns) -> bool {
+        if let Some(last) = &self.last {
+            let same = last.rows == columns.rows
+                && last.series == columns.series
+                && last.gaps == columns.gaps
+                && last.values.len() == columns.values.len()
+                && last
+                    .values
+                    .iter()
+                    .zip(&columns.values)
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            if same {
+                return false;
+            }
+        }
+        match &mut self.last {
+            Some(last) => last.clone_from(columns),
+            None => self.last = Some(columns.clone()),
+        }
+        true
+    }
+}
+
 /// The first index in 0..len where `below` is false (it holds before, fails after).
 fn partition(len: usize, below: impl Fn(usize) -> bool) -> usize {
     let (mut lo, mut hi) = (0, len);

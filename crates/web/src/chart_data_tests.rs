@@ -177,3 +177,49 @@ fn an_empty_log_has_no_rows_and_missing_joints_are_gaps() {
     assert!(c.column(4).iter().all(|v| v.is_nan()));
     assert!(c.column(1).iter().all(|v| v.is_finite()));
 }
+
+/// A chart is handed its columns the first time and then only when they differ: the same log
+/// again is no change, a new row, another log of the same length and the ghost's rows are;
+/// gaps (NaN) compare equal to themselves.
+#[test]
+fn columns_are_shown_again_only_when_they_change() {
+    let mut lab = moved_lab(0.5);
+    let kinds = SCARA;
+    let (spec, mut columns) = filled(Chart::Position, lab.session().log(), &kinds);
+    let mut shown = Shown::default();
+    assert!(shown.changed(&columns), "the first columns were not shown");
+    columns.fill(&spec, lab.session().log(), &kinds);
+    assert!(!shown.changed(&columns), "the same log again");
+    lab.advance(0.1).unwrap();
+    columns.fill(&spec, lab.session().log(), &kinds);
+    assert!(shown.changed(&columns), "new rows");
+    assert!(!shown.changed(&columns));
+
+    // The same number of rows from another run (the lab holding its start, no DK).
+    let rows = columns.rows();
+    let mut other = Lab::new();
+    other.advance(0.6).unwrap();
+    columns.fill(&spec, other.session().log(), &kinds);
+    assert_eq!(columns.rows(), rows, "the runs differ in length");
+    assert!(shown.changed(&columns), "another log of the same length");
+
+    // A ghost's rows (the error chart's dashed series) are part of what is shown.
+    let (errors, mut e) = filled(Chart::Error, other.session().log(), &kinds);
+    let mut shown_e = Shown::default();
+    assert!(shown_e.changed(&e));
+    let ghost = lab.session().log();
+    e.fill_ghost(&errors, Some((ghost, 0.0)), &kinds);
+    assert!(shown_e.changed(&e), "the ghost's rows");
+    e.fill(&errors, other.session().log(), &kinds);
+    e.fill_ghost(&errors, Some((ghost, 0.0)), &kinds);
+    assert!(!shown_e.changed(&e), "the same ghost again");
+
+    // Missing joints are gaps (NaN): the same gaps again are no change.
+    let four = [SCARA[0], SCARA[1], SCARA[2], JointKind::Revolute];
+    let (spec4, mut gapped) = filled(Chart::Torque, lab.session().log(), &four);
+    assert!(gapped.has_gaps());
+    let mut shown4 = Shown::default();
+    assert!(shown4.changed(&gapped));
+    gapped.fill(&spec4, lab.session().log(), &four);
+    assert!(!shown4.changed(&gapped), "gaps compared as not equal");
+}

@@ -22,7 +22,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::Document;
 
-use crate::chart_data::{ChartSpec, Columns, VISIBLE_SAMPLES};
+use crate::chart_data::{ChartSpec, Columns, Shown, VISIBLE_SAMPLES};
 use crate::ids::{Chart, Output};
 use crate::{bundle, dom};
 
@@ -38,6 +38,7 @@ pub const OBJECT_URL_LIFE_MS: i32 = 40_000;
 struct Live {
     spec: ChartSpec,
     columns: Columns,
+    shown: Shown,
     buffer: Float64Array,
     handle: JsValue,
     set_data: Function,
@@ -131,6 +132,7 @@ async fn load(document: &Document, kinds: &[JointKind]) -> Result<State, String>
         charts.push(Live {
             spec,
             columns,
+            shown: Shown::default(),
             buffer,
             handle,
             set_data,
@@ -212,6 +214,9 @@ impl Live {
     fn update(&mut self, log: &Log, ghost: Option<(&Log, f64)>, kinds: &[JointKind]) {
         self.columns.fill(&self.spec, log, kinds);
         self.columns.fill_ghost(&self.spec, ghost, kinds);
+        if !self.shown.changed(&self.columns) {
+            return;
+        }
         let values = self.columns.as_slice();
         if values.len() > self.buffer.length() as usize {
             self.buffer = Float64Array::new_with_length(values.len() as u32);

@@ -2,7 +2,7 @@
 //! texture and reconfigure when it is outdated or lost), the renderer and the scene it draws.
 
 use idlab_core::lab::Lab;
-use idlab_render::{wgpu, Renderer, Viewport};
+use idlab_render::{wgpu, FrameKey, Renderer, Viewport};
 use web_sys::HtmlCanvasElement;
 
 use crate::dom;
@@ -59,6 +59,8 @@ pub struct View {
     pub scene: Scene,
     max_dim: u32,
     presented: u64,
+    /// What the picture on the canvas shows: a frame that matches it is not drawn again.
+    on_screen: FrameKey,
 }
 
 impl View {
@@ -98,6 +100,7 @@ impl View {
             scene,
             max_dim,
             presented: 0,
+            on_screen: FrameKey::default(),
         })
     }
 
@@ -129,21 +132,31 @@ impl View {
     }
 
     /// Draws `lab` as it is now: the scene follows it, the surface follows the canvas's size,
-    /// and the first frame presented is marked on `<body data-first-frame-ms>`.
+    /// and the first frame presented is marked on `<body data-first-frame-ms>`. A frame that
+    /// shows what the canvas already shows (a paused lab under a still camera, at the same
+    /// size) is not drawn: an idle page leaves the GPU idle (on a machine drawing in software,
+    /// the cores to the lab's work).
     pub fn paint(&mut self, lab: &Lab) {
         self.scene.sync(lab);
         let (w, h) = self.wanted_size();
         if self.surface.resize(&self.device, w, h) {
             self.renderer.resize(w, h);
+            self.on_screen.clear();
+        }
+        let frame = self.scene.frame();
+        if self.on_screen.matches(&frame) {
+            return;
         }
         let Some(texture) = self.surface.acquire(&self.device) else {
+            self.on_screen.clear();
             return;
         };
         let target = texture
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        self.renderer.render(&target, &self.scene.frame());
+        self.renderer.render(&target, &frame);
         self.queue.present(texture);
+        self.on_screen.set(&frame);
         self.presented += 1;
         if self.presented == 1 {
             mark_first_frame();

@@ -75,6 +75,51 @@ async fn the_loop_draws_and_refreshes_until_destroyed_on_webgpu() {
     the_loop_draws_and_refreshes_until_destroyed(Want::WebGpu, Backend::WebGpu).await;
 }
 
+/// A paused lab under a still camera is drawn once, not on every frame (the loop goes on
+/// handling frames); a camera move, the DH frames and a resized canvas are each drawn once.
+async fn an_idle_view_is_drawn_only_when_it_changes(want: Want) {
+    let m = mounted();
+    let canvas = sized_canvas();
+    let page = m.page.clone();
+    page.borrow_mut().running = false;
+    let app = App::start(m, &document(), want).await;
+    sleep_ms(300).await;
+    let drawn = app.frames();
+    assert!(drawn >= 1.0, "no frame presented");
+    let handled = page.borrow().frames.frames();
+    sleep_ms(300).await;
+    assert!(page.borrow().frames.frames() > handled, "the loop stopped");
+    assert_eq!(app.frames(), drawn, "a still view was drawn again");
+
+    let camera = page.borrow().camera;
+    page.borrow_mut().camera_request = Some(idlab_render::Camera {
+        yaw_rad: camera.yaw_rad + 0.3,
+        ..camera
+    });
+    sleep_ms(300).await;
+    assert_eq!(app.frames(), drawn + 1.0, "the camera move");
+    toggle(Control::DhFrames, true);
+    sleep_ms(300).await;
+    assert_eq!(app.frames(), drawn + 2.0, "the DH frames");
+    canvas
+        .style()
+        .set_property("width", "500px")
+        .expect("a style");
+    sleep_ms(300).await;
+    assert_eq!(app.frames(), drawn + 3.0, "the resized canvas");
+    drop(app);
+}
+
+#[wasm_bindgen_test]
+async fn an_idle_view_is_drawn_only_when_it_changes_on_webgl2() {
+    an_idle_view_is_drawn_only_when_it_changes(Want::WebGl2).await;
+}
+
+#[wasm_bindgen_test]
+async fn an_idle_view_is_drawn_only_when_it_changes_on_webgpu() {
+    an_idle_view_is_drawn_only_when_it_changes(Want::WebGpu).await;
+}
+
 /// Without a canvas to draw on, the same loop runs the sheet, and the banner says why.
 #[wasm_bindgen_test]
 async fn without_a_view_the_same_loop_runs_the_sheet() {
