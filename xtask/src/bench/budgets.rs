@@ -22,8 +22,11 @@ pub struct PageBudgets {
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
     /// Physics steps per second on the native bench's lab run ([`LAB_RUN`]): median and best
-    /// of [`LAB_RUN_BATCHES`] `idlab.step(4)` calls.
+    /// of [`LAB_RUN_BATCHES`] `idlab.step(LAB_RUN_BATCH_S)` calls.
     pub lab_run_steps_per_s: [f64; 2],
+    /// ms of one `idlab.step(0)` on that run: what every `idlab.step` call costs beside its
+    /// steps (the sheet's, the script's, the guide's and the ghost's panels refreshed once).
+    pub call_ms: f64,
 }
 
 /// The native bench's lab row (`cargo bench -p idlab-core --bench dynamics -- lab`, computed
@@ -32,15 +35,37 @@ pub struct PageBudgets {
 /// page the plant stands on RotUp's hinge, as every lab run does.
 pub const LAB_RUN: &str = r#"{"robot":"scara-horizontal","controller":{"kind":"computed-torque","wn":[5,5,5]},"reference":{"circle":{"center":[0.6,0.2],"z":-0.075,"radius":0.15,"period_s":4}},"q0":[0.3,-0.6,0.075],"duration_s":600}"#;
 
-/// Timed `idlab.step(4)` calls on [`LAB_RUN`] (after 2 s that settle it onto the circle).
-const LAB_RUN_BATCHES: usize = 7;
+/// Timed `idlab.step(LAB_RUN_BATCH_S)` calls on [`LAB_RUN`], after [`LAB_RUN_SETTLE_S`] and
+/// [`LAB_RUN_QUIET_MS`].
+const LAB_RUN_BATCHES: usize = 25;
+
+/// Simulated seconds per timed call: 20,000 steps, about 20 ms at 1 M steps/s, so that the
+/// page's clock (0.1 ms steps in Chromium without cross-origin isolation) and the call's own
+/// cost (the panels' refresh, [`PageBudgets::call_ms`]) are each about 1 % of a batch or less.
+/// With 4 s calls (the first version) both were several percent.
+const LAB_RUN_BATCH_S: f64 = 20.0;
+
+/// Simulated seconds before the timed calls: the arm onto the circle, the engine's code for
+/// the run compiled by its optimizing tier. With the batches this stays inside the run's 600 s.
+const LAB_RUN_SETTLE_S: f64 = 30.0;
+const _: () = assert!(LAB_RUN_SETTLE_S + LAB_RUN_BATCHES as f64 * LAB_RUN_BATCH_S < 600.0);
+
+/// Real ms the paused page is left before the timed calls: it draws the loaded lab once and
+/// then nothing (the view and the charts draw only what changed), so that the GPU's work on
+/// what it drew before (SwiftShader's threads, on the machine's other core in this browser)
+/// is done. Work on the other core slows the step by up to 2x here (README "The step in the
+/// browser"): the lab run is timed before the frames of the moving arm, whose drawing
+/// outlasted a 1 s wait on WebGL2.
+const LAB_RUN_QUIET_MS: u32 = 2000;
 
 /// Frames the frame-time measurement waits for.
 const MEASURED_FRAMES: usize = 120;
 
-/// Measures the page on `backend`: first frame, the page's own animation-frame callback
-/// (timed by wrapping `window.requestAnimationFrame`, which the page calls every frame) over
-/// [`MEASURED_FRAMES`] frames, then `idlab.step(20)` and `idlab.stepsPerSecond()`.
+/// Measures the page on `backend`: first frame, `idlab.step(20)` and `idlab.stepsPerSecond()`
+/// on the page as it opens, the lab run's steps per second (paused, [`LAB_RUN`]), then the
+/// page's own animation-frame callback (timed by wrapping `window.requestAnimationFrame`,
+/// which the page calls every frame) over [`MEASURED_FRAMES`] frames of that run going at 1x
+/// (the arm moves, so every frame is drawn: a still arm is not drawn again).
 pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
     let browser = Browser::start()?;
     browser.open(&format!("?backend={backend}"))?;
@@ -60,8 +85,35 @@ pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
             return Err(());
         }
     };
+    let steps = browser.run(
+        "const t0 = performance.now(); idlab.step(20); const ms = performance.now() - t0; \
+         return [idlab.stepsPerSecond(), 20000 / ms].join('|');",
+    )?;
+    let s: Vec<f64> = steps.split('|').filter_map(|x| x.parse().ok()).collect();
+    if s.len() != 2 {
+        eprintln!("xtask: bench: unexpected step measurement `{steps}`");
+        return Err(());
+    }
+    let lab_run = browser.run_async(&format!(
+        "const done = arguments[arguments.length - 1]; \
+         idlab.setRunning(false); idlab.loadScenario({LAB_RUN}); idlab.step({LAB_RUN_SETTLE_S}); \
+         setTimeout(() => {{ const r = []; \
+         for (let i = 0; i < {LAB_RUN_BATCHES}; i++) {{ const t0 = performance.now(); \
+         idlab.step({LAB_RUN_BATCH_S}); r.push({LAB_RUN_BATCH_S} * 1000 / ((performance.now() - t0) / 1000)); }} \
+         const calls = 50, t0 = performance.now(); \
+         for (let i = 0; i < calls; i++) idlab.step(0); \
+         const call = (performance.now() - t0) / calls; \
+         r.sort((a, b) => a - b); done([r[r.length >> 1], r[r.length - 1], call].join('|')); }}, {LAB_RUN_QUIET_MS});"
+    ))?;
+    let l: Vec<f64> = lab_run.split('|').filter_map(|x| x.parse().ok()).collect();
+    if l.len() != 3 {
+        eprintln!("xtask: bench: unexpected lab-run measurement `{lab_run}`");
+        return Err(());
+    }
     let frames_script = format!(
         r#"const done = arguments[arguments.length - 1];
+idlab.loadScenario({LAB_RUN});
+idlab.setRunning(true);
 const n = {MEASURED_FRAMES};
 const original = window.requestAnimationFrame;
 const busy = [], gaps = [];
@@ -100,28 +152,9 @@ const started = performance.now();
         eprintln!("xtask: bench: unexpected frame measurement `{frames}`");
         return Err(());
     }
-    let steps = browser.run(
-        "const t0 = performance.now(); idlab.step(20); const ms = performance.now() - t0; \
-         return [idlab.stepsPerSecond(), 20000 / ms].join('|');",
-    )?;
-    let s: Vec<f64> = steps.split('|').filter_map(|x| x.parse().ok()).collect();
-    if s.len() != 2 {
-        eprintln!("xtask: bench: unexpected step measurement `{steps}`");
-        return Err(());
-    }
-    let lab_run = browser.run(&format!(
-        "idlab.setRunning(false); idlab.loadScenario({LAB_RUN}); idlab.step(2); const r = []; \
-         for (let i = 0; i < {LAB_RUN_BATCHES}; i++) {{ const t0 = performance.now(); idlab.step(4); \
-         r.push(4000 / ((performance.now() - t0) / 1000)); }} r.sort((a, b) => a - b); \
-         return [r[r.length >> 1], r[r.length - 1]].join('|');"
-    ))?;
-    let l: Vec<f64> = lab_run.split('|').filter_map(|x| x.parse().ok()).collect();
-    if l.len() != 2 {
-        eprintln!("xtask: bench: unexpected lab-run measurement `{lab_run}`");
-        return Err(());
-    }
     Ok(PageBudgets {
         lab_run_steps_per_s: [l[0], l[1]],
+        call_ms: l[2],
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -154,7 +187,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     if json {
         for (b, m) in backends.iter().zip(&measured) {
             println!(
-                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0}}}",
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3}}}",
                 gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
                 m.first_frame_ms,
                 m.frame_interval_ms,
@@ -162,7 +195,8 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
                 m.steps_per_second,
                 m.step_speed,
                 m.lab_run_steps_per_s[0],
-                m.lab_run_steps_per_s[1]
+                m.lab_run_steps_per_s[1],
+                m.call_ms
             );
         }
         println!(
@@ -297,6 +331,11 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         },
         "native bench's run",
     );
+    row(
+        "idlab.step(0) on that run",
+        &|m| format!("{:.2} ms", m.call_ms),
+        "a call's cost beside its steps",
+    );
     rows.push((
         "script control() call (1 ms)".into(),
         format!("{:.1} us", script.call_us),
@@ -326,7 +365,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         );
     };
     println!();
-    println!("page budgets (headless Chromium, SwiftShader; {MEASURED_FRAMES} frames at the lab's start, running at 1x)");
+    println!("page budgets (headless Chromium, SwiftShader; {MEASURED_FRAMES} frames of the lab run at 1x, drawn as the arm moves)");
     line(["budget", "WebGL2", "WebGPU", "aim"]);
     line([
         "-".repeat(30).as_str(),
