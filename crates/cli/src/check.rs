@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use clap::Args;
+use idlab_script::check::measure::short_with_unit;
 use idlab_script::check::{all_passed, run_guide_with, CheckResult, GuideScripts, Source};
 use idlab_script::guide::Guide;
 use serde::Serialize;
@@ -67,27 +68,6 @@ fn read(flag: &str, file: &str) -> Result<String, InputError> {
         .map_err(|e| InputError(format!("{flag} {file}: cannot read the file: {e}")))
 }
 
-/// A number with about three significant digits.
-fn num(x: f64) -> String {
-    let a = x.abs();
-    if a < 1e-9 {
-        return String::from("0");
-    }
-    if !(1e-3..1e4).contains(&a) {
-        return format!("{x:.2e}");
-    }
-    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-    format!("{x:.decimals$}")
-}
-
-fn with_unit(x: f64, unit: &str) -> String {
-    if unit.is_empty() {
-        num(x)
-    } else {
-        format!("{} {unit}", num(x))
-    }
-}
-
 fn markdown(script: &str, gravity: Option<&str>, results: &[CheckResult]) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# idlab check: {script}\n");
@@ -98,7 +78,7 @@ fn markdown(script: &str, gravity: Option<&str>, results: &[CheckResult]) -> Str
     for r in results {
         let measured = r
             .measured
-            .map_or_else(|| String::from("-"), |m| with_unit(m, r.unit));
+            .map_or_else(|| String::from("-"), |m| short_with_unit(m, r.unit));
         let _ = writeln!(
             out,
             "| {} | {} | {} | {} {} | {} | {} |",
@@ -106,7 +86,7 @@ fn markdown(script: &str, gravity: Option<&str>, results: &[CheckResult]) -> Str
             r.name.replace('|', "\\|"),
             measured,
             r.comparison.symbol(),
-            with_unit(r.threshold, r.unit),
+            short_with_unit(r.threshold, r.unit),
             if r.passed { "pass" } else { "FAIL" },
             r.note.replace('|', "\\|"),
         );

@@ -12,7 +12,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use idlab_script::check::measure::short;
+use idlab_script::check::measure::short_with_unit;
 use idlab_script::guide::Guide;
 use wasm_bindgen::JsCast;
 use web_sys::{Document, Element, HtmlInputElement};
@@ -109,14 +109,6 @@ fn child(document: &Document, tag: &str, parent: &Element, text: &str) -> Option
     Some(el)
 }
 
-fn with_unit(x: f64, unit: &str) -> String {
-    if unit.is_empty() {
-        short(x)
-    } else {
-        format!("{} {unit}", short(x))
-    }
-}
-
 /// Redraws the panel when the guide's state changed since it was last shown, and saves the
 /// progress then.
 pub fn show(document: &Document, page: &Page) {
@@ -196,13 +188,13 @@ pub fn show(document: &Document, page: &Page) {
         child(document, "td", &tr, &name);
         let value = state
             .value
-            .map_or_else(|| String::from("-"), |v| with_unit(v, m.unit));
+            .map_or_else(|| String::from("-"), |v| short_with_unit(v, m.unit));
         if let Some(td) = child(document, "td", &tr, &value) {
             dom::set_attribute(&td, "class", Some("guide-value"));
         }
         let threshold = state.threshold.map_or_else(
             || String::from("(the PIDs' run)"),
-            |t| format!("{} {}", m.comparison.symbol(), with_unit(t, m.unit)),
+            |t| format!("{} {}", m.comparison.symbol(), short_with_unit(t, m.unit)),
         );
         if let Some(td) = child(document, "td", &tr, &threshold) {
             dom::set_attribute(&td, "class", Some("guide-threshold"));

@@ -49,6 +49,16 @@ pub fn short(x: f64) -> String {
     format!("{x:.decimals$}")
 }
 
+/// [`short`] followed by `unit` (none when it is empty): a check's reading and threshold as
+/// the page's guide panel and `idlab check` show them.
+pub fn short_with_unit(x: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        short(x)
+    } else {
+        format!("{} {unit}", short(x))
+    }
+}
+
 /// One logged control sample, its time taken from the start of the run it belongs to.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
@@ -188,4 +198,33 @@ pub fn ratios_note(t_s: f64, ratios: &[f64]) -> String {
         .map(|(k, r)| format!("joint {}: {}", k + 1, short(*r)))
         .collect();
     format!("e({t_s} s)/e(0): {}", shown.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three significant digits in plain notation within [1e-3, 1e4), scientific outside,
+    /// round-off as 0, and a number that is not finite as itself; the unit after a space.
+    #[test]
+    fn short_numbers_keep_three_significant_digits() {
+        for (x, text) in [
+            (0.0, "0"),
+            (-4e-10, "0"),
+            (5e-4, "5.00e-4"),
+            (-0.0012345, "-0.00123"),
+            (0.5, "0.500"),
+            (1.0, "1.00"),
+            (12.345, "12.3"),
+            (-123.45, "-123"),
+            (9999.0, "9999"),
+            (12345.0, "1.23e4"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ] {
+            assert_eq!(short(x), text, "{x}");
+        }
+        assert_eq!(short_with_unit(0.0125, "rad"), "0.0125 rad");
+        assert_eq!(short_with_unit(2.0, ""), "2.00");
+    }
 }
