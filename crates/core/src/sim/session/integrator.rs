@@ -214,11 +214,22 @@ impl Session {
             &mut b.drive[..n],
         );
         // Classical RK4 on (q, qd) with the command held over the step.
-        // Four calls, not a loop: each stage's branches and indices fold.
-        self.stage(len, 0, &mut b).map_err(wrap)?;
-        self.stage(len, 1, &mut b).map_err(wrap)?;
-        self.stage(len, 2, &mut b).map_err(wrap)?;
-        self.stage(len, 3, &mut b).map_err(wrap)?;
+        // Natively four calls, not a loop: each stage's branches and indices fold (the lab
+        // step 7 % faster). In the page's wasm one copy of the stage in a loop instead of
+        // four: the page 6.6 KB smaller gzipped, 2.3x fewer instruction-cache misses per step
+        // in V8 and no slower (README "The step in the browser"). The same operations either
+        // way, so the same results to the bit.
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.stage(len, 0, &mut b).map_err(wrap)?;
+            self.stage(len, 1, &mut b).map_err(wrap)?;
+            self.stage(len, 2, &mut b).map_err(wrap)?;
+            self.stage(len, 3, &mut b).map_err(wrap)?;
+        }
+        #[cfg(target_arch = "wasm32")]
+        for stage in 0..4 {
+            self.stage(len, stage, &mut b).map_err(wrap)?;
+        }
         let (kv, ka) = (&b.k_v, &b.k_a);
         let (q, qd) = (&mut self.q[..n], &mut self.qd[..n]);
         let (v0, v1, v2, v3) = (&kv[0][..n], &kv[1][..n], &kv[2][..n], &kv[3][..n]);
