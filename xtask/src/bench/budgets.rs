@@ -1,6 +1,7 @@
 //! The page's budgets: a release `dist/` in headless Chromium, its wasm size, first frame,
 //! frame time and steps per second.
 
+use super::lab_run::{self, LabRun, LAB_RUN, QUIET_PROBE};
 use super::script::measure_script;
 use crate::page::{all_sizes, build, dist, page_total, wasm_sizes};
 use crate::webdriver::{Browser, PageStart};
@@ -21,42 +22,9 @@ pub struct PageBudgets {
     pub steps_per_second: f64,
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
-    /// Physics steps per second on the native bench's lab run ([`LAB_RUN`]): median and best
-    /// of [`LAB_RUN_BATCHES`] `idlab.step(LAB_RUN_BATCH_S)` calls.
-    pub lab_run_steps_per_s: [f64; 2],
-    /// ms of one `idlab.step(0)` on that run: what every `idlab.step` call costs beside its
-    /// steps (the sheet's, the script's, the guide's and the ghost's panels refreshed once).
-    pub call_ms: f64,
+    /// The native bench's lab run, in batches, with the host's state beside them.
+    pub lab_run: LabRun,
 }
-
-/// The native bench's lab row (`cargo bench -p idlab-core --bench dynamics -- lab`, computed
-/// torque): the horizontal SCARA on SimTwo's plant (friction on), computed torque at wn 5 and
-/// 40 ms, the pen down on a circle from (0.3, -0.6, 0.075), 1 ms steps, as a scenario. In the
-/// page the plant stands on RotUp's hinge, as every lab run does.
-pub const LAB_RUN: &str = r#"{"robot":"scara-horizontal","controller":{"kind":"computed-torque","wn":[5,5,5]},"reference":{"circle":{"center":[0.6,0.2],"z":-0.075,"radius":0.15,"period_s":4}},"q0":[0.3,-0.6,0.075],"duration_s":600}"#;
-
-/// Timed `idlab.step(LAB_RUN_BATCH_S)` calls on [`LAB_RUN`], after [`LAB_RUN_SETTLE_S`] and
-/// [`LAB_RUN_QUIET_MS`].
-const LAB_RUN_BATCHES: usize = 25;
-
-/// Simulated seconds per timed call: 20,000 steps, about 20 ms at 1 M steps/s, so that the
-/// page's clock (0.1 ms steps in Chromium without cross-origin isolation) and the call's own
-/// cost (the panels' refresh, [`PageBudgets::call_ms`]) are each about 1 % of a batch or less.
-/// With 4 s calls (the first version) both were several percent.
-const LAB_RUN_BATCH_S: f64 = 20.0;
-
-/// Simulated seconds before the timed calls: the arm onto the circle, the engine's code for
-/// the run compiled by its optimizing tier. With the batches this stays inside the run's 600 s.
-const LAB_RUN_SETTLE_S: f64 = 30.0;
-const _: () = assert!(LAB_RUN_SETTLE_S + LAB_RUN_BATCHES as f64 * LAB_RUN_BATCH_S < 600.0);
-
-/// Real ms the paused page is left before the timed calls: it draws the loaded lab once and
-/// then nothing (the view and the charts draw only what changed), so that the GPU's work on
-/// what it drew before (SwiftShader's threads, on the machine's other core in this browser)
-/// is done. Work on the other core slows the step by up to 2x here (README "The step in the
-/// browser"): the lab run is timed before the frames of the moving arm, whose drawing
-/// outlasted a 1 s wait on WebGL2.
-const LAB_RUN_QUIET_MS: u32 = 2000;
 
 /// Frames the frame-time measurement waits for.
 const MEASURED_FRAMES: usize = 120;
@@ -94,22 +62,7 @@ pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
         eprintln!("xtask: bench: unexpected step measurement `{steps}`");
         return Err(());
     }
-    let lab_run = browser.run_async(&format!(
-        "const done = arguments[arguments.length - 1]; \
-         idlab.setRunning(false); idlab.loadScenario({LAB_RUN}); idlab.step({LAB_RUN_SETTLE_S}); \
-         setTimeout(() => {{ const r = []; \
-         for (let i = 0; i < {LAB_RUN_BATCHES}; i++) {{ const t0 = performance.now(); \
-         idlab.step({LAB_RUN_BATCH_S}); r.push({LAB_RUN_BATCH_S} * 1000 / ((performance.now() - t0) / 1000)); }} \
-         const calls = 50, t0 = performance.now(); \
-         for (let i = 0; i < calls; i++) idlab.step(0); \
-         const call = (performance.now() - t0) / calls; \
-         r.sort((a, b) => a - b); done([r[r.length >> 1], r[r.length - 1], call].join('|')); }}, {LAB_RUN_QUIET_MS});"
-    ))?;
-    let l: Vec<f64> = lab_run.split('|').filter_map(|x| x.parse().ok()).collect();
-    if l.len() != 3 {
-        eprintln!("xtask: bench: unexpected lab-run measurement `{lab_run}`");
-        return Err(());
-    }
+    let lab_run = lab_run::measure(&browser)?;
     let frames_script = format!(
         r#"const done = arguments[arguments.length - 1];
 idlab.loadScenario({LAB_RUN});
@@ -153,8 +106,7 @@ const started = performance.now();
         return Err(());
     }
     Ok(PageBudgets {
-        lab_run_steps_per_s: [l[0], l[1]],
-        call_ms: l[2],
+        lab_run,
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -187,16 +139,22 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     if json {
         for (b, m) in backends.iter().zip(&measured) {
             println!(
-                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3}}}",
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3},\"lab_run_probe_pct\":{:.0},\"lab_run_probe_min_pct\":{:.0},\"lab_run_quiet_batches\":{},\"lab_run_quiet_steps_per_s\":{}}}",
                 gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
                 m.first_frame_ms,
                 m.frame_interval_ms,
                 m.frame_ms[0],
                 m.steps_per_second,
                 m.step_speed,
-                m.lab_run_steps_per_s[0],
-                m.lab_run_steps_per_s[1],
-                m.call_ms
+                m.lab_run.steps_per_s[0],
+                m.lab_run.steps_per_s[1],
+                m.lab_run.call_ms,
+                m.lab_run.probe_pct[0],
+                m.lab_run.probe_pct[1],
+                m.lab_run.quiet_batches,
+                m.lab_run
+                    .quiet_steps_per_s
+                    .map_or_else(|| "null".to_string(), |v| format!("{v:.0}"))
             );
         }
         println!(
@@ -325,15 +283,39 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         &|m| {
             format!(
                 "{:.0} / {:.0} k",
-                m.lab_run_steps_per_s[0] / 1000.0,
-                m.lab_run_steps_per_s[1] / 1000.0
+                m.lab_run.steps_per_s[0] / 1000.0,
+                m.lab_run.steps_per_s[1] / 1000.0
             )
         },
         "native bench's run",
     );
     row(
+        "host probe beside it, median / min",
+        &|m| {
+            format!(
+                "{:.0} / {:.0} %",
+                m.lab_run.probe_pct[0], m.lab_run.probe_pct[1]
+            )
+        },
+        "of its best: 100 = quiet",
+    );
+    let quiet_aim = format!("batches, probe >= {:.0} %", 100.0 * QUIET_PROBE);
+    row(
+        "lab run on a quiet host, median",
+        &|m| match m.lab_run.quiet_steps_per_s {
+            Some(v) => format!(
+                "{:.0} k ({} of {})",
+                v / 1000.0,
+                m.lab_run.quiet_batches,
+                m.lab_run.batches
+            ),
+            None => "none quiet".to_string(),
+        },
+        &quiet_aim,
+    );
+    row(
         "idlab.step(0) on that run",
-        &|m| format!("{:.2} ms", m.call_ms),
+        &|m| format!("{:.2} ms", m.lab_run.call_ms),
         "a call's cost beside its steps",
     );
     rows.push((

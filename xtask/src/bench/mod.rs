@@ -2,6 +2,7 @@
 //! Chromium.
 
 mod budgets;
+mod lab_run;
 mod peer;
 mod script;
 
