@@ -287,13 +287,11 @@ pub struct Shown {
 impl Shown {
     /// True if `columns` differ from those last kept (always before the first), bit for bit
     /// (a gap's NaN equals itself), and keeps them (in its own buffer: no allocation once it
-    /// is big enough).
+    /// is big enough). The rows and series fix the values' length, and the values the gaps.
     pub fn changed(&mut self, columns: &Columns) -> bool {
         if let Some(last) = &self.last {
             let same = last.rows == columns.rows
                 && last.series == columns.series
-                && last.gaps == columns.gaps
-                && last.values.len() == columns.values.len()
                 && last
                     .values
                     .iter()
