@@ -43,6 +43,9 @@ pub fn build() -> Result<(), ()> {
         .args(["build", "--release", "--public-url", "./"])
         .current_dir(root())
         .env("PATH", path_with_binaryen())
+        // Trunk's log on stderr with xtask's own, so that `bench --page --json` prints JSON
+        // alone on stdout.
+        .stdout(std::process::Stdio::from(std::io::stderr()))
         .status();
     match status {
         Ok(s) if s.success() => {}

@@ -1,7 +1,7 @@
 //! The page's budgets: a release `dist/` in headless Chromium, its wasm size, first frame,
 //! frame time and steps per second.
 
-use super::lab_run::{self, LabRun, LAB_RUN, QUIET_PROBE};
+use super::lab_run::{self, Batches, LabRun, LAB_RUN, QUIET_PROBE};
 use super::script::measure_script;
 use crate::page::{all_sizes, build, dist, page_total, wasm_sizes};
 use crate::webdriver::{Browser, PageStart};
@@ -22,8 +22,11 @@ pub struct PageBudgets {
     pub steps_per_second: f64,
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
-    /// The native bench's lab run, in batches, with the host's state beside them.
-    pub lab_run: LabRun,
+    /// The native bench's lab run, in batches, with the host's probe beside them.
+    pub lab_run: Batches,
+    /// What they give, the host judged against the bench's fastest probe (set by
+    /// [`bench_page`] once every backend is measured).
+    pub run: LabRun,
 }
 
 /// Frames the frame-time measurement waits for.
@@ -107,6 +110,7 @@ const started = performance.now();
     }
     Ok(PageBudgets {
         lab_run,
+        run: LabRun::default(),
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -134,25 +138,34 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         eprintln!("xtask: bench: measuring the page on {b}");
         measured.push(measure_page(b)?);
     }
+    // A quiet host is the fastest probe of either backend's run.
+    let quiet_ms = measured
+        .iter()
+        .map(|m| m.lab_run.fastest_probe_ms())
+        .fold(f64::INFINITY, f64::min);
+    for m in &mut measured {
+        m.run = LabRun::of(&m.lab_run, quiet_ms);
+    }
     eprintln!("xtask: bench: timing the shipped computed-torque script in the page");
     let script = measure_script()?;
     if json {
         for (b, m) in backends.iter().zip(&measured) {
             println!(
-                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3},\"lab_run_probe_pct\":{:.0},\"lab_run_probe_min_pct\":{:.0},\"lab_run_quiet_batches\":{},\"lab_run_quiet_steps_per_s\":{}}}",
+                "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3},\"lab_run_probe_best_ms\":{:.1},\"lab_run_probe_pct\":{:.0},\"lab_run_probe_min_pct\":{:.0},\"lab_run_quiet_batches\":{},\"lab_run_quiet_steps_per_s\":{}}}",
                 gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
                 m.first_frame_ms,
                 m.frame_interval_ms,
                 m.frame_ms[0],
                 m.steps_per_second,
                 m.step_speed,
-                m.lab_run.steps_per_s[0],
-                m.lab_run.steps_per_s[1],
+                m.run.steps_per_s[0],
+                m.run.steps_per_s[1],
                 m.lab_run.call_ms,
-                m.lab_run.probe_pct[0],
-                m.lab_run.probe_pct[1],
-                m.lab_run.quiet_batches,
-                m.lab_run
+                m.run.probe_best_ms,
+                m.run.probe_pct[0],
+                m.run.probe_pct[1],
+                m.run.quiet_batches,
+                m.run
                     .quiet_steps_per_s
                     .map_or_else(|| "null".to_string(), |v| format!("{v:.0}"))
             );
@@ -283,31 +296,31 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         &|m| {
             format!(
                 "{:.0} / {:.0} k",
-                m.lab_run.steps_per_s[0] / 1000.0,
-                m.lab_run.steps_per_s[1] / 1000.0
+                m.run.steps_per_s[0] / 1000.0,
+                m.run.steps_per_s[1] / 1000.0
             )
         },
         "native bench's run",
     );
     row(
-        "host probe beside it, median / min",
+        "host probe: best; median / min",
         &|m| {
             format!(
-                "{:.0} / {:.0} %",
-                m.lab_run.probe_pct[0], m.lab_run.probe_pct[1]
+                "{:.1} ms; {:.0} / {:.0} %",
+                m.run.probe_best_ms, m.run.probe_pct[0], m.run.probe_pct[1]
             )
         },
-        "of its best: 100 = quiet",
+        "of the bench's best: 100 = quiet",
     );
     let quiet_aim = format!("batches, probe >= {:.0} %", 100.0 * QUIET_PROBE);
     row(
         "lab run on a quiet host, median",
-        &|m| match m.lab_run.quiet_steps_per_s {
+        &|m| match m.run.quiet_steps_per_s {
             Some(v) => format!(
                 "{:.0} k ({} of {})",
                 v / 1000.0,
-                m.lab_run.quiet_batches,
-                m.lab_run.batches
+                m.run.quiet_batches,
+                m.run.batches
             ),
             None => "none quiet".to_string(),
         },

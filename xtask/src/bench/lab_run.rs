@@ -45,16 +45,45 @@ const LAB_RUN_QUIET_MS: u32 = 2000;
 /// 37-60 % beside 0.52-0.65 M.
 pub const QUIET_PROBE: f64 = 0.75;
 
-/// Steps per second of a lab run's batches, and the host's state during them.
+/// A lab run as the page timed it: each batch's steps per second and the probe's ms before
+/// the first batch, between each two and after the last (one more than the batches).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Batches {
+    steps_per_s: Vec<f64>,
+    probe_ms: Vec<f64>,
+    /// ms of one `idlab.step(0)` on that run: what every `idlab.step` call costs beside its
+    /// steps (the sheet's, the script's, the guide's and the ghost's panels refreshed once).
+    pub call_ms: f64,
+}
+
+impl Batches {
+    /// `None` unless both lists are there, in those numbers, finite and positive.
+    pub fn new(steps_per_s: Vec<f64>, probe_ms: Vec<f64>, call_ms: f64) -> Option<Batches> {
+        let good = |v: &[f64]| !v.is_empty() && v.iter().all(|x| x.is_finite() && *x > 0.0);
+        let fits = good(&steps_per_s) && good(&probe_ms) && probe_ms.len() == steps_per_s.len() + 1;
+        fits.then_some(Batches {
+            steps_per_s,
+            probe_ms,
+            call_ms,
+        })
+    }
+
+    /// The probe's fastest time in the run, ms.
+    pub fn fastest_probe_ms(&self) -> f64 {
+        self.probe_ms.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// A lab run's steps per second, and the host's state during it.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LabRun {
     /// Median and best of every batch.
     pub steps_per_s: [f64; 2],
-    /// ms of one `idlab.step(0)` on that run: what every `idlab.step` call costs beside its
-    /// steps (the sheet's, the script's, the guide's and the ghost's panels refreshed once).
-    pub call_ms: f64,
-    /// The probe's speed beside each batch as a share of its best in the run, %: median and
-    /// least over the batches.
+    /// The probe's fastest time in the run, ms: 6.5-7.0 ms here on a quiet host, from run to
+    /// run; longer when the host was busy through the whole run.
+    pub probe_best_ms: f64,
+    /// The probe's speed beside each batch as a share of the quiet host's (the fastest probe
+    /// of the whole bench), %: median and least over the batches.
     pub probe_pct: [f64; 2],
     /// Batches timed.
     pub batches: usize,
@@ -65,37 +94,36 @@ pub struct LabRun {
 }
 
 impl LabRun {
-    /// The run from each batch's steps per second and the probe's ms before the first batch,
-    /// between each two and after the last (one more than the batches); `None` unless both
-    /// are there, in those numbers, finite and positive.
-    pub fn from_batches(steps_per_s: &[f64], probe_ms: &[f64], call_ms: f64) -> Option<LabRun> {
-        let good = |v: &[f64]| !v.is_empty() && v.iter().all(|x| x.is_finite() && *x > 0.0);
-        if !good(steps_per_s) || !good(probe_ms) || probe_ms.len() != steps_per_s.len() + 1 {
-            return None;
-        }
-        let fastest = probe_ms.iter().copied().fold(f64::INFINITY, f64::min);
+    /// The run `b`, its host judged against `quiet_ms`, the probe's fastest time over every
+    /// run of the bench (both backends): a run that the host slowed from start to end is then
+    /// not taken for quiet.
+    pub fn of(b: &Batches, quiet_ms: f64) -> LabRun {
+        let own = b.fastest_probe_ms();
+        let quiet_ms = quiet_ms.min(own);
         // Each batch is as quiet as the slower of the probes on its two sides.
-        let share: Vec<f64> = probe_ms
+        let share: Vec<f64> = b
+            .probe_ms
             .windows(2)
-            .map(|w| 100.0 * fastest / w[0].max(w[1]))
+            .map(|w| 100.0 * quiet_ms / w[0].max(w[1]))
             .collect();
-        let quiet: Vec<f64> = steps_per_s
+        let quiet: Vec<f64> = b
+            .steps_per_s
             .iter()
             .zip(&share)
             .filter(|(_, s)| **s >= 100.0 * QUIET_PROBE)
             .map(|(v, _)| *v)
             .collect();
-        Some(LabRun {
-            steps_per_s: [median(steps_per_s), max(steps_per_s)],
-            call_ms,
+        LabRun {
+            steps_per_s: [median(&b.steps_per_s), max(&b.steps_per_s)],
+            probe_best_ms: own,
             probe_pct: [
                 median(&share),
                 share.iter().copied().fold(f64::INFINITY, f64::min),
             ],
-            batches: steps_per_s.len(),
+            batches: b.steps_per_s.len(),
             quiet_batches: quiet.len(),
             quiet_steps_per_s: (!quiet.is_empty()).then(|| median(&quiet)),
-        })
+        }
     }
 }
 
@@ -114,7 +142,7 @@ fn max(v: &[f64]) -> f64 {
 /// times [`LAB_RUN_BATCHES`] calls of `idlab.step(LAB_RUN_BATCH_S)`, the probe before each
 /// and after the last, and 50 `idlab.step(0)`; all in one script, so that the page draws no
 /// frame between them.
-pub fn measure(browser: &Browser) -> Result<LabRun, ()> {
+pub fn measure(browser: &Browser) -> Result<Batches, ()> {
     // The probe: a chase through one cycle over 384 KB, a 64-byte line per hop, in an order
     // fixed by a xorshift so that every run chases the same; a million hops, 7-20 ms (the
     // page's clock moves in 0.1 ms).
@@ -146,7 +174,7 @@ pub fn measure(browser: &Browser) -> Result<LabRun, ()> {
         [r, q, call] => call
             .parse()
             .ok()
-            .and_then(|call| LabRun::from_batches(&numbers(r), &numbers(q), call)),
+            .and_then(|call| Batches::new(numbers(r), numbers(q), call)),
         _ => None,
     };
     run.ok_or_else(|| eprintln!("xtask: bench: unexpected lab-run measurement `{reply}`"))
@@ -157,46 +185,61 @@ pub fn measure(browser: &Browser) -> Result<LabRun, ()> {
 mod tests {
     use super::*;
 
+    fn run(steps: &[f64], probe: &[f64], quiet_ms: f64) -> LabRun {
+        LabRun::of(
+            &Batches::new(steps.to_vec(), probe.to_vec(), 0.3).unwrap(),
+            quiet_ms,
+        )
+    }
+
     #[test]
     fn batches_beside_a_slow_probe_are_left_out_of_the_quiet_median() {
         // Five batches; the probe slow (2x) around the fourth and fifth.
         let steps = [1.10e6, 1.20e6, 1.00e6, 0.50e6, 0.55e6];
         let probe = [3.0, 3.1, 3.0, 3.2, 6.0, 6.2];
-        let run = LabRun::from_batches(&steps, &probe, 0.3).unwrap();
-        assert_eq!(run.steps_per_s, [1.00e6, 1.20e6]);
-        assert_eq!((run.batches, run.quiet_batches), (5, 3));
-        assert_eq!(run.quiet_steps_per_s, Some(1.10e6));
+        let r = run(&steps, &probe, f64::INFINITY);
+        assert_eq!(r.steps_per_s, [1.00e6, 1.20e6]);
+        assert_eq!((r.batches, r.quiet_batches), (5, 3));
+        assert_eq!(r.quiet_steps_per_s, Some(1.10e6));
         // Shares: 3/3.1, 3/3.1, 3/3.2, 3/6, 3/6.2.
-        assert!((run.probe_pct[0] - 100.0 * 3.0 / 3.2).abs() < 1e-9);
-        assert!((run.probe_pct[1] - 100.0 * 3.0 / 6.2).abs() < 1e-9);
-        assert_eq!(run.call_ms, 0.3);
+        assert!((r.probe_pct[0] - 100.0 * 3.0 / 3.2).abs() < 1e-9);
+        assert!((r.probe_pct[1] - 100.0 * 3.0 / 6.2).abs() < 1e-9);
+        assert_eq!(r.probe_best_ms, 3.0);
     }
 
     #[test]
     fn a_batch_is_as_quiet_as_the_slower_probe_beside_it() {
         // The third probe slow: the batches on both sides of it are not quiet.
-        let run = LabRun::from_batches(&[1.0e6, 2.0e6, 3.0e6], &[1.0, 1.0, 1.5, 1.0], 0.0);
-        let run = run.unwrap();
-        assert_eq!(run.quiet_batches, 1);
-        assert_eq!(run.quiet_steps_per_s, Some(1.0e6));
+        let r = run(&[1.0e6, 2.0e6, 3.0e6], &[1.0, 1.0, 1.5, 1.0], f64::INFINITY);
+        assert_eq!(r.quiet_batches, 1);
+        assert_eq!(r.quiet_steps_per_s, Some(1.0e6));
         // Exactly at the threshold counts as quiet.
-        let at = LabRun::from_batches(&[1.0e6], &[1.0, 1.0 / QUIET_PROBE], 0.0).unwrap();
+        let at = run(&[1.0e6], &[1.0, 1.0 / QUIET_PROBE], f64::INFINITY);
         assert_eq!(at.quiet_batches, 1);
     }
 
     #[test]
-    fn no_quiet_batch_and_bad_replies() {
-        // Every probe but the first slow: no quiet batch, no quiet median.
-        let run = LabRun::from_batches(&[1.0e6, 1.0e6], &[1.0, 2.0, 2.0], 0.0).unwrap();
-        assert_eq!((run.quiet_batches, run.quiet_steps_per_s), (0, None));
+    fn a_run_slowed_from_start_to_end_is_judged_against_the_quiet_run() {
+        // Steady to itself, but twice the other run's fastest probe: nothing quiet.
+        let (steps, probe) = ([0.56e6, 0.57e6], [11.0, 11.2, 11.1]);
+        let alone = run(&steps, &probe, f64::INFINITY);
+        assert_eq!(alone.quiet_batches, 2);
+        let judged = run(&steps, &probe, 6.5);
+        assert_eq!((judged.quiet_batches, judged.quiet_steps_per_s), (0, None));
+        assert_eq!(judged.probe_best_ms, 11.0);
+        assert!((judged.probe_pct[1] - 100.0 * 6.5 / 11.2).abs() < 1e-9);
+        // A reference slower than the run's own probe is not used.
+        assert_eq!(run(&steps, &probe, 20.0), alone);
+    }
+
+    #[test]
+    fn replies_that_are_not_a_run_are_refused() {
         // The probe's count must be one more than the batches', every number finite and > 0.
-        assert_eq!(LabRun::from_batches(&[1.0e6], &[1.0], 0.0), None);
-        assert_eq!(LabRun::from_batches(&[], &[1.0], 0.0), None);
-        assert_eq!(LabRun::from_batches(&[1.0e6], &[1.0, f64::NAN], 0.0), None);
-        assert_eq!(LabRun::from_batches(&[1.0e6], &[1.0, -1.0], 0.0), None);
-        assert_eq!(
-            LabRun::from_batches(&[f64::INFINITY], &[1.0, 1.0], 0.0),
-            None
-        );
+        assert!(Batches::new(vec![1.0e6], vec![1.0, 1.0], 0.0).is_some());
+        assert_eq!(Batches::new(vec![1.0e6], vec![1.0], 0.0), None);
+        assert_eq!(Batches::new(vec![], vec![1.0], 0.0), None);
+        assert_eq!(Batches::new(vec![1.0e6], vec![1.0, f64::NAN], 0.0), None);
+        assert_eq!(Batches::new(vec![1.0e6], vec![1.0, -1.0], 0.0), None);
+        assert_eq!(Batches::new(vec![f64::INFINITY], vec![1.0, 1.0], 0.0), None);
     }
 }
