@@ -23,10 +23,10 @@ pub struct PageBudgets {
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
     /// The native bench's lab run, in batches, with the host's probe beside them.
-    pub lab_run: Batches,
+    pub batches: Batches,
     /// What they give, the host judged against the bench's fastest probe (set by
     /// [`bench_page`] once every backend is measured).
-    pub run: LabRun,
+    pub lab_run: LabRun,
 }
 
 /// Frames the frame-time measurement waits for.
@@ -65,7 +65,7 @@ pub fn measure_page(backend: &str) -> Result<PageBudgets, ()> {
         eprintln!("xtask: bench: unexpected step measurement `{steps}`");
         return Err(());
     }
-    let lab_run = lab_run::measure(&browser)?;
+    let batches = lab_run::measure(&browser)?;
     let frames_script = format!(
         r#"const done = arguments[arguments.length - 1];
 idlab.loadScenario({LAB_RUN});
@@ -109,8 +109,8 @@ const started = performance.now();
         return Err(());
     }
     Ok(PageBudgets {
-        lab_run,
-        run: LabRun::default(),
+        batches,
+        lab_run: LabRun::default(),
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -141,10 +141,10 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     // A quiet host is the fastest probe of either backend's run.
     let quiet_ms = measured
         .iter()
-        .map(|m| m.lab_run.fastest_probe_ms())
+        .map(|m| m.batches.fastest_probe_ms())
         .fold(f64::INFINITY, f64::min);
     for m in &mut measured {
-        m.run = LabRun::of(&m.lab_run, quiet_ms);
+        m.lab_run = LabRun::of(&m.batches, quiet_ms);
     }
     eprintln!("xtask: bench: timing the shipped computed-torque script in the page");
     let script = measure_script()?;
@@ -158,14 +158,14 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
                 m.frame_ms[0],
                 m.steps_per_second,
                 m.step_speed,
-                m.run.steps_per_s[0],
-                m.run.steps_per_s[1],
-                m.lab_run.call_ms,
-                m.run.probe_best_ms,
-                m.run.probe_pct[0],
-                m.run.probe_pct[1],
-                m.run.quiet_batches,
-                m.run
+                m.lab_run.steps_per_s[0],
+                m.lab_run.steps_per_s[1],
+                m.batches.call_ms,
+                m.lab_run.probe_best_ms,
+                m.lab_run.probe_pct[0],
+                m.lab_run.probe_pct[1],
+                m.lab_run.quiet_batches,
+                m.lab_run
                     .quiet_steps_per_s
                     .map_or_else(|| "null".to_string(), |v| format!("{v:.0}"))
             );
@@ -296,8 +296,8 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         &|m| {
             format!(
                 "{:.0} / {:.0} k",
-                m.run.steps_per_s[0] / 1000.0,
-                m.run.steps_per_s[1] / 1000.0
+                m.lab_run.steps_per_s[0] / 1000.0,
+                m.lab_run.steps_per_s[1] / 1000.0
             )
         },
         "native bench's run",
@@ -307,7 +307,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         &|m| {
             format!(
                 "{:.1} ms; {:.0} / {:.0} %",
-                m.run.probe_best_ms, m.run.probe_pct[0], m.run.probe_pct[1]
+                m.lab_run.probe_best_ms, m.lab_run.probe_pct[0], m.lab_run.probe_pct[1]
             )
         },
         "of the bench's best: 100 = quiet",
@@ -315,12 +315,12 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     let quiet_aim = format!("batches, probe >= {:.0} %", 100.0 * QUIET_PROBE);
     row(
         "lab run on a quiet host, median",
-        &|m| match m.run.quiet_steps_per_s {
+        &|m| match m.lab_run.quiet_steps_per_s {
             Some(v) => format!(
                 "{:.0} k ({} of {})",
                 v / 1000.0,
-                m.run.quiet_batches,
-                m.run.batches
+                m.lab_run.quiet_batches,
+                m.lab_run.batches
             ),
             None => "none quiet".to_string(),
         },
@@ -328,7 +328,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     );
     row(
         "idlab.step(0) on that run",
-        &|m| format!("{:.2} ms", m.lab_run.call_ms),
+        &|m| format!("{:.2} ms", m.batches.call_ms),
         "a call's cost beside its steps",
     );
     rows.push((
