@@ -22,7 +22,7 @@ const LAB_RUN_BATCHES: usize = 25;
 
 /// Simulated seconds per timed call: 20,000 steps, about 20 ms at 1 M steps/s, so that the
 /// page's clock (0.1 ms steps in Chromium without cross-origin isolation) and the call's own
-/// cost (the panels' refresh, [`LabRun::call_ms`]) are each about 1 % of a batch or less.
+/// cost (the panels' refresh, [`Batches::call_ms`]) are each about 1 % of a batch or less.
 /// With 4 s calls (the first version) both were several percent.
 const LAB_RUN_BATCH_S: f64 = 20.0;
 
@@ -39,7 +39,7 @@ const _: () = assert!(LAB_RUN_SETTLE_S + LAB_RUN_BATCHES as f64 * LAB_RUN_BATCH_
 const LAB_RUN_QUIET_MS: u32 = 2000;
 
 /// A batch counts as timed on a quiet host when the probe, on both sides of it, took at most
-/// 1 / 0.75 of its fastest time in the run. Batch by batch (README "The step in the browser"),
+/// 1 / 0.75 of the bench's fastest probe (either backend's run). Batch by batch (README "The step in the browser"),
 /// in node: the probe at 89-100 % of its best beside steps at 0.95-1.04 M steps/s, at 33-75 %
 /// beside 0.42-0.75 M; in the page (its first, shorter version): 65-100 % beside 1.0-1.25 M,
 /// 37-60 % beside 0.52-0.65 M.
