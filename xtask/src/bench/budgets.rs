@@ -22,11 +22,9 @@ pub struct PageBudgets {
     pub steps_per_second: f64,
     /// Simulated seconds per real second during `idlab.step(20)`.
     pub step_speed: f64,
-    /// The native bench's lab run, in batches, with the host's probe beside them.
+    /// The native bench's lab run, in batches, with the host's probe beside them (summed up
+    /// by [`LabRun::of`] once every backend is measured).
     pub batches: Batches,
-    /// What they give, the host judged against the bench's fastest probe (set by
-    /// [`bench_page`] once every backend is measured).
-    pub lab_run: LabRun,
 }
 
 /// Frames the frame-time measurement waits for.
@@ -110,7 +108,6 @@ const started = performance.now();
     }
     Ok(PageBudgets {
         batches,
-        lab_run: LabRun::default(),
         first_frame_ms,
         frame_interval_ms: f[1],
         frame_ms: [f[2], f[3], f[4]],
@@ -143,13 +140,14 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         .iter()
         .map(|m| m.batches.fastest_probe_ms())
         .fold(f64::INFINITY, f64::min);
-    for m in &mut measured {
-        m.lab_run = LabRun::of(&m.batches, quiet_ms);
-    }
+    let runs: Vec<LabRun> = measured
+        .iter()
+        .map(|m| LabRun::of(&m.batches, quiet_ms))
+        .collect();
     eprintln!("xtask: bench: timing the shipped computed-torque script in the page");
     let script = measure_script()?;
     if json {
-        for (b, m) in backends.iter().zip(&measured) {
+        for ((b, m), r) in backends.iter().zip(&measured).zip(&runs) {
             println!(
                 "{{\"backend\":\"{b}\",\"wasm_bytes\":{raw},\"wasm_gzip_bytes\":{},\"first_frame_ms\":{:.1},\"frame_interval_ms\":{:.2},\"frame_ms_mean\":{:.3},\"steps_per_s\":{:.0},\"step_speed\":{:.2},\"lab_run_steps_per_s\":{:.0},\"lab_run_best_steps_per_s\":{:.0},\"lab_run_call_ms\":{:.3},\"lab_run_probe_best_ms\":{:.1},\"lab_run_probe_pct\":{:.0},\"lab_run_probe_min_pct\":{:.0},\"lab_run_quiet_batches\":{},\"lab_run_quiet_steps_per_s\":{}}}",
                 gz.map_or_else(|| "null".to_string(), |g| g.to_string()),
@@ -158,14 +156,14 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
                 m.frame_ms[0],
                 m.steps_per_second,
                 m.step_speed,
-                m.lab_run.steps_per_s[0],
-                m.lab_run.steps_per_s[1],
+                r.steps_per_s[0],
+                r.steps_per_s[1],
                 m.batches.call_ms,
-                m.lab_run.probe_best_ms,
-                m.lab_run.probe_pct[0],
-                m.lab_run.probe_pct[1],
-                m.lab_run.quiet_batches,
-                m.lab_run
+                r.probe_best_ms,
+                r.probe_pct[0],
+                r.probe_pct[1],
+                r.quiet_batches,
+                r
                     .quiet_steps_per_s
                     .map_or_else(|| "null".to_string(), |v| format!("{v:.0}"))
             );
@@ -247,21 +245,22 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         "(the same files)".into(),
         "< 1.5 MB".into(),
     ));
-    let per = |f: &dyn Fn(&PageBudgets) -> String| -> (String, String) {
-        (f(&measured[0]), f(&measured[1]))
+    // Each row from a backend's budgets and its lab run.
+    let per = |f: &dyn Fn(&PageBudgets, &LabRun) -> String| -> (String, String) {
+        (f(&measured[0], &runs[0]), f(&measured[1], &runs[1]))
     };
-    let mut row = |name: &str, f: &dyn Fn(&PageBudgets) -> String, aim: &str| {
+    let mut row = |name: &str, f: &dyn Fn(&PageBudgets, &LabRun) -> String, aim: &str| {
         let (a, b) = per(f);
         rows.push((name.to_string(), a, b, aim.to_string()));
     };
     row(
         "navigation to first frame",
-        &|m| format!("{:.0} ms", m.first_frame_ms),
+        &|m, _| format!("{:.0} ms", m.first_frame_ms),
         "< 2000 ms",
     );
     row(
         "frame interval (mean)",
-        &|m| {
+        &|m, _| {
             format!(
                 "{:.1} ms = {:.0} fps",
                 m.frame_interval_ms,
@@ -270,44 +269,44 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         },
         "16.7 ms = 60 fps",
     );
-    row("frames measured", &|m| m.frames.to_string(), "");
+    row("frames measured", &|m, _| m.frames.to_string(), "");
     row(
         "main-thread ms/frame mean",
-        &|m| format!("{:.2} ms", m.frame_ms[0]),
+        &|m, _| format!("{:.2} ms", m.frame_ms[0]),
         "< 16.7 ms",
     );
     row(
         "main-thread ms/frame p95, max",
-        &|m| format!("{:.1}, {:.1} ms", m.frame_ms[1], m.frame_ms[2]),
+        &|m, _| format!("{:.1}, {:.1} ms", m.frame_ms[1], m.frame_ms[2]),
         "",
     );
     row(
         "sim steps/s (stepsPerSecond)",
-        &|m| format!("{:.0}", m.steps_per_second),
+        &|m, _| format!("{:.0}", m.steps_per_second),
         "1000 = 1x, 10000 = 10x",
     );
     row(
         "idlab.step(20) speed",
-        &|m| format!("{:.1}x real time", m.step_speed),
+        &|m, _| format!("{:.1}x real time", m.step_speed),
         "",
     );
     row(
         "lab run steps/s, median / best",
-        &|m| {
+        &|_, r| {
             format!(
                 "{:.0} / {:.0} k",
-                m.lab_run.steps_per_s[0] / 1000.0,
-                m.lab_run.steps_per_s[1] / 1000.0
+                r.steps_per_s[0] / 1000.0,
+                r.steps_per_s[1] / 1000.0
             )
         },
         "native bench's run",
     );
     row(
         "host probe: best; median / min",
-        &|m| {
+        &|_, r| {
             format!(
                 "{:.1} ms; {:.0} / {:.0} %",
-                m.lab_run.probe_best_ms, m.lab_run.probe_pct[0], m.lab_run.probe_pct[1]
+                r.probe_best_ms, r.probe_pct[0], r.probe_pct[1]
             )
         },
         "of the bench's best: 100 = quiet",
@@ -315,20 +314,15 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
     let quiet_aim = format!("batches, probe >= {:.0} %", 100.0 * QUIET_PROBE);
     row(
         "lab run on a quiet host, median",
-        &|m| match m.lab_run.quiet_steps_per_s {
-            Some(v) => format!(
-                "{:.0} k ({} of {})",
-                v / 1000.0,
-                m.lab_run.quiet_batches,
-                m.lab_run.batches
-            ),
+        &|_, r| match r.quiet_steps_per_s {
+            Some(v) => format!("{:.0} k ({} of {})", v / 1000.0, r.quiet_batches, r.batches),
             None => "none quiet".to_string(),
         },
         &quiet_aim,
     );
     row(
         "idlab.step(0) on that run",
-        &|m| format!("{:.2} ms", m.batches.call_ms),
+        &|m, _| format!("{:.2} ms", m.batches.call_ms),
         "a call's cost beside its steps",
     );
     rows.push((
