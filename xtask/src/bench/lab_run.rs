@@ -8,6 +8,7 @@
 //! through 16 KB does not. So the probe says for each batch whether the host was quiet, and
 //! the bench gives the batches timed on a quiet host beside all of them.
 
+use super::peer::median;
 use crate::webdriver::Browser;
 
 /// The native bench's lab row (`cargo bench -p idlab-core --bench dynamics -- lab`, computed
@@ -114,24 +115,17 @@ impl LabRun {
             .map(|(v, _)| *v)
             .collect();
         LabRun {
-            steps_per_s: [median(&b.steps_per_s), max(&b.steps_per_s)],
+            steps_per_s: [median(b.steps_per_s.clone()), max(&b.steps_per_s)],
             probe_best_ms: own,
             probe_pct: [
-                median(&share),
+                median(share.clone()),
                 share.iter().copied().fold(f64::INFINITY, f64::min),
             ],
             batches: b.steps_per_s.len(),
             quiet_batches: quiet.len(),
-            quiet_steps_per_s: (!quiet.is_empty()).then(|| median(&quiet)),
+            quiet_steps_per_s: (!quiet.is_empty()).then(|| median(quiet)),
         }
     }
-}
-
-/// The upper median (of 25 batches, the 13th).
-fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    s[s.len() / 2]
 }
 
 fn max(v: &[f64]) -> f64 {
@@ -213,6 +207,9 @@ mod tests {
         let r = run(&[1.0e6, 2.0e6, 3.0e6], &[1.0, 1.0, 1.5, 1.0], f64::INFINITY);
         assert_eq!(r.quiet_batches, 1);
         assert_eq!(r.quiet_steps_per_s, Some(1.0e6));
+        // Two quiet batches: their median is the mean of the two.
+        let two = run(&[1.0e6, 2.0e6], &[1.0, 1.0, 1.0], f64::INFINITY);
+        assert_eq!(two.quiet_steps_per_s, Some(1.5e6));
         // Exactly at the threshold counts as quiet.
         let at = run(&[1.0e6], &[1.0, 1.0 / QUIET_PROBE], f64::INFINITY);
         assert_eq!(at.quiet_batches, 1);

@@ -40,7 +40,8 @@ fn json_lines(text: &str) -> impl Iterator<Item = serde_json::Value> + '_ {
     text.lines().filter_map(|l| serde_json::from_str(l).ok())
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median (of an even count, the mean of the middle two); NaN of none.
+pub(super) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     match v.len() {
         0 => f64::NAN,
