@@ -2,7 +2,7 @@
 //! session's held manual command, so the session samples, holds and logs it exactly as it does
 //! for its built-in controllers.
 
-use idlab_core::control::{Command, Controller, Manual};
+use idlab_core::control::{Command, CommandKind, Controller, Manual};
 use idlab_core::reference::{Reference, ReferenceSample};
 use idlab_core::scara_ik::Elbow;
 use idlab_core::{all_terms, Robot, Session, SessionError, Workspace};
@@ -50,6 +50,28 @@ pub struct ScriptRunner {
     last_t_s: f64,
     calls: u64,
     error: Option<ScriptError>,
+    /// Every call's inputs and command, when asked for ([`ScriptRunner::record_calls`]).
+    records: Option<Vec<CallRecord>>,
+}
+
+/// One call of `control` as the grader reads it back: what the script was given and what it
+/// returned.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallRecord {
+    /// Time of the call, s.
+    pub t_s: f64,
+    /// Measured q.
+    pub q: Vec<f64>,
+    /// Measured qd.
+    pub qd: Vec<f64>,
+    /// The reference: q_d, qd_d, qdd_d.
+    pub reference: [Vec<f64>; 3],
+    /// `s.wn`.
+    pub wn: Vec<f64>,
+    /// Torque or voltage.
+    pub kind: CommandKind,
+    /// The command's values, one per joint.
+    pub values: Vec<f64>,
 }
 
 /// True when gravity lies in the arm's plane (the vertical SCARA, SimTwo's RotUp 90 deg).
@@ -83,6 +105,7 @@ impl ScriptRunner {
             last_t_s: session.t_s(),
             calls: 0,
             error: None,
+            records: None,
         }
     }
 
@@ -104,6 +127,24 @@ impl ScriptRunner {
     /// What the script keeps in `s.memory`.
     pub fn memory(&self) -> Map {
         self.memory.snapshot()
+    }
+
+    /// Keeps (or stops keeping) every call's inputs and command, for the grader's diagnosis.
+    pub fn record_calls(&mut self, on: bool) {
+        self.records = on.then(Vec::new);
+    }
+
+    /// The calls kept since [`ScriptRunner::record_calls`].
+    pub fn records(&self) -> &[CallRecord] {
+        self.records.as_deref().unwrap_or(&[])
+    }
+
+    /// The calls kept so far, taken out (recording goes on if it was on).
+    pub fn take_records(&mut self) -> Vec<CallRecord> {
+        self.records
+            .as_mut()
+            .map(core::mem::take)
+            .unwrap_or_default()
     }
 
     /// Changes `s.wn`.
@@ -222,6 +263,21 @@ impl ScriptRunner {
             let position = self.script.result_position(state_map(&input, &before));
             fail(position, failure)
         })?;
+        if let Some(records) = &mut self.records {
+            records.push(CallRecord {
+                t_s: t,
+                q: input.q.to_vec(),
+                qd: input.qd.to_vec(),
+                reference: [
+                    self.sample.q.clone(),
+                    self.sample.qd.clone(),
+                    self.sample.qdd.clone(),
+                ],
+                wn: self.wn.clone(),
+                kind,
+                values: values.clone(),
+            });
+        }
         Ok(Command { kind, values })
     }
 }

@@ -27,6 +27,23 @@ pub struct Script {
     result_position: Position,
 }
 
+/// A copy with an engine of its own (nothing shared with the original, so that two runs of one
+/// compiled script cannot see each other): the same text compiled once, not again.
+impl Clone for Script {
+    fn clone(&self) -> Script {
+        let ctx = Rc::new(RefCell::new(ModelContext::default()));
+        let engine = crate::api::engine(&self.limits, &ctx);
+        Script {
+            name: self.name.clone(),
+            engine,
+            ast: self.ast.clone(),
+            limits: self.limits.clone(),
+            ctx,
+            result_position: self.result_position,
+        }
+    }
+}
+
 impl core::fmt::Debug for Script {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.debug_struct("Script")

@@ -37,7 +37,7 @@ fn documented() -> String {
 }
 
 #[test]
-fn the_documented_guide_reads_and_its_stricter_thresholds_fail_the_solution() {
+fn the_documented_guide_reads_its_thresholds_and_names_apply_and_grade_the_same_numbers() {
     let guide = Guide::from_json(&documented()).unwrap();
     let results = grade(&guide, "computed_torque.rhai");
     let ids: Vec<&str> = results.iter().map(|r| r.id).collect();
@@ -48,29 +48,45 @@ fn the_documented_guide_reads_and_its_stricter_thresholds_fail_the_solution() {
     );
     let shipped = grade(&Guide::lab(), "computed_torque.rhai");
     let same = |id: &str| shipped.iter().find(|r| r.id == id).unwrap().clone();
-    // The shipped solution's set-point error (about 0.014 deg over the last second at 40 ms)
-    // passes the shipped 0.1 deg and fails the documented 0.01 deg: the same number.
-    let (strict, default) = (&results[0], same("2c-set-point"));
-    assert_eq!(strict.threshold, 0.01);
-    assert_eq!(strict.measured, default.measured);
-    assert!(default.passed && !strict.passed, "{strict:?}");
-    let m = strict.measured.unwrap();
-    assert!(m > 0.01 && m < 0.1, "{m}");
+    // The same measurement under either guide; the solution is computed torque, so it passes
+    // the stricter 0.01 too (each reading is the law's distance from computed torque's own run).
+    for (strict, id) in results.iter().zip(["2c-set-point", "2d-critical-damping"]) {
+        let default = same(id);
+        assert_eq!(strict.threshold, 0.01);
+        assert_eq!(strict.measured, default.measured);
+        assert!(strict.passed && default.passed, "{strict:?}");
+    }
     // The guide's own name for a check replaces the check's wording.
-    assert_eq!(results[1].name, "e(0.5 s)/e(0) within 0.01 of 0.287");
-    let (d_strict, d_default) = (&results[1], same("2d-critical-damping"));
-    assert_eq!(d_strict.measured, d_default.measured);
-    assert_eq!(d_strict.passed, d_strict.measured.unwrap() <= 0.01);
-    // A threshold below what the solution measures fails it, and only that check.
-    let below = documented().replace(
-        "\"threshold\": 0.01,\n",
-        &format!("\"threshold\": {},\n", d_strict.measured.unwrap() / 2.0),
+    assert_eq!(
+        results[1].name,
+        "every joint within 0.01 of its step of the ideal transient"
     );
-    let again = grade(&Guide::from_json(&below).unwrap(), "computed_torque.rhai");
-    assert!(!again[1].passed, "{:?}", again[1]);
-    let loose = documented().replace("\"threshold\": 0.01 }", "\"threshold\": 0.1 }");
-    let loose = grade(&Guide::from_json(&loose).unwrap(), "computed_torque.rhai");
-    assert!(loose[0].passed, "{:?}", loose[0]);
+    // A law that the shipped thresholds fail by a little passes a loose guide: the threshold
+    // is the guide's.
+    let law = read("crates/script/tests/laws/coriolis-missing.rhai");
+    let graded = |g: &Guide| {
+        run_guide_with(
+            g,
+            &GuideScripts {
+                control: Source {
+                    name: "coriolis-missing.rhai",
+                    text: &law,
+                },
+                gravity: None,
+            },
+        )
+        .unwrap()
+    };
+    let strict = graded(&guide);
+    assert!(!strict[1].passed, "{:?}", strict[1]);
+    let m = strict[1].measured.unwrap();
+    let loose = documented().replace(
+        "\"threshold\": 0.01,\n",
+        &format!("\"threshold\": {},\n", m * 2.0),
+    );
+    let loose = graded(&Guide::from_json(&loose).unwrap());
+    assert!(loose[1].passed, "{:?}", loose[1]);
+    assert_eq!(loose[1].measured, strict[1].measured);
 }
 
 #[test]

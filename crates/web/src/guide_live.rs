@@ -138,6 +138,21 @@ impl Default for LiveGuide {
 /// overshoot it).
 const LATE_S: f64 = 1.0;
 
+/// What the plant's gravity leaves on each prismatic joint under computed torque when the
+/// model's differs (the page's plant has g = 9.81, the model 9.8): |dg| / wn^2, in mm; the
+/// revolute joints get none. The live set point allows it; `idlab check` runs on the exact
+/// model and allows nothing.
+fn model_offset(lab: &Lab, wn: &[f64; 3]) -> Vec<f64> {
+    let session = lab.session();
+    let dg = (session.plant().gravity() - session.model().gravity()).norm();
+    (0..3)
+        .map(|k| match session.model().links()[k].joint {
+            idlab_core::JointKind::Prismatic => dg / (wn[k] * wn[k]) * 1e3,
+            idlab_core::JointKind::Revolute => 0.0,
+        })
+        .collect()
+}
+
 /// How close two targets must be to count as the same, rad or m.
 const SAME_TARGET: f64 = 1e-6;
 
@@ -324,9 +339,12 @@ impl LiveGuide {
                 continue;
             }
             let found = match (kind, run.regime.drive) {
-                (Kind::SetPoint, Drive::Script) => reading::set_point(robot, &all, period),
+                (Kind::SetPoint, Drive::Script) => {
+                    let allowance = model_offset(lab, &run.regime.wn);
+                    reading::set_point(robot, &all, period, &allowance)
+                }
                 (Kind::Overshoot | Kind::CriticalDamping, Drive::Script) => {
-                    reading::transient_pair(&all, &run.regime.wn, period).map(|(o, d)| {
+                    reading::transient_pair(robot, &all, &run.regime.wn, period).map(|(o, d)| {
                         if kind == Kind::Overshoot {
                             o
                         } else {

@@ -6,20 +6,20 @@
 use idlab_core::Orientation;
 
 use super::experiments::{
-    BAND, BAND_HELD_S, DEFAULT_WN, DRIFT, GIVES_WAY_DEG, HOLD_S, OVERSHOOT_PCT, PID_RUN_S,
-    PUSH_FORCE_N, PUSH_S, RATIO_TOLERANCE, SET_POINT_S, STAY_S, TRANSIENT_T_S,
+    BAND, BAND_HELD_S, DRIFT, GIVES_WAY_DEG, HOLD_S, OVERSHOOT_PCT, PID_RUN_S, PUSH_FORCE_N,
+    PUSH_S, RATIO_TOLERANCE, SET_POINT_S, STAY_S, WINDOW_WN,
 };
 use super::Comparison;
 
 /// What a check measures (each has its experiment and its live reading).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    /// The largest |e| over the last [`BAND_HELD_S`] of the first [`SET_POINT_S`] of a
-    /// set-point run.
+    /// The largest |e| of any joint (deg, mm for the pen axis) over the last [`BAND_HELD_S`]
+    /// of each condition's [`SET_POINT_S`].
     SetPoint,
-    /// The largest overshoot beyond zero, % of e(0), over the joints that move.
+    /// The largest overshoot beyond zero, % of the step, over the joints stepped.
     Overshoot,
-    /// The largest |e(0.5 s)/e(0) - (1 + wn t) e^(-wn t)| over the joints that move.
+    /// The largest |e(t) - e*(t)| / |e(0)| over each joint's [0, 6/wn], e* critically damped.
     CriticalDamping,
     /// |e1| after [`PID_RUN_S`] against the joint PIDs' (the threshold is theirs).
     BeatsPid,
@@ -86,7 +86,7 @@ pub const MEASURES: [Measure; 13] = [
         "2c",
         SetPoint,
         H,
-        (Below, Some(BAND), "deg"),
+        (Below, Some(BAND), "deg (mm)"),
     ),
     measure(
         "2d-overshoot",
@@ -107,7 +107,7 @@ pub const MEASURES: [Measure; 13] = [
         "3c",
         SetPoint,
         V,
-        (Below, Some(BAND), "deg"),
+        (Below, Some(BAND), "deg (mm)"),
     ),
     measure(
         "3d-overshoot",
@@ -185,12 +185,6 @@ fn orientation_name(o: Orientation) -> &'static str {
     }
 }
 
-/// (1 + wn t) e^(-wn t) at the transient's time, for wn = [`DEFAULT_WN`].
-pub fn critical_ratio() -> f64 {
-    let w = DEFAULT_WN * TRANSIENT_T_S;
-    (1.0 + w) * (-w).exp()
-}
-
 impl Measure {
     /// What it checks, with this threshold (`idlab check`'s wording).
     pub fn name(&self, threshold: f64) -> String {
@@ -198,16 +192,18 @@ impl Measure {
         let t = threshold;
         match self.kind {
             SetPoint => format!(
-                "{o} set point, exact model, 40 ms: |e| < {t} deg within {SET_POINT_S} s \
-                 (largest |e| over its last {BAND_HELD_S} s)"
+                "{o} set point, exact model, 40 ms, three conditions: every joint's |e| < {t} \
+                 deg (mm for the pen axis) over the last {BAND_HELD_S} s of each condition's \
+                 {SET_POINT_S} s"
             ),
-            Overshoot => {
-                format!("{o}, exact model, 1 ms: no overshoot beyond {t} % of e(0)")
-            }
+            Overshoot => format!(
+                "{o}, exact model, 1 ms, three conditions: no joint overshoots beyond {t} % of \
+                 its step"
+            ),
             CriticalDamping => format!(
-                "{o}, exact model, 1 ms: e({TRANSIENT_T_S} s)/e(0) within {t} of \
-                 (1 + wn t) e^(-wn t) = {} (wn = {DEFAULT_WN})",
-                super::measure::short(critical_ratio())
+                "{o}, exact model, 1 ms, three conditions: every joint follows \
+                 (e0 + (ed0 + wn e0) t) e^(-wn t) with its own wn to within {t} of its step \
+                 over t in [0, {WINDOW_WN}/wn]"
             ),
             BeatsPid => format!(
                 "{o}, SimTwo's plant (g = 9.81, friction), 40 ms: |e1| after {PID_RUN_S} s \
@@ -229,14 +225,14 @@ impl Measure {
         let t = threshold;
         match self.kind {
             SetPoint => format!(
-                "your script: |e1|, |e2| < {t} deg over the last {BAND_HELD_S} s of the first \
-                 {SET_POINT_S} s after ID on"
+                "your script: every joint's |e| < {t} deg (mm for the pen axis, beyond what the \
+                 plant's g = 9.81 against the model's 9.8 leaves) over the last {BAND_HELD_S} s \
+                 of the first {SET_POINT_S} s after ID on"
             ),
             Overshoot => format!("the transient does not overshoot: at most {t} % of e(0)"),
             CriticalDamping => format!(
-                "the transient is critically damped: e({TRANSIENT_T_S} s)/e(0) within {t} of \
-                 {} for wn = {DEFAULT_WN}",
-                super::measure::short(critical_ratio())
+                "the transient is critically damped: every joint within {t} of its step of \
+                 (1 + wn t) e^(-wn t) e(0) over t in [0, {WINDOW_WN}/wn], each with its wn"
             ),
             BeatsPid => format!(
                 "after {PID_RUN_S} s your script's |e1| is below the joint PIDs' (IK Go to the \

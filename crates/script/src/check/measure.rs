@@ -68,6 +68,8 @@ pub struct Sample {
     pub e: Vec<f64>,
     /// q per joint, rad or m.
     pub q: Vec<f64>,
+    /// qd per joint, rad/s or m/s (the error's rate at a set point, where qd_d = 0).
+    pub qd: Vec<f64>,
 }
 
 /// The logged rows from time `from_s` on (to a physics step's round-off), their times made
@@ -76,12 +78,14 @@ pub fn samples(session: &Session, from_s: f64) -> Vec<Sample> {
     let log = session.log();
     let n = session.plant().dof();
     let (cq, cqd) = (log.column(LogColumn::Q), log.column(LogColumn::QDesired));
+    let cv = log.column(LogColumn::Qd);
     log.rows()
         .filter(|r| r[0] >= from_s - 1e-9)
         .map(|r| Sample {
             t: r[0] - from_s,
             e: (0..n).map(|k| r[cq + k] - r[cqd + k]).collect(),
             q: r[cq..cq + n].to_vec(),
+            qd: r[cv..cv + n].to_vec(),
         })
         .collect()
 }
@@ -92,12 +96,17 @@ pub fn at(samples: &[Sample], t_s: f64, half: f64) -> Option<&Sample> {
     samples.iter().find(|s| (s.t - t_s).abs() <= half + 1e-9)
 }
 
-/// The time from which every revolute joint's |e| stays below `band` (deg) to the last sample,
-/// or `None` when the last sample is outside; with e at the last sample (rad or m).
-pub fn band_entry(robot: &Robot, samples: &[Sample], band: f64) -> (Option<f64>, Vec<f64>) {
-    let revolute = |k: usize| robot.links()[k].joint == JointKind::Revolute;
-    let outside =
-        |e: &[f64]| (0..e.len()).any(|k| revolute(k) && sheet(robot, k, e[k]).abs() >= band);
+/// The time from which every joint's |e| stays below `band` (deg, mm for the pen axis, each
+/// plus its `allowance`) to the last sample, or `None` when the last sample is outside; with e
+/// at the last sample (rad or m).
+pub fn band_entry(
+    robot: &Robot,
+    samples: &[Sample],
+    band: f64,
+    allowance: &[f64],
+) -> (Option<f64>, Vec<f64>) {
+    let limit = |k: usize| band + allowance.get(k).copied().unwrap_or(0.0);
+    let outside = |e: &[f64]| (0..e.len()).any(|k| sheet(robot, k, e[k]).abs() >= limit(k));
     let mut entry = None;
     for s in samples.iter().rev() {
         if outside(&s.e) {
@@ -109,18 +118,29 @@ pub fn band_entry(robot: &Robot, samples: &[Sample], band: f64) -> (Option<f64>,
     (entry, last)
 }
 
-/// The largest |e| of the revolute joints, deg, over the samples with `from_s <= t <= to_s`
-/// (the pen axis is left out: on SimTwo's plant, g = 9.81 against the model's 9.8 holds it
-/// 0.4 mm off, which says nothing about the inverse dynamics of links 1 and 2).
-pub fn largest_error(robot: &Robot, samples: &[Sample], from_s: f64, to_s: f64) -> f64 {
-    let revolute: Vec<usize> = (0..robot.dof())
-        .filter(|&k| robot.links()[k].joint == JointKind::Revolute)
-        .collect();
-    samples
+/// The largest |e| of every joint in the sheet's units (deg, mm for the pen axis), less its
+/// `allowance` (sheet units), over the samples with `from_s <= t <= to_s`: (the value, the
+/// joint, its signed e there in sheet units).
+pub fn largest_error(
+    robot: &Robot,
+    samples: &[Sample],
+    (from_s, to_s): (f64, f64),
+    allowance: &[f64],
+) -> (f64, usize, f64) {
+    let mut worst = (0.0, 0, 0.0);
+    for s in samples
         .iter()
         .filter(|s| s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9)
-        .flat_map(|s| revolute.iter().map(|&k| s.e[k].to_degrees().abs()))
-        .fold(0.0, f64::max)
+    {
+        for k in 0..s.e.len() {
+            let e = sheet(robot, k, s.e[k]);
+            let over = (e.abs() - allowance.get(k).copied().unwrap_or(0.0)).max(0.0);
+            if over.is_nan() || over > worst.0 {
+                worst = (over, k, e);
+            }
+        }
+    }
+    worst
 }
 
 /// The largest |q - `from`| of any joint (sheet units) over the samples with
@@ -146,58 +166,106 @@ pub fn revolute_move(robot: &Robot, q: &[f64], from: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The transient of a set-point run against the critically damped e(t) = (1 + wn t) e^(-wn t)
-/// e(0), over the joints that start away from their set point (|e(0)| > `moved`): the largest
-/// overshoot beyond zero as % of e(0) over the samples up to `until_s`, and the largest
-/// |e(t)/e(0) - (1 + wn t) e^(-wn t)| at `t_s` (at the time of the sample within `half` of it), with the
-/// per-joint ratios. e(0) is the first sample's, which must be at the run's start.
-pub fn transient(
-    samples: &[Sample],
-    wn: &[f64],
-    (t_s, until_s, half): (f64, f64, f64),
-    moved: f64,
-) -> Result<(f64, f64, Vec<f64>), String> {
-    let Some(first) = samples.first() else {
-        return Err(String::from("the run logged nothing"));
-    };
-    if first.t.abs() > 1e-9 {
-        return Err(format!("the log starts at t = {} s, not 0", first.t));
-    }
-    let e0 = &first.e;
-    let Some((t_k, e_t)) = at(samples, t_s, half).map(|s| (s.t, &s.e)) else {
-        return Err(format!("the run stopped before t = {t_s} s"));
-    };
-    let joints: Vec<usize> = (0..e0.len()).filter(|&k| e0[k].abs() > moved).collect();
-    if joints.is_empty() {
-        return Err(String::from("no joint starts away from its set point"));
-    }
-    let mut overshoot: f64 = 0.0;
-    for s in samples.iter().filter(|s| s.t <= until_s + 1e-9) {
-        for &k in &joints {
-            overshoot = overshoot.max(-s.e[k] / e0[k] * 100.0);
-        }
-    }
-    let mut deviation: f64 = 0.0;
-    let mut ratios = vec![f64::NAN; e0.len()];
-    for &k in &joints {
-        // At the sample's own time (t_s itself at a period that divides it).
-        let w = wn[k] * t_k;
-        let expected = (1.0 + w) * (-w).exp();
-        ratios[k] = e_t[k] / e0[k];
-        deviation = deviation.max((ratios[k] - expected).abs());
-    }
-    Ok((overshoot, deviation, ratios))
+/// One joint's transient over one window, against the critically damped response from the
+/// window's first sample: e*(t) = (e0 + (ed0 + wn e0) t) e^(-wn t).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointTransient {
+    /// The joint, 0-based.
+    pub joint: usize,
+    /// e at the window's start, rad or m.
+    pub step: f64,
+    /// Largest -e(t)/e(0) beyond zero, % (0 for a joint that was not stepped).
+    pub overshoot_pct: f64,
+    /// Largest |e(t) - e*(t)| over the window, over max(|e(0)|, the joint's floor).
+    pub deviation: f64,
+    /// When the largest deviation was, s from the window's start.
+    pub worst_s: f64,
+    /// True when |e(0)| exceeded the step that counts ([`MOVED_REVOLUTE_RAD`]...).
+    pub stepped: bool,
 }
 
-/// e(0.5 s)/e(0) per joint as the note shows it: "joint 1: 0.287, joint 2: 0.291".
-pub fn ratios_note(t_s: f64, ratios: &[f64]) -> String {
-    let shown: Vec<String> = ratios
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.is_finite())
-        .map(|(k, r)| format!("joint {}: {}", k + 1, short(*r)))
-        .collect();
-    format!("e({t_s} s)/e(0): {}", shown.join(", "))
+/// A revolute joint's error is measured against at least this step, rad (one that does not
+/// move is judged by how far it strays, over this).
+pub const FLOOR_REVOLUTE_RAD: f64 = 0.05;
+/// The pen axis' floor, m.
+pub const FLOOR_PRISMATIC_M: f64 = 0.005;
+
+/// Every joint's transient from the sample at `start_s` to `start_s + window_wn / wn[k]` (and
+/// no later than `end_s`): e(0) and ed(0) are that sample's (ed = qd at a set point). A joint
+/// with |e(0)| > `moved` is stepped; the others are judged on how far they stray. Against
+/// e*(t) = (e0 + (ed0 + wn e0) t) e^(-wn t), or against the samples of `against` at the same
+/// times (the built-in computed torque's run under the same conditions) when given.
+pub fn transient_window(
+    robot: &Robot,
+    samples: &[Sample],
+    (start_s, end_s): (f64, f64),
+    wn: &[f64],
+    (window_wn, moved): (f64, f64),
+    against: Option<&[Sample]>,
+) -> Result<Vec<JointTransient>, String> {
+    let Some(i0) = samples.iter().position(|s| s.t >= start_s - 1e-9) else {
+        return Err(format!("the run stopped before t = {} s", short(start_s)));
+    };
+    let first = &samples[i0];
+    if (first.t - start_s).abs() > 1e-6 {
+        return Err(format!("no sample at t = {} s", short(start_s)));
+    }
+    let n = first.e.len();
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let (e0, ed0, w) = (first.e[k], first.qd[k], wn[k]);
+        let floor = match robot.links()[k].joint {
+            JointKind::Revolute => FLOOR_REVOLUTE_RAD,
+            JointKind::Prismatic => FLOOR_PRISMATIC_M,
+        };
+        let scale = e0.abs().max(floor);
+        let stepped = e0.abs() > moved;
+        let until = (start_s + window_wn / w).min(end_s);
+        let mut j = JointTransient {
+            joint: k,
+            step: e0,
+            overshoot_pct: 0.0,
+            deviation: 0.0,
+            worst_s: 0.0,
+            stepped,
+        };
+        for (i, s) in samples
+            .iter()
+            .enumerate()
+            .skip(i0)
+            .take_while(|(_, s)| s.t <= until + 1e-9)
+        {
+            let tau = s.t - start_s;
+            let ideal = match against.and_then(|a| a.get(i)) {
+                Some(a) if (a.t - s.t).abs() <= 1e-9 => a.e[k],
+                Some(_) | None if against.is_some() => {
+                    return Err(format!(
+                        "computed torque's run has no sample at t = {} s",
+                        short(s.t)
+                    ))
+                }
+                _ => (e0 + (ed0 + w * e0) * tau) * (-w * tau).exp(),
+            };
+            let d = (s.e[k] - ideal).abs() / scale;
+            if d.is_nan() || d > j.deviation {
+                j.deviation = d;
+                j.worst_s = tau;
+            }
+            if stepped {
+                j.overshoot_pct = j.overshoot_pct.max(-s.e[k] / e0 * 100.0);
+            }
+        }
+        out.push(j);
+    }
+    Ok(out)
+}
+
+/// A joint as the notes name it: "joint 1", "joint 3 (pen axis)".
+pub fn joint_name(robot: &Robot, k: usize) -> String {
+    match robot.links()[k].joint {
+        JointKind::Revolute => format!("joint {}", k + 1),
+        JointKind::Prismatic => format!("joint {} (pen axis)", k + 1),
+    }
 }
 
 #[cfg(test)]

@@ -1,37 +1,44 @@
-//! The lab guide's experiments, graded on a student's script: each check runs a session with
-//! the script as its controller and measures the result from the session's own log, so that the
-//! CLI (`idlab check`) and the page show the same numbers.
+//! The lab guide's experiments, graded on a student's script: each check runs sessions with
+//! the script as their controller, at several conditions drawn from a seed
+//! ([`conditions::Conditions`]), and measures the result from the sessions' own logs; a
+//! failed check carries a hint, the likely mistake read from the script's own torques
+//! ([`diagnosis`]). The CLI (`idlab check`) and the page grade with the same code.
 //!
 //! | step | experiment | passes when |
 //! |---|---|---|
-//! | 2c, 3c | horizontal / vertical SCARA, exact model, 40 ms, set point (0.6, 0.4, 0) m from q = 0 | every \|e\| < 0.1 deg (0.1 mm) from some time within 10 s on |
-//! | 2d, 3d | the same at a 1 ms period | overshoot <= 2 % of e(0); \|e(0.5 s)/e(0) - (1 + wn t) e^(-wn t)\| <= 0.03 |
+//! | 2c, 3c | horizontal / vertical SCARA, exact model, 40 ms, from q = 0: the sheet's wn = 5 and set point (0.6, 0.4, 0); the second condition (unequal wn, the pen lowered elsewhere); the sheet's, then Change Ref to a third | every joint's \|e\| < 0.1 deg (0.1 mm for the pen axis) over the last 1 s of each condition's 10 s |
+//! | 2d, 3d | the same conditions at a 1 ms period | over each joint's t in [0, 6/wn] (its own wn), no overshoot beyond 2 % of the step, and \|e(t) - e*(t)\| / \|e(0)\| <= 0.02, e*(t) = (e0 + (ed0 + wn e0) t) e^(-wn t) |
 //! | 3e | vertical, SimTwo's plant (g = 9.81, friction), 40 ms, 5 s | \|e1\| at the end below the joint PIDs' |
 //! | 4 | gravity-only script, both orientations, SimTwo's plant, 40 ms | holds a pose 1 s (drift < 0.5 deg); a 0.5 s push moves it >= 2 deg; from 0.5 s to 2.5 s after the push it drifts < 0.5 deg |
 //!
 //! The gravity-only checks (step 4) take a script of their own ([`GuideScripts::gravity`]): the
 //! guide's step 4 changes the inner loop to u = phi(q).
 //!
-//! Which checks, in which order, with which thresholds: a [`Guide`] (a guide file, or
-//! [`Guide::lab`], the seed's). Every number comes from [`reading`], which the page also runs on
-//! the student's own run in its log.
+//! Which checks, in which order, with which thresholds and points: a [`Guide`] (a guide file,
+//! or [`Guide::lab`], the seed's). The page reads its live checks on the student's own run with
+//! [`reading`].
 
 pub mod catalogue;
+pub mod conditions;
+pub mod diagnosis;
 mod experiments;
+mod grading;
 pub mod measure;
 pub mod reading;
 
 use crate::error::ScriptError;
 use crate::guide::Guide;
-use crate::script::Script;
 use catalogue::Measure;
 use reading::Reading;
 
+pub use conditions::{Condition, Conditions, DEFAULT_SEED};
+pub use diagnosis::Cause;
 pub use experiments::{
     BAND, BAND_HELD_S, DEFAULT_WN, DRIFT, FAST_PERIOD_S, GIVES_WAY_DEG, HOLD_S, MOVED,
     OVERSHOOT_PCT, PID_RUN_S, POSE, PUSH_FORCE_N, PUSH_S, RATIO_TOLERANCE, SETTLE_S, SET_POINT_S,
-    STAY_S, TRANSIENT_RUN_S, TRANSIENT_T_S,
+    STAY_S, WINDOW_WN,
 };
+pub use grading::{Grading, Hint, Report};
 
 /// A script to grade: its name (file) and text.
 #[derive(Debug, Clone, Copy)]
@@ -106,28 +113,10 @@ pub struct CheckResult {
     pub passed: bool,
     /// What else the run showed (per joint values, or why it stopped).
     pub note: String,
-}
-
-/// One check's reading from an experiment, with the threshold it measured (3e: the joint
-/// PIDs' |e1|), before grading.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Measured {
-    /// The check's id ([`catalogue::MEASURES`]).
-    pub id: &'static str,
-    /// Its number and note.
-    pub reading: Reading,
-    /// A threshold measured by the experiment itself, if the check has one.
-    pub threshold: Option<f64>,
-}
-
-impl Measured {
-    fn new(id: &'static str, reading: Reading) -> Measured {
-        Measured {
-            id,
-            reading,
-            threshold: None,
-        }
-    }
+    /// For a failed check: what is most likely wrong, in the guide's terms.
+    pub hint: Option<Hint>,
+    /// Points the check is worth (the guide's; 1 by default).
+    pub points: f64,
 }
 
 impl CheckResult {
@@ -153,58 +142,38 @@ impl CheckResult {
             comparison: measure.comparison,
             unit: measure.unit,
             note,
+            hint: None,
+            points: 1.0,
         }
     }
 }
 
-/// Runs the seed's guide ([`Guide::lab`]) on the scripts: one result per check, in the guide's
-/// order. A script that does not compile is an error before any run; a run that stops (a
-/// script error or a divergence) fails the checks it feeds, with the error as their note.
+/// Runs the seed's guide ([`Guide::lab`]) on the scripts at the default seed: one result per
+/// check, in the guide's order. A script that does not compile is an error before any run; a
+/// run that stops (a script error or a divergence) fails the checks it feeds, with the error as
+/// their note.
 pub fn run_guide(scripts: &GuideScripts) -> Result<Vec<CheckResult>, ScriptError> {
     run_guide_with(&Guide::lab(), scripts)
 }
 
-/// Runs `guide`'s checks on the scripts, with its thresholds and names, in its order. The
-/// gravity-only checks are left out without a gravity script.
+/// Runs `guide`'s checks on the scripts at the default seed, with its thresholds and names, in
+/// its order. The gravity-only checks are left out without a gravity script.
 pub fn run_guide_with(
     guide: &Guide,
     scripts: &GuideScripts,
 ) -> Result<Vec<CheckResult>, ScriptError> {
-    let control = scripts.control;
-    Script::compile(control.name, control.text)?;
-    if let Some(g) = scripts.gravity {
-        Script::compile(g.name, g.text)?;
-    }
-    let wanted: Vec<&Measure> = guide.checks().map(|(_, c)| c.measure()).collect();
-    let mut measured = Vec::new();
-    if wanted.iter().any(|m| !m.kind.gravity_only()) {
-        measured.extend(experiments::inverse_dynamics(&control));
-    }
-    if let Some(g) = scripts
-        .gravity
-        .filter(|_| wanted.iter().any(|m| m.kind.gravity_only()))
-    {
-        measured.extend(experiments::gravity_only(&g));
-    }
-    let mut results = Vec::new();
-    for (_, check) in guide.checks() {
-        let measure = check.measure();
-        let Some(m) = measured.iter().find(|m| m.id == measure.id) else {
-            continue;
-        };
-        let threshold = check
-            .threshold
-            .or(m.threshold)
-            .or(measure.threshold)
-            .unwrap_or(f64::NAN);
-        results.push(CheckResult::grade(
-            measure,
-            check.name.as_deref(),
-            threshold,
-            m.reading.clone(),
-        ));
-    }
-    Ok(results)
+    Ok(grade(guide, scripts, DEFAULT_SEED)?.results)
+}
+
+/// Grades the scripts on `guide` at the conditions of `seed`, every trial at once.
+pub fn grade(guide: &Guide, scripts: &GuideScripts, seed: u64) -> Result<Report, ScriptError> {
+    let mut g = Grading::new(guide, scripts, seed)?;
+    while !g.advance(u64::MAX) {}
+    // Every trial has run: the report is there.
+    Ok(g.report().unwrap_or(Report {
+        conditions: *g.conditions(),
+        results: Vec::new(),
+    }))
 }
 
 /// True when every check passed.

@@ -6,12 +6,11 @@
 use idlab_core::Robot;
 
 use super::experiments::{
-    BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S, TRANSIENT_RUN_S,
-    TRANSIENT_T_S,
+    BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S, WINDOW_WN,
 };
 use super::measure::{
-    at, band_entry, joints, largest_drift, largest_error, ratios_note, revolute_move, short,
-    transient, Sample,
+    at, band_entry, joint_name, joints, largest_drift, largest_error, revolute_move, sheet_unit,
+    short, transient_window, JointTransient, Sample,
 };
 
 /// One check's number, or why there is none, and what else the run showed.
@@ -51,41 +50,110 @@ pub fn reached(samples: &[Sample], t_s: f64, period_s: f64) -> Option<&Sample> {
     samples.iter().rev().find(|s| s.t <= t_s + 1e-9)
 }
 
-/// 2c / 3c: the largest |e| over the last [`BAND_HELD_S`] of the first [`SET_POINT_S`].
-pub fn set_point(robot: &Robot, samples: &[Sample], period_s: f64) -> Option<Reading> {
+/// 2c / 3c on the student's own run: the largest |e| of every joint (deg, mm for the pen
+/// axis, each less its `allowance`) over the last [`BAND_HELD_S`] of the first
+/// [`SET_POINT_S`].
+pub fn set_point(
+    robot: &Robot,
+    samples: &[Sample],
+    period_s: f64,
+    allowance: &[f64],
+) -> Option<Reading> {
     reached(samples, SET_POINT_S, period_s)?;
     let run: Vec<Sample> = samples
         .iter()
         .filter(|s| s.t <= SET_POINT_S + 1e-9)
         .cloned()
         .collect();
-    let tail = largest_error(robot, &run, SET_POINT_S - BAND_HELD_S, SET_POINT_S);
-    let (entry, last) = band_entry(robot, &run, BAND);
+    let (tail, k, e) = largest_error(
+        robot,
+        &run,
+        (SET_POINT_S - BAND_HELD_S, SET_POINT_S),
+        allowance,
+    );
+    let (entry, last) = band_entry(robot, &run, BAND, allowance);
     let since = match entry {
-        Some(t) => format!("below {BAND} from t = {} s", short(t)),
+        Some(t) => format!("in the band from t = {} s", short(t)),
         None => String::from("outside the band at the end"),
     };
     Some(Reading::value(
         tail,
-        format!("{since}; e at the end {}", joints(robot, &last)),
+        format!(
+            "{since}; the largest is {} at {} {}; e at the end {}",
+            joint_name(robot, k),
+            short(e),
+            sheet_unit(robot, k),
+            joints(robot, &last)
+        ),
     ))
 }
 
-/// 2d / 3d: (overshoot, critical damping) over the first [`TRANSIENT_RUN_S`], e(0) the first
-/// sample's.
-pub fn transient_pair(samples: &[Sample], wn: &[f64], period_s: f64) -> Option<(Reading, Reading)> {
-    reached(samples, TRANSIENT_RUN_S, period_s)?;
-    let timing = (TRANSIENT_T_S, TRANSIENT_RUN_S, period_s / 2.0);
-    Some(match transient(samples, wn, timing, MOVED) {
-        Ok((o, d, ratios)) => (
-            Reading::value(
-                o,
-                String::from("largest -e(t)/e(0) over the joints that move"),
-            ),
-            Reading::value(d, ratios_note(TRANSIENT_T_S, &ratios)),
+/// 2d / 3d on the student's own run: (overshoot, critical damping) over each joint's
+/// [0, 6 / wn] from the run's first sample.
+pub fn transient_pair(
+    robot: &Robot,
+    samples: &[Sample],
+    wn: &[f64],
+    period_s: f64,
+) -> Option<(Reading, Reading)> {
+    let slowest = wn.iter().copied().fold(f64::INFINITY, f64::min);
+    let end = WINDOW_WN / slowest;
+    reached(samples, end, period_s)?;
+    Some(
+        match transient_window(robot, samples, (0.0, end), wn, (WINDOW_WN, MOVED), None) {
+            Ok(joints) => transient_readings(robot, &joints, "", "(1 + wn t) e^(-wn t) e(0)"),
+            Err(e) => (Reading::failed(e.clone()), Reading::failed(e)),
+        },
+    )
+}
+
+/// (overshoot, critical damping) from the joints' transients of one or more windows, each
+/// named (e.g. "after Change Ref") in the notes.
+pub fn transient_readings(
+    robot: &Robot,
+    joints: &[JointTransient],
+    window: &str,
+    against: &str,
+) -> (Reading, Reading) {
+    let at = if window.is_empty() {
+        String::new()
+    } else {
+        format!(" {window}")
+    };
+    let overshoot = joints
+        .iter()
+        .filter(|j| j.stepped)
+        .map(|j| j.overshoot_pct)
+        .fold(0.0, f64::max);
+    let worst = joints
+        .iter()
+        .copied()
+        .max_by(|a, b| a.deviation.total_cmp(&b.deviation));
+    let over_note = match joints
+        .iter()
+        .filter(|j| j.stepped)
+        .max_by(|a, b| a.overshoot_pct.total_cmp(&b.overshoot_pct))
+    {
+        Some(j) if j.overshoot_pct > 0.0 => format!(
+            "{} overshoots by {} % of its step{at}",
+            joint_name(robot, j.joint),
+            short(j.overshoot_pct)
         ),
-        Err(e) => (Reading::failed(e.clone()), Reading::failed(e)),
-    })
+        _ => format!("no joint overshoots{at}"),
+    };
+    let dev_note = match worst {
+        Some(j) => format!(
+            "{} is {} of its step off {against} at t = {} s{at}",
+            joint_name(robot, j.joint),
+            short(j.deviation),
+            short(j.worst_s)
+        ),
+        None => String::from("no joint"),
+    };
+    (
+        Reading::value(overshoot, over_note),
+        Reading::value(worst.map_or(0.0, |j| j.deviation), dev_note),
+    )
 }
 
 /// 3e: |e1| after [`PID_RUN_S`], deg (the last sample at or before it).

@@ -15,6 +15,8 @@ pub const MAX_STEPS: usize = 50;
 pub const MAX_CHECKS: usize = 50;
 /// Longest text (a title, what to do, what to watch, a check's name), characters.
 pub const MAX_TEXT: usize = 4000;
+/// Most points one check may be worth.
+pub const MAX_POINTS: f64 = 1000.0;
 /// Largest threshold accepted (any unit).
 pub const MAX_THRESHOLD: f64 = 1e6;
 
@@ -63,6 +65,8 @@ struct CheckFile {
     name: Option<String>,
     #[serde(default)]
     threshold: Option<f64>,
+    #[serde(default)]
+    points: Option<f64>,
 }
 
 /// Where the format has objects: an array there (fields by position) is refused by path.
@@ -144,10 +148,18 @@ fn check(path: &str, c: CheckFile, seen: &[(String, &str)]) -> Result<GuideCheck
             ));
         }
     }
+    let points = c.points.unwrap_or(1.0);
+    if !(points.is_finite() && (0.0..=MAX_POINTS).contains(&points)) {
+        return Err(refuse(
+            format!("{path}.points"),
+            format!("must be a finite number from 0 to {MAX_POINTS}, got {points}"),
+        ));
+    }
     Ok(GuideCheck {
         measure,
         name: c.name,
         threshold: c.threshold,
+        points,
     })
 }
 

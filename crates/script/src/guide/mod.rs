@@ -7,7 +7,7 @@
 
 mod file;
 
-pub use file::{GuideError, MAX_CHECKS, MAX_STEPS, MAX_TEXT, MAX_THRESHOLD};
+pub use file::{GuideError, MAX_CHECKS, MAX_POINTS, MAX_STEPS, MAX_TEXT, MAX_THRESHOLD};
 
 use crate::check::catalogue::Measure;
 
@@ -47,6 +47,8 @@ pub struct GuideCheck {
     pub name: Option<String>,
     /// The guide's threshold, if it sets one.
     pub threshold: Option<f64>,
+    /// Points the check is worth (the file's `points`, 1 by default).
+    pub points: f64,
 }
 
 impl GuideCheck {

@@ -1,5 +1,5 @@
 // law: wrong
-// mistake: damping-missing
+// mistake: damping-sign
 // fails: 2c-set-point, 2d-critical-damping, 3c-set-point, 3d-critical-damping, 3e-beats-pid
 // wrong-in: both
 // Why: B qd is taken for a friction that the command must not fight and is subtracted, u = M aq + C qd - B qd + phi, so the motors brake twice as hard instead of not at all.

@@ -1,6 +1,6 @@
 // law: wrong
 // mistake: gravity-missing
-// fails: 2c-set-point, 2d-critical-damping, 3c-set-point, 3d-overshoot, 3d-critical-damping, 3e-beats-pid
+// fails: 2c-set-point, 2d-critical-damping, 3c-set-point, 3d-critical-damping, 3e-beats-pid
 // wrong-in: both
 // Why: both C qd and phi are dropped, u = M aq + B qd; the missing phi (the arm sags off the set point) dominates the small Coriolis error.
 

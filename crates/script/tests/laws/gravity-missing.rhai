@@ -1,6 +1,6 @@
 // law: wrong
 // mistake: gravity-missing
-// fails: 2c-set-point, 2d-critical-damping, 3c-set-point, 3d-overshoot, 3d-critical-damping, 3e-beats-pid
+// fails: 2c-set-point, 2d-critical-damping, 3c-set-point, 3d-critical-damping, 3e-beats-pid
 // wrong-in: both
 // Why: phi is left out of the inner loop, u = M aq + C qd + B qd, as if the outer loop's stiffness would hold the arm up by itself.
 

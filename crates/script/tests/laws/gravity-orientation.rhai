@@ -1,6 +1,6 @@
 // law: wrong
 // mistake: gravity-orientation
-// fails: 2c-set-point, 2d-overshoot, 2d-critical-damping, 3c-set-point, 3d-overshoot, 3d-critical-damping, 3e-beats-pid
+// fails: 2c-set-point, 2d-overshoot, 2d-critical-damping, 3c-set-point, 3d-critical-damping, 3e-beats-pid
 // wrong-in: both
 // Why: the student ports IDPhiMatHorizontalSCARA and IDPhiMatVerticalSCARA by hand but swaps the branches of the Vertical test.
 
