@@ -1,0 +1,805 @@
+//! What is most likely wrong with a law, from its own torques.
+//!
+//! Every call of the script is kept with what it was given (q, qd, the reference, wn) and what
+//! it returned. At each call the grader computes what computed torque gives at the same inputs,
+//! u* = M aq* + C qd + B qd + phi with aq* = qdd_d + K0 (q_d - q) + K1 (qd_d - qd), K0 = wn^2,
+//! K1 = 2 wn, from the same model the script reads, and the difference du = u - u*. A right
+//! law, however written, has du at round-off. A wrong one leaves a signature:
+//!
+//! - where du vanishes: at the sheet's condition only (the law is keyed to its numbers, or to
+//!   the set point), until Change Ref only (it keeps what it read at the first call), before
+//!   or after some time in every run (it reads `s.t`);
+//! - what du is: each classic mistake predicts du exactly (phi left out: du = -phi; C
+//!   transposed: du = (C^T - C) qd; M left out: du = aq* - M aq*; ...), and a law whose only
+//!   mistake is in its gains gives du = M (dK0 (q_d - q) + dK1 (qd_d - qd)), whose fitted dK0,
+//!   dK1 per joint and per condition say which gains it used (K1 = wn, K0 = 2 wn, 25 and 10
+//!   whatever wn is, joint 1's wn for every joint, ...).
+//!
+//! The cause named is the one whose prediction explains du best (least squares over every
+//! call, each joint weighted by the size of its torques), when it explains nearly all of it.
+
+use idlab_core::control::CommandKind;
+use idlab_core::lab::scenario::RobotPreset;
+use idlab_core::{all_terms, presets, Orientation, Robot, Workspace};
+use nalgebra::{DMatrix, DVector};
+
+use super::conditions::Condition;
+use super::experiments::{Outcome, Purpose, TrialSpec};
+use crate::runner::CallRecord;
+
+/// A mistake the grader can name. Each has a stable id (the corpus' `mistake:` names it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Cause {
+    /// The law commands no torque.
+    ZeroTorque,
+    /// The outer loop's aq is missing (u = phi, or without M aq).
+    OuterLoopMissing,
+    /// phi left out.
+    GravityMissing,
+    /// phi with its sign flipped.
+    GravitySign,
+    /// The other orientation's phi.
+    GravityOrientation,
+    /// M left out (u = aq + ...).
+    InertiaMissing,
+    /// M^-1 instead of M.
+    InertiaInverse,
+    /// C qd left out.
+    CoriolisMissing,
+    /// C qd with its sign flipped.
+    CoriolisSign,
+    /// C^T qd instead of C qd.
+    CoriolisTransposed,
+    /// B qd left out.
+    DampingMissing,
+    /// B qd with its sign flipped.
+    DampingSign,
+    /// The error's sign flipped (q - q_d).
+    ErrorSign,
+    /// K1 = wn instead of 2 wn.
+    K1Wn,
+    /// K1 = 0 (a damping ratio written 7/10, integer 0).
+    K1Zero,
+    /// K0 = wn instead of wn^2.
+    K0Wn,
+    /// K0 = 2 wn instead of wn^2.
+    K02Wn,
+    /// Other gains than K0 = wn^2, K1 = 2 wn.
+    GainsOther,
+    /// Gains that do not follow `s.wn` (hard-coded for wn = 5).
+    GainsFixed,
+    /// Joint 1's wn used for every joint.
+    GainsJoint1,
+    /// Gains (or the set point) kept from the first call: Change Ref is ignored.
+    GainsCached,
+    /// PD plus gravity: no M, no C.
+    PdGravity,
+    /// Right only at the sheet's set point and wn.
+    ReferenceSpecialCased,
+    /// Right only before (or after) some time.
+    TimeSpecialCased,
+    /// Step 4: the gravity-only law still pulls the arm back to a reference.
+    PullsBack,
+}
+
+impl Cause {
+    /// The stable id.
+    pub fn id(self) -> &'static str {
+        use Cause::*;
+        match self {
+            ZeroTorque => "zero-torque",
+            OuterLoopMissing => "outer-loop-missing",
+            GravityMissing => "gravity-missing",
+            GravitySign => "gravity-sign",
+            GravityOrientation => "gravity-orientation",
+            InertiaMissing => "inertia-missing",
+            InertiaInverse => "inertia-inverse",
+            CoriolisMissing => "coriolis-missing",
+            CoriolisSign => "coriolis-sign",
+            CoriolisTransposed => "coriolis-transposed",
+            DampingMissing => "damping-missing",
+            DampingSign => "damping-sign",
+            ErrorSign => "error-sign",
+            K1Wn => "k1-wn",
+            K1Zero => "k1-zero",
+            K0Wn => "k0-wn",
+            K02Wn => "k0-2wn",
+            GainsOther => "gains-other",
+            GainsFixed => "gains-fixed",
+            GainsJoint1 => "gains-joint1",
+            GainsCached => "gains-cached",
+            PdGravity => "pd-gravity",
+            ReferenceSpecialCased => "reference-special-cased",
+            TimeSpecialCased => "time-special-cased",
+            PullsBack => "pulls-back",
+        }
+    }
+
+    /// What to check, in the guide's terms.
+    pub fn advice(self) -> &'static str {
+        use Cause::*;
+        match self {
+            ZeroTorque => "your law commands no torque: write the outer loop aq and the inner loop u = M aq + C qd + B qd + phi, and return u",
+            OuterLoopMissing => "the arm is not driven to its set point: the outer loop's aq = qdd_d + K0 (q_d - q) + K1 (qd_d - qd) is missing from u = M aq + C qd + B qd + phi",
+            GravityMissing => "gravity is not compensated: phi is missing from u = M aq + C qd + B qd + phi",
+            GravitySign => "gravity is pushed the wrong way: phi's sign is flipped; u = M aq + C qd + B qd + phi adds phi",
+            GravityOrientation => "the law uses the other orientation's phi: check s.vertical (or use s.phi, which the Vertical cell picks)",
+            InertiaMissing => "the joints do not respond at their wn: the inertia M must multiply aq (u = M aq + ..., not aq + ...)",
+            InertiaInverse => "the joints do not respond at their wn: u = M aq + ... multiplies aq by M itself, not by inverse(M)",
+            CoriolisMissing => "the joints drift off the ideal curve while they move together: C qd is missing from u = M aq + C qd + B qd + phi",
+            CoriolisSign => "the joints drift off the ideal curve while they move together: C qd's sign is flipped",
+            CoriolisTransposed => "the joints drift off the ideal curve while they move together: C multiplies qd as C qd, not transpose(C) qd",
+            DampingMissing => "the motors' back-EMF brakes the joints (overdamped, slow): B qd is missing from u = M aq + C qd + B qd + phi",
+            DampingSign => "the joints are braked twice over: B qd's sign is flipped",
+            ErrorSign => "the error's sign is flipped: the outer loop uses q_d - q and qd_d - qd (desired minus measured)",
+            K1Wn => "the response overshoots: K1 = wn gives a damping ratio of 0.5; K1 should be 2 wn",
+            K1Zero => "the response is not damped: K1 is 0 (is a damping ratio written 7/10? That is 0 in integer arithmetic; write 7.0/10.0); for critical damping K1 = 2 wn",
+            K0Wn => "the response is slow and overdamped: K0 = wn; K0 should be wn^2 (wn ** 2)",
+            K02Wn => "the response does not follow wn: K0 = 2 wn; K0 should be wn^2 (and K1 = 2 wn)",
+            GainsOther => "the gains are not K0 = wn^2, K1 = 2 wn",
+            GainsFixed => "the gains do not follow s.wn: the response is that of wn = 5 whatever wn is set; compute K0 = diag(s.wn)^2 and K1 = 2 diag(s.wn) from s.wn",
+            GainsJoint1 => "every joint responds at joint 1's wn: use each joint's own s.wn[k] (diag(s.wn)), not s.wn[0]",
+            GainsCached => "after Change Ref the law keeps the gains (or the set point) it read at the first call: read s.wn (and s.q_d) at every call, or refresh what s.memory keeps when s.wn changes",
+            PdGravity => "this is PD control plus gravity, not computed torque: without M multiplying aq (and C qd) the joints do not follow their wn as the inertia changes",
+            ReferenceSpecialCased => "your law is right at the sheet's set point and wn only: it must use s.q_d, s.qd_d, s.qdd_d and s.wn as they are, not special-case s.target or the sheet's numbers",
+            TimeSpecialCased => "your law changes with time on its own: it must not special-case s.t",
+            PullsBack => "the gravity-only law still pulls the arm back to a reference: step 4's inner loop is u = phi(q) alone, without aq",
+        }
+    }
+}
+
+/// The diagnosis of one law in one orientation: the cause and what was measured for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    /// The most likely mistake.
+    pub cause: Cause,
+    /// Numbers behind it (fitted gains, the time it changes), possibly empty.
+    pub detail: String,
+    /// How much of du the cause leaves unexplained (0: all of it explained).
+    pub residual: f64,
+}
+
+impl Diagnosis {
+    /// The hint's text: the advice, with the numbers.
+    pub fn text(&self) -> String {
+        if self.detail.is_empty() {
+            self.cause.advice().to_string()
+        } else {
+            format!("{} ({})", self.cause.advice(), self.detail)
+        }
+    }
+}
+
+/// A cause must explain all but this share of du (weighted sum of squares).
+const EXPLAINED: f64 = 0.05;
+
+/// du below this share of u* (sum of squares) is round-off: the law is computed torque.
+const ROUND_OFF: f64 = 1e-16;
+
+/// A call whose du is below this share of its u* is right.
+const CALL_RIGHT: f64 = 1e-12;
+
+/// Which condition a call was under.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Stretch {
+    /// wn is the sheet's.
+    sheet_wn: bool,
+    /// The set point is the sheet's.
+    sheet_target: bool,
+    /// After Change Ref.
+    after_change: bool,
+}
+
+/// One call, with the model's terms at its state.
+struct Row {
+    trial: usize,
+    t_s: f64,
+    stretch: Stretch,
+    wn: Vec<f64>,
+    du: DVector<f64>,
+    u_star: DVector<f64>,
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    b: DMatrix<f64>,
+    phi: DVector<f64>,
+    phi_other: DVector<f64>,
+    qd: DVector<f64>,
+    ep: DVector<f64>,
+    ev: DVector<f64>,
+    aq: DVector<f64>,
+    /// The diagonal of M at the trial's first call (PD + gravity's gains).
+    m0: DVector<f64>,
+}
+
+fn other(o: Orientation) -> Orientation {
+    match o {
+        Orientation::Horizontal => Orientation::Vertical,
+        Orientation::Vertical => Orientation::Horizontal,
+    }
+}
+
+fn stretch_of(spec: &TrialSpec, t_s: f64) -> Stretch {
+    let seg = spec
+        .segments
+        .iter()
+        .rev()
+        .find(|s| t_s + 1e-9 >= s.start_s)
+        .unwrap_or(&spec.segments[0]);
+    Stretch {
+        sheet_wn: seg.condition.wn == Condition::SHEET.wn,
+        sheet_target: seg.condition.target == Condition::SHEET.target,
+        after_change: seg.after_change,
+    }
+}
+
+fn rows(trials: &[(&TrialSpec, &Outcome)], gravity_only: bool) -> Vec<Row> {
+    let mut out = Vec::new();
+    for (i, (spec, outcome)) in trials.iter().enumerate() {
+        let model: &Robot = &outcome.model;
+        let other_model = presets::scara_model(other(spec.robot.orientation()));
+        let mut ws = Workspace::new(model);
+        let mut ws_other = Workspace::new(&other_model);
+        let mut m0: Option<DVector<f64>> = None;
+        for call in &outcome.calls {
+            if call.kind != CommandKind::Torque {
+                continue;
+            }
+            out.push(row(
+                i,
+                spec,
+                call,
+                model,
+                (&mut ws, &mut ws_other),
+                &other_model,
+                &mut m0,
+                gravity_only,
+            ));
+        }
+    }
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn row(
+    trial: usize,
+    spec: &TrialSpec,
+    call: &CallRecord,
+    model: &Robot,
+    (ws, ws_other): (&mut Workspace, &mut Workspace),
+    other_model: &Robot,
+    m0: &mut Option<DVector<f64>>,
+    gravity_only: bool,
+) -> Row {
+    let n = call.q.len();
+    all_terms(model, ws, &call.q, &call.qd);
+    all_terms(other_model, ws_other, &call.q, &call.qd);
+    let v = |x: &[f64]| DVector::from_column_slice(x);
+    let [q_d, qd_d, qdd_d] = &call.reference;
+    let ep = v(q_d) - v(&call.q);
+    let ev = v(qd_d) - v(&call.qd);
+    let mut aq = DVector::zeros(n);
+    for k in 0..n {
+        let w = call.wn.get(k).copied().unwrap_or(0.0);
+        aq[k] = qdd_d[k] + w * w * ep[k] + 2.0 * w * ev[k];
+    }
+    let qd = v(&call.qd);
+    let u_star = if gravity_only {
+        ws.phi.clone()
+    } else {
+        &ws.m * &aq + &ws.c * &qd + &ws.b * &qd + &ws.phi
+    };
+    let m0 = m0.get_or_insert_with(|| ws.m.diagonal()).clone();
+    Row {
+        trial,
+        t_s: call.t_s,
+        stretch: stretch_of(spec, call.t_s),
+        wn: call.wn.clone(),
+        du: v(&call.values) - &u_star,
+        u_star,
+        m: ws.m.clone(),
+        c: ws.c.clone(),
+        b: ws.b.clone(),
+        phi: ws.phi.clone(),
+        phi_other: ws_other.phi.clone(),
+        qd,
+        ep,
+        ev,
+        aq,
+        m0,
+    }
+}
+
+/// A predicted du at a call.
+type Predict = fn(&Row) -> DVector<f64>;
+
+fn control_candidates() -> Vec<(Cause, Predict)> {
+    vec![
+        (Cause::ZeroTorque, |r| -&r.u_star),
+        (Cause::OuterLoopMissing, |r| {
+            -(&r.m * &r.aq + &r.c * &r.qd + &r.b * &r.qd)
+        }),
+        (Cause::OuterLoopMissing, |r| -(&r.m * &r.aq)),
+        (Cause::GravityMissing, |r| -&r.phi),
+        (Cause::GravitySign, |r| -2.0 * &r.phi),
+        (Cause::GravityOrientation, |r| &r.phi_other - &r.phi),
+        (Cause::InertiaMissing, |r| &r.aq - &r.m * &r.aq),
+        (Cause::InertiaInverse, |r| {
+            let inv = r.m.clone().try_inverse().unwrap_or_else(|| r.m.clone());
+            inv * &r.aq - &r.m * &r.aq
+        }),
+        (Cause::CoriolisMissing, |r| -(&r.c * &r.qd)),
+        (Cause::CoriolisSign, |r| -2.0 * (&r.c * &r.qd)),
+        (Cause::CoriolisTransposed, |r| {
+            (r.c.transpose() - &r.c) * &r.qd
+        }),
+        (Cause::DampingMissing, |r| -(&r.b * &r.qd)),
+        (Cause::DampingSign, |r| -2.0 * (&r.b * &r.qd)),
+        (Cause::PdGravity, |r| pd(r, false, true)),
+        (Cause::PdGravity, |r| pd(r, false, false)),
+        (Cause::PdGravity, |r| pd(r, true, true)),
+        (Cause::PdGravity, |r| pd(r, true, false)),
+    ]
+}
+
+/// PD plus gravity's du: u = D (K0 ep + K1 ev) + phi (+ B qd), D = I or diag(M(q0)).
+fn pd(r: &Row, frozen: bool, with_b: bool) -> DVector<f64> {
+    let n = r.ep.len();
+    let mut u = DVector::zeros(n);
+    for k in 0..n {
+        let w = r.wn.get(k).copied().unwrap_or(0.0);
+        let d = if frozen { r.m0[k] } else { 1.0 };
+        u[k] = d * (w * w * r.ep[k] + 2.0 * w * r.ev[k]);
+    }
+    u += &r.phi;
+    if with_b {
+        u += &r.b * &r.qd;
+    }
+    u - &r.u_star
+}
+
+fn gravity_candidates() -> Vec<(Cause, Predict)> {
+    vec![
+        (Cause::ZeroTorque, |r| -&r.phi),
+        (Cause::GravitySign, |r| -2.0 * &r.phi),
+        (Cause::GravityOrientation, |r| &r.phi_other - &r.phi),
+    ]
+}
+
+/// Per-joint weights: one over each joint's RMS of u* (N m and N alike).
+fn weights(rows: &[Row]) -> DVector<f64> {
+    let n = rows.first().map_or(0, |r| r.du.len());
+    let mut w = DVector::zeros(n);
+    for k in 0..n {
+        let ms = rows.iter().map(|r| r.u_star[k] * r.u_star[k]).sum::<f64>() / rows.len() as f64;
+        w[k] = 1.0 / ms.sqrt().max(1e-6);
+    }
+    w
+}
+
+fn wnorm2(w: &DVector<f64>, x: &DVector<f64>) -> f64 {
+    x.iter().zip(w.iter()).map(|(a, b)| (a * b) * (a * b)).sum()
+}
+
+/// The share of du that `predict` leaves unexplained over `rows`.
+fn residual(rows: &[&Row], w: &DVector<f64>, predict: &dyn Fn(&Row) -> DVector<f64>) -> f64 {
+    let total: f64 = rows.iter().map(|r| wnorm2(w, &r.du)).sum();
+    if total <= 0.0 {
+        return 0.0;
+    }
+    let left: f64 = rows.iter().map(|r| wnorm2(w, &(&r.du - predict(r)))).sum();
+    left / total
+}
+
+/// The gains fitted for one wn the script was given (before or after Change Ref).
+struct GainGroup {
+    after_change: bool,
+    wn: Vec<f64>,
+    k0: Vec<f64>,
+    k1: Vec<f64>,
+    /// Per joint: its errors moved enough for its gains to show.
+    excited: Vec<bool>,
+}
+
+/// Gains fitted per wn: du = M (dK0 ep + dK1 ev), per joint; the effective K0, K1.
+struct GainFit {
+    residual: f64,
+    stretches: Vec<GainGroup>,
+}
+
+/// A test of one joint's fitted gains: (joint, wn of every joint, K0, K1).
+type GainTest<'a> = dyn Fn(usize, &[f64], f64, f64) -> bool + 'a;
+
+fn fit_gains(rows: &[&Row], w: &DVector<f64>) -> GainFit {
+    let n = w.len();
+    let mut stretches = Vec::new();
+    let mut left = 0.0;
+    let total: f64 = rows.iter().map(|r| wnorm2(w, &r.du)).sum();
+    let mut groups: Vec<(Vec<f64>, bool)> = Vec::new();
+    for r in rows {
+        let key = (r.wn.clone(), r.stretch.after_change);
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    for (wn, after_change) in groups {
+        let these: Vec<&&Row> = rows
+            .iter()
+            .filter(|r| r.wn == wn && r.stretch.after_change == after_change)
+            .collect();
+        let mut ata = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        let mut atb = DVector::<f64>::zeros(2 * n);
+        let mut excitation = vec![0.0; 2 * n];
+        for r in &these {
+            let mut a = DMatrix::<f64>::zeros(n, 2 * n);
+            for i in 0..n {
+                for k in 0..n {
+                    a[(i, k)] = w[i] * r.m[(i, k)] * r.ep[k];
+                    a[(i, n + k)] = w[i] * r.m[(i, k)] * r.ev[k];
+                }
+            }
+            let b = r.du.component_mul(w);
+            ata += a.transpose() * &a;
+            atb += a.transpose() * b;
+            for k in 0..n {
+                excitation[k] += r.ep[k].abs();
+                excitation[n + k] += r.ev[k].abs();
+            }
+        }
+        let scale = (0..2 * n)
+            .map(|i| ata[(i, i)])
+            .fold(0.0, f64::max)
+            .max(1e-300);
+        for i in 0..2 * n {
+            ata[(i, i)] += 1e-12 * scale;
+        }
+        let x = ata
+            .clone()
+            .lu()
+            .solve(&atb)
+            .unwrap_or_else(|| DVector::zeros(2 * n));
+        for r in &these {
+            let mut pred = DVector::zeros(n);
+            for i in 0..n {
+                for k in 0..n {
+                    pred[i] += r.m[(i, k)] * (x[k] * r.ep[k] + x[n + k] * r.ev[k]);
+                }
+            }
+            left += wnorm2(w, &(&r.du - pred));
+        }
+        let k0 = (0..n).map(|k| wn[k] * wn[k] + x[k]).collect();
+        let k1 = (0..n).map(|k| 2.0 * wn[k] + x[n + k]).collect();
+        let count = these.len() as f64;
+        let excited = (0..n)
+            .map(|k| excitation[k] / count > 1e-3 && excitation[n + k] / count > 1e-4)
+            .collect();
+        stretches.push(GainGroup {
+            after_change,
+            wn,
+            k0,
+            k1,
+            excited,
+        });
+    }
+    GainFit {
+        residual: if total > 0.0 { left / total } else { 0.0 },
+        stretches,
+    }
+}
+
+fn near(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 0.08 * b.abs().max(1.0)
+}
+
+fn fmt_gains(fit: &GainFit) -> String {
+    let mut parts = Vec::new();
+    for GainGroup {
+        after_change,
+        wn,
+        k0,
+        k1,
+        excited,
+    } in &fit.stretches
+    {
+        let wns: Vec<String> = wn.iter().map(|w| format!("{w}")).collect();
+        let name = format!(
+            "{}wn ({})",
+            if *after_change {
+                "after Change Ref, "
+            } else {
+                ""
+            },
+            wns.join(", ")
+        );
+        let joints: Vec<String> = (0..wn.len())
+            .filter(|&k| excited[k])
+            .map(|k| {
+                format!(
+                    "joint {}: K0 {:.3} for wn^2 = {:.3}, K1 {:.3} for 2 wn = {:.3}",
+                    k + 1,
+                    k0[k],
+                    wn[k] * wn[k],
+                    k1[k],
+                    2.0 * wn[k]
+                )
+            })
+            .collect();
+        if !joints.is_empty() {
+            parts.push(format!("{name}, {}", joints.join("; ")));
+        }
+    }
+    format!("fitted gains {}", parts.join(" | "))
+}
+
+/// Which gain mistake the fitted gains show, if any one does.
+fn classify_gains(fit: &GainFit) -> Cause {
+    let all = |f: &dyn Fn(f64, f64, f64) -> bool| {
+        let mut any = false;
+        for GainGroup {
+            wn,
+            k0,
+            k1,
+            excited,
+            ..
+        } in &fit.stretches
+        {
+            for k in 0..wn.len() {
+                if excited[k] {
+                    any = true;
+                    if !f(wn[k], k0[k], k1[k]) {
+                        return false;
+                    }
+                }
+            }
+        }
+        any
+    };
+    let not_sheet = |f: &GainTest| {
+        let mut any = false;
+        for GainGroup {
+            wn,
+            k0,
+            k1,
+            excited,
+            ..
+        } in &fit.stretches
+        {
+            if wn.iter().all(|w| *w == Condition::SHEET.wn[0]) {
+                continue;
+            }
+            for k in 0..wn.len() {
+                if excited[k] && (wn[k] - wn[0]).abs() > 0.5 {
+                    any = true;
+                    if !f(k, wn, k0[k], k1[k]) {
+                        return false;
+                    }
+                }
+            }
+        }
+        any
+    };
+    if all(&|w, k0, k1| near(k0, -w * w) || near(k1, -2.0 * w)) {
+        return Cause::ErrorSign;
+    }
+    if all(&|w, k0, k1| near(k0, w * w) && near(k1, w)) {
+        return Cause::K1Wn;
+    }
+    if all(&|w, k0, k1| near(k0, w * w) && k1.abs() <= 0.08 * 2.0 * w) {
+        return Cause::K1Zero;
+    }
+    if all(&|w, _, k1| k1.abs() <= 0.08 * 2.0 * w) {
+        return Cause::K1Zero;
+    }
+    if all(&|w, k0, _| near(k0, w)) {
+        return Cause::K0Wn;
+    }
+    if all(&|w, k0, _| near(k0, 2.0 * w)) {
+        return Cause::K02Wn;
+    }
+    if not_sheet(&|_, _, k0, k1| near(k0, 25.0) && near(k1, 10.0)) {
+        return Cause::GainsFixed;
+    }
+    if not_sheet(&|_, wn, k0, k1| near(k0, wn[0] * wn[0]) && near(k1, 2.0 * wn[0])) {
+        return Cause::GainsJoint1;
+    }
+    Cause::GainsOther
+}
+
+/// The inverse-dynamics law's diagnosis in one orientation, from its trials (those driven by
+/// the script); `None` when its torques are computed torque's (or it commanded voltages).
+pub fn control_law(trials: &[(&TrialSpec, &Outcome)]) -> Option<Diagnosis> {
+    let rows = rows(trials, false);
+    diagnose(&rows, &control_candidates(), true)
+}
+
+/// The gravity-only law's diagnosis (step 4: u* = phi).
+pub fn gravity_law(trials: &[(&TrialSpec, &Outcome)]) -> Option<Diagnosis> {
+    let rows = rows(trials, true);
+    diagnose(&rows, &gravity_candidates(), false)
+}
+
+fn diagnose(rows: &[Row], candidates: &[(Cause, Predict)], control: bool) -> Option<Diagnosis> {
+    if rows.is_empty() {
+        return None;
+    }
+    let w = weights(rows);
+    let du2: f64 = rows.iter().map(|r| wnorm2(&w, &r.du)).sum();
+    let u2: f64 = rows.iter().map(|r| wnorm2(&w, &r.u_star)).sum();
+    if du2 <= ROUND_OFF * u2.max(1e-300) {
+        return None;
+    }
+    let mean_u2 = u2 / rows.len() as f64;
+    let right = |r: &Row| wnorm2(&w, &r.du) <= CALL_RIGHT * (wnorm2(&w, &r.u_star) + mean_u2);
+    let wrong: Vec<&Row> = rows.iter().filter(|r| !right(r)).collect();
+    if control {
+        if let Some(d) = pattern(rows, &wrong, &right, &w) {
+            return Some(d);
+        }
+    }
+    best_fit(&wrong, candidates, &w, control)
+}
+
+/// Where du vanishes tells a law keyed to the sheet, to the first call or to the time.
+fn pattern(
+    rows: &[Row],
+    wrong: &[&Row],
+    right: &dyn Fn(&Row) -> bool,
+    w: &DVector<f64>,
+) -> Option<Diagnosis> {
+    if wrong.len() == rows.len() {
+        return None;
+    }
+    let all_right = |f: &dyn Fn(&Stretch) -> bool| {
+        let these: Vec<&Row> = rows.iter().filter(|r| f(&r.stretch)).collect();
+        !these.is_empty() && these.iter().all(|r| right(r))
+    };
+    // Right until Change Ref in every trial, wrong only after it.
+    if all_right(&|s| !s.after_change) && wrong.iter().all(|r| r.stretch.after_change) {
+        let fit = fit_gains(wrong, w);
+        return Some(Diagnosis {
+            cause: Cause::GainsCached,
+            detail: if fit.residual < EXPLAINED {
+                fmt_gains(&fit)
+            } else {
+                String::new()
+            },
+            residual: fit.residual,
+        });
+    }
+    // Right at the sheet's numbers only.
+    if all_right(&|s| s.sheet_wn && s.sheet_target && !s.after_change) {
+        let fit = fit_gains(wrong, w);
+        if wrong.iter().all(|r| !r.stretch.sheet_wn) && fit.residual < EXPLAINED {
+            let cause = match classify_gains(&fit) {
+                Cause::GainsOther => Cause::GainsFixed,
+                c => c,
+            };
+            return Some(Diagnosis {
+                cause,
+                detail: fmt_gains(&fit),
+                residual: fit.residual,
+            });
+        }
+        if wrong.iter().any(|r| !r.stretch.sheet_target) {
+            return Some(Diagnosis {
+                cause: Cause::ReferenceSpecialCased,
+                detail: String::from("right at the sheet's set point, wrong at the others"),
+                residual: 0.0,
+            });
+        }
+    }
+    // Right before (or from) one time in every trial.
+    let mut trials: Vec<usize> = rows.iter().map(|r| r.trial).collect();
+    trials.dedup();
+    let mut switch: Option<(f64, f64)> = None;
+    for &i in &trials {
+        let these: Vec<&Row> = rows.iter().filter(|r| r.trial == i).collect();
+        let (Some(fw), Some(fr)) = (
+            these.iter().position(|r| !right(r)),
+            these.iter().position(|r| right(r)),
+        ) else {
+            continue;
+        };
+        let at = fw.max(fr);
+        // A mistake that vanishes at rest (B qd, K1) is right at the first call alone: a
+        // switch needs a few calls on its first side.
+        if at < 3 {
+            return None;
+        }
+        let after = right(these[at]);
+        if these[at..].iter().any(|r| right(r) != after) {
+            return None;
+        }
+        let t = these[at].t_s;
+        let (lo, hi) = switch.unwrap_or((t, t));
+        switch = Some((lo.min(t), hi.max(t)));
+    }
+    match switch {
+        Some((lo, hi)) if hi - lo <= 0.041 => Some(Diagnosis {
+            cause: Cause::TimeSpecialCased,
+            detail: format!("its torque changes at t = {lo:.3} s in every run"),
+            residual: 0.0,
+        }),
+        _ => None,
+    }
+}
+
+fn best_fit(
+    wrong: &[&Row],
+    candidates: &[(Cause, Predict)],
+    w: &DVector<f64>,
+    control: bool,
+) -> Option<Diagnosis> {
+    let mut best: Option<(f64, Cause, String)> = None;
+    fn consider(best: &mut Option<(f64, Cause, String)>, r: f64, cause: Cause, detail: String) {
+        if best.as_ref().is_none_or(|b| r < b.0) {
+            *best = Some((r, cause, detail));
+        }
+    }
+    for (cause, f) in candidates {
+        consider(&mut best, residual(wrong, w, f), *cause, String::new());
+    }
+    let single = best
+        .as_ref()
+        .map_or(f64::INFINITY, |b: &(f64, Cause, String)| b.0);
+    // Two mistakes at once, when no single one explains du.
+    if single > EXPLAINED {
+        for (i, (ca, fa)) in candidates.iter().enumerate() {
+            for (cb, fb) in &candidates[i + 1..] {
+                if ca == cb {
+                    continue;
+                }
+                let r = residual(wrong, w, &|row: &Row| fa(row) + fb(row));
+                let (da, db) = (
+                    wrong.iter().map(|row| wnorm2(w, &fa(row))).sum::<f64>(),
+                    wrong.iter().map(|row| wnorm2(w, &fb(row))).sum::<f64>(),
+                );
+                let (main, second) = if da >= db { (*ca, *cb) } else { (*cb, *ca) };
+                consider(&mut best, r, main, format!("and {}", second.id()));
+            }
+        }
+    }
+    let fit = fit_gains(wrong, w);
+    let structural = best.as_ref().map_or(f64::INFINITY, |b| b.0);
+    if fit.residual < EXPLAINED && fit.residual < structural && structural > 1e-6 {
+        let cause = if control {
+            classify_gains(&fit)
+        } else {
+            Cause::PullsBack
+        };
+        return Some(Diagnosis {
+            cause,
+            detail: fmt_gains(&fit),
+            residual: fit.residual,
+        });
+    }
+    match best {
+        Some((r, cause, detail)) if r < EXPLAINED => Some(Diagnosis {
+            cause,
+            detail: if detail.starts_with("and ") {
+                format!("also {}", detail.trim_start_matches("and "))
+            } else {
+                detail
+            },
+            residual: r,
+        }),
+        _ => None,
+    }
+}
+
+/// The trials of one orientation that the script drove (the diagnosis reads their calls).
+pub fn of_robot<'a>(
+    specs: &'a [TrialSpec],
+    outcome: impl Fn(usize) -> Option<&'a Outcome>,
+    robot: RobotPreset,
+    gravity: bool,
+) -> Vec<(&'a TrialSpec, &'a Outcome)> {
+    specs
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            s.robot == robot && (s.purpose == Purpose::Gravity) == gravity && !s.built_in
+        })
+        .filter_map(|(i, s)| outcome(i).map(|o| (s, o)))
+        .collect()
+}
