@@ -14,7 +14,15 @@ fn shipped(path: &str) -> String {
 
 fn check_json(extra: &[&str]) -> (Option<i32>, Value) {
     let solution = shipped("scripts/computed_torque.rhai");
-    let mut args = vec!["check", "--script", solution.as_str(), "--json"];
+    let gravity = shipped("scripts/gravity.rhai");
+    let mut args = vec![
+        "check",
+        "--script",
+        solution.as_str(),
+        "--gravity-script",
+        gravity.as_str(),
+        "--json",
+    ];
     args.extend_from_slice(extra);
     let out = idlab(&args);
     let stdout = String::from_utf8(out.stdout).unwrap();
@@ -26,7 +34,7 @@ fn check_json(extra: &[&str]) -> (Option<i32>, Value) {
 
 const STRICT: &str = r#"{"title": "strict", "steps": [
   {"title": "2", "do": "ID on", "watch": "",
-   "checks": [{"check": "2d-overshoot"}, {"check": "2c-set-point", "threshold": 0.001}]}]}"#;
+   "checks": [{"check": "2d-overshoot"}, {"check": "4-horizontal-gives-way", "threshold": 20.0}]}]}"#;
 
 #[test]
 fn a_stricter_guide_fails_the_solution_at_that_check_only() {
@@ -37,12 +45,12 @@ fn a_stricter_guide_fails_the_solution_at_that_check_only() {
     let ids: Vec<&str> = checks.iter().map(|c| c["id"].as_str().unwrap()).collect();
     assert_eq!(
         ids,
-        ["2d-overshoot", "2c-set-point"],
+        ["2d-overshoot", "4-horizontal-gives-way"],
         "the guide's checks, its order"
     );
     assert_eq!(checks[0]["passed"], true);
     assert_eq!(checks[1]["passed"], false);
-    assert_eq!(checks[1]["threshold"], 0.001);
+    assert_eq!(checks[1]["threshold"], 20.0);
     // The same measured number as with the shipped guide, which passes it.
     let (code, default) = check_json(&[]);
     assert_eq!(code, Some(0), "{default}");
@@ -50,11 +58,12 @@ fn a_stricter_guide_fails_the_solution_at_that_check_only() {
         .as_array()
         .unwrap()
         .iter()
-        .find(|c| c["id"] == "2c-set-point")
+        .find(|c| c["id"] == "4-horizontal-gives-way")
         .unwrap()
         .clone();
     assert_eq!(same["measured"], checks[1]["measured"]);
-    assert_eq!(same["threshold"], 0.1);
+    assert_eq!(same["passed"], true);
+    assert_eq!(same["threshold"], 2.0);
 }
 
 #[test]
@@ -67,10 +76,7 @@ fn the_shipped_guide_file_given_is_the_default() {
 #[test]
 fn a_malformed_guide_exits_2_naming_the_field() {
     for (text, path) in [
-        (
-            STRICT.replace("0.001", "-2"),
-            "steps[0].checks[1].threshold",
-        ),
+        (STRICT.replace("20.0", "-2"), "steps[0].checks[1].threshold"),
         (
             STRICT.replace("2d-overshoot", "2d-overshot"),
             "steps[0].checks[0].check",
