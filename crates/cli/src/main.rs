@@ -1,7 +1,8 @@
 //! `idlab`: the lab's dynamics and simulations from the command line.
 //!
 //! `dynamics` and `simulate` print one JSON object on stdout, `compare` a markdown report,
-//! `check` a pass/fail table of the guide's checks on a student's script (exit 1 if one fails). Bad
+//! `check` a pass/fail table of the guide's checks on a student's script (exit 1 if one fails),
+//! `grade` a folder of students' scripts into a gradebook. Bad
 //! input exits with status 2 and one line on stderr that says what was wrong and where; a
 //! simulation that diverges exits with status 1, its JSON still printed and the error on one
 //! stderr line.
@@ -14,6 +15,7 @@ mod args;
 mod check;
 mod compare;
 mod dynamics;
+mod grade;
 mod simulate;
 
 /// The idlab command line.
@@ -38,6 +40,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Grades a student's control script on the guide's experiments (a pass/fail table).
     Check(check::CheckArgs),
+    /// Grades a folder of students' scripts into results.json files and a gradebook.csv.
+    Grade(grade::GradeArgs),
 }
 
 /// What a command produced: its output, and the error that stopped it after the output was
@@ -69,7 +73,7 @@ fn clap_error_line(e: &clap::Error) -> String {
     use clap::error::ErrorKind;
     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
         return String::from(
-            "missing command (dynamics, simulate, compare, check); see idlab --help",
+            "missing command (dynamics, simulate, compare, check, grade); see idlab --help",
         );
     }
     let text = e.to_string();
@@ -105,6 +109,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Check(a) => check::run(&a),
+        Command::Grade(a) => grade::run(&a),
     };
     match result {
         Ok(report) => {

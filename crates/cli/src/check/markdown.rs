@@ -1,0 +1,58 @@
+//! `idlab check`'s default output: a markdown table, one row per check, and a summary.
+
+use std::fmt::Write;
+
+use super::{measured_text, threshold_text, Graded};
+
+/// The table, the summary line and what became of step 4.
+pub(super) fn render(g: &Graded) -> String {
+    let results = g.results();
+    let mut out = String::new();
+    let _ = writeln!(out, "# idlab check: {}\n", g.script);
+    let _ = writeln!(
+        out,
+        "| step | check | measured | threshold | result | note |\n|---|---|---:|---|---|---|"
+    );
+    for r in results {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.step,
+            r.name.replace('|', "\\|"),
+            measured_text(r),
+            threshold_text(r),
+            if r.passed { "pass" } else { "FAIL" },
+            match &r.hint {
+                Some(h) => h.text.replace('|', "\\|"),
+                None => r.note.replace('|', "\\|"),
+            },
+        );
+    }
+    let failed = g.failed();
+    let _ = writeln!(
+        out,
+        "\n{} of {} checks passed{}",
+        results.len() - failed.len(),
+        results.len(),
+        if failed.is_empty() {
+            String::from(".")
+        } else {
+            format!("; failed: {}.", failed.join(", "))
+        }
+    );
+    match g.gravity_script {
+        _ if !results.iter().any(|r| r.step == "4") && g.gravity_script.is_some() => {
+            let _ = writeln!(out, "Step 4 (gravity only): the guide has no such check.");
+        }
+        Some(file) => {
+            let _ = writeln!(out, "Step 4 (gravity only) graded on {file}.");
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "Step 4 (gravity only) not graded: give its script with --gravity-script FILE."
+            );
+        }
+    }
+    out
+}
