@@ -475,6 +475,28 @@ fn a_student_out_of_memory_is_recorded_as_crashed_and_the_rest_graded() {
 }
 
 #[test]
+fn a_student_past_the_timeout_is_killed_and_recorded_as_timed_out() {
+    let subs = TempDir::new("timeout");
+    copy(SOLUTION, &subs.join("slow.rhai"));
+    let out = TempDir::new("timeout-out");
+    // Grading the solution takes some 0.5 s in a debug build: 10 ms is far past it.
+    let run = grade(&[subs.path(), "--out", out.path(), "--timeout", "0.01"]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let book = gradebook(&out);
+    assert_eq!(book["slow"]["status"], "timed-out", "{book:?}");
+    assert!(
+        book["slow"]["first_error"].contains("timed out"),
+        "{book:?}"
+    );
+    assert_eq!(book["slow"]["score"].parse::<f64>().unwrap(), 0.0);
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("slow/results.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["score"], 0.0);
+    assert!(v["output"].as_str().unwrap().contains("timed-out"), "{v}");
+}
+
+#[test]
 fn an_out_folder_inside_the_submissions_or_equal_to_an_input_is_refused() {
     let subs = TempDir::new("refused");
     copy(SOLUTION, &subs.join("solution.rhai"));

@@ -168,16 +168,22 @@ fn grade_one(student: &Student, plan: &Plan) -> String {
     if let Some(problem) = &student.problem {
         return ungraded(COMPILE_ERROR, problem);
     }
+    // `--flag=PATH`: a path that begins with '-' is still the flag's value.
+    let flag = |name: &str, path: &Path| {
+        let mut arg = std::ffi::OsString::from(name);
+        arg.push("=");
+        arg.push(path);
+        arg
+    };
     let mut cmd = Command::new(&plan.exe);
-    cmd.arg("check")
-        .args(["--format", "gradescope", "--script"])
-        .arg(&student.control);
+    cmd.args(["check", "--format", "gradescope"])
+        .arg(flag("--script", &student.control));
     if let Some(g) = &student.gravity {
-        cmd.arg("--gravity-script").arg(g);
+        cmd.arg(flag("--gravity-script", g));
     }
     cmd.args(["--seed", &plan.seed.to_string()]);
     if let Some(guide) = plan.guide {
-        cmd.args(["--guide", guide]);
+        cmd.arg(format!("--guide={guide}"));
     }
     cmd.args(["--memory-limit-mb", &plan.memory_limit_mb.to_string()]);
     match child::run(cmd, plan.timeout) {
