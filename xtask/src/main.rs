@@ -39,10 +39,13 @@
 //!   the page to `artifacts/guide-step-N.png` and every check of the step passed, printed with
 //!   its value and threshold ([`guide_shots`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
+//! - `autograder [--out DIR]`: Gradescope's `autograder.zip` (a static Linux x86_64 `idlab`,
+//!   `setup.sh`, `run_autograder`, the guide) in `target/autograder/` ([`autograder`]).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod autograder;
 mod bench;
 mod browser_tests;
 mod charts_check;
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
         "setup" => tools::setup(),
         "test" => tools::setup().and_then(|()| ci::test()),
         "bench" => bench::bench(&args[1..]),
+        "autograder" => autograder::autograder(&args[1..]),
         "setup-web" => tools::setup_web(true),
         "build" => page::build(),
         "js" => js::bundle(),
@@ -89,6 +93,7 @@ fn main() -> ExitCode {
             println!(
                 "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
+            println!("  autograder [--out DIR]: Gradescope's autograder.zip (default target/autograder/)");
             Ok(())
         }
         other => {
