@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, guide_shots,
-    layers, link_check, page, screenshot, tools,
+    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, grade_check,
+    guide_shots, layers, link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -122,6 +122,10 @@ fn stages() -> Vec<Stage> {
             Box::new(ghost_check::check),
         ),
         (
+            "grade (the page grades scripts as idlab check does)",
+            Box::new(grade_check::check_page),
+        ),
+        (
             "guide (the shipped guide walked, a screenshot per step)",
             Box::new(guide_shots::check),
         ),
@@ -194,6 +198,7 @@ mod tests {
                 "equations (MathML from KaTeX, its font, closed forms vs the live panel)",
                 "links (reopened in a fresh profile, bad ones refused)",
                 "ghost run (the page's metrics vs idlab simulate)",
+                "grade (the page grades scripts as idlab check does)",
                 "guide (the shipped guide walked, a screenshot per step)",
             ]
         );

@@ -34,6 +34,9 @@
 //! - `ghost`: the served `dist/`'s ghost run under the PIDs, computed torque and a shipped
 //!   script: its metrics equal what `idlab simulate` prints for the same settings
 //!   ([`ghost_check`]).
+//! - `grade`: the served `dist/` grades the starting script and five laws of the grader's
+//!   corpus as `idlab check` does: the same pass/fail per check and step, the same hints
+//!   ([`grade_check`]).
 //! - `guide-shots`: the shipped lab guide walked on the served `dist/` with the shipped
 //!   solution and gravity scripts and a mouse drag: after each of its 4 steps a screenshot of
 //!   the page to `artifacts/guide-step-N.png` and every check of the step passed, printed with
@@ -55,6 +58,7 @@ mod editor_check;
 mod equations_check;
 mod fuzz;
 mod ghost_check;
+mod grade_check;
 mod guide_shots;
 mod js;
 mod layers;
@@ -88,16 +92,17 @@ fn main() -> ExitCode {
         "equations" => equations_check::check(),
         "link" => link_check::check(),
         "ghost" => ghost_check::check(),
+        "grade" => grade_check::check_page(),
         "guide-shots" => guide_shots::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             println!("  autograder [--out DIR]: Gradescope's autograder.zip (default target/autograder/)");
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations, link, ghost or guide-shots");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations, link, ghost, grade or guide-shots");
             Err(())
         }
     };

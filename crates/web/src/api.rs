@@ -110,8 +110,10 @@ impl ScriptApi {
     /// `voltage`, `current`, `id_on`, `pids_on`, `phi_mismatch`, `pen_touching`) plus
     /// `running`, `stopped`, `cells`, `trace_points`, `log_rows`, `script` (`{ status:
     /// "off" | "running" | "error", message, line, col }`), `guide` (the lab guide's steps
-    /// `{ title, current, checks: [{ id, name, passed, value, threshold, comparison, unit,
-    /// note }] }`, value null until measured)) and `setup` (what `link()`
+    /// `{ title, current, graded, hint, checks: [{ id, name, passed, value, threshold,
+    /// comparison, unit, note, graded, hint, cause }] }`, value null until measured; graded,
+    /// hint and cause: the applied script's grade as `idlab check` gives it, null until
+    /// graded)) and `setup` (what `link()`
     /// carries: `crate::link::LinkState`).
     pub fn state(&self) -> Result<JsValue, JsError> {
         let editor = script_panel::text(&document()?);
@@ -147,6 +149,18 @@ impl ScriptApi {
             &serde_wasm_bindgen::Serializer::json_compatible(),
         )
         .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Finishes the applied script's grade now (the page otherwise grades a few milliseconds
+    /// per frame); `state().guide`'s `graded` and `hint` then hold it. Returns false when no
+    /// script is applied (nothing to grade).
+    #[wasm_bindgen(js_name = finishGrade)]
+    pub fn finish_grade(&self) -> Result<bool, JsError> {
+        let document = document()?;
+        let mut page = self.page.borrow_mut();
+        page.grade.finish();
+        guide_panel::show(&document, &page);
+        Ok(page.grade.report().is_some())
     }
 
     /// Advances the simulation by `seconds` of simulated time now, whatever the clock.

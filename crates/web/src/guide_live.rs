@@ -344,7 +344,7 @@ impl LiveGuide {
                     reading::set_point(robot, &all, period, &allowance)
                 }
                 (Kind::Overshoot | Kind::CriticalDamping, Drive::Script) => {
-                    reading::transient_pair(robot, &all, &run.regime.wn, period).map(|(o, d)| {
+                    reading::transient_pair(&all, &run.regime.wn, period).map(|(o, d)| {
                         if kind == Kind::Overshoot {
                             o
                         } else {

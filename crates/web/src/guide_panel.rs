@@ -13,6 +13,7 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use idlab_script::check::measure::short_with_unit;
+use idlab_script::check::DEFAULT_SEED;
 use idlab_script::guide::Guide;
 use wasm_bindgen::JsCast;
 use web_sys::{Document, Element, HtmlInputElement};
@@ -89,6 +90,7 @@ pub fn load(document: &Document, page: &mut Page, source: &str, text: &str) -> R
         Ok(guide) => {
             if guide != *page.guide.guide() {
                 take(page, guide);
+                page.regrade();
             }
             status(document, &format!("Guide loaded from {source}."), false);
             show(document, page);
@@ -115,7 +117,7 @@ pub fn show(document: &Document, page: &Page) {
     let Ok(panel) = dom::element(document, Region::Guide) else {
         return;
     };
-    let version = page.guide.version().to_string();
+    let version = format!("{}:{}", page.guide.version(), page.grade.version());
     if panel.get_attribute(VERSION_ATTR).as_deref() == Some(version.as_str()) {
         return;
     }
@@ -151,6 +153,7 @@ pub fn show(document: &Document, page: &Page) {
     let Some(step) = guide.steps.get(current) else {
         return;
     };
+    dom::set_text(document, Output::GuideGrade, &grade_text(page, current));
     dom::set_text(document, Output::GuideDo, &step.todo);
     dom::set_text(document, Output::GuideWatch, &step.watch);
     let Ok(table) = dom::element(document, Region::GuideChecks) else {
@@ -202,7 +205,61 @@ pub fn show(document: &Document, page: &Page) {
         if let Some(td) = child(document, "td", &tr, &state.note) {
             dom::set_attribute(&td, "class", Some("guide-note"));
         }
+        let graded = match page.grade.result(m.id) {
+            Some(r) if r.passed => "graded: pass",
+            Some(_) => "graded: FAIL",
+            None => "",
+        };
+        if let Some(td) = child(document, "td", &tr, graded) {
+            dom::set_attribute(&td, "class", Some("guide-graded"));
+        }
     }
+}
+
+/// `#guide-grade`: the applied script's grade at step `current` (0-based), as `idlab check`
+/// gives it, with the hint of each check that fails.
+pub fn grade_text(page: &Page, current: usize) -> String {
+    let guide = page.guide.guide();
+    let Some(step) = guide.steps.get(current) else {
+        return String::new();
+    };
+    let graded: Vec<_> = step
+        .checks
+        .iter()
+        .filter(|c| !c.measure.kind.gravity_only())
+        .collect();
+    if graded.is_empty() {
+        return if step.checks.is_empty() {
+            String::new()
+        } else {
+            String::from("These checks are read on your own run (a gravity-only script or the Gravity only switch, and a push).")
+        };
+    }
+    if let Some(p) = page.grade.progress() {
+        return format!(
+            "Grading your script as idlab check does (seed {DEFAULT_SEED}): {:.0} %",
+            p * 100.0
+        );
+    }
+    let Some(report) = page.grade.report() else {
+        return String::from("Apply your script to have it graded here as idlab check grades it.");
+    };
+    let results: Vec<_> = graded
+        .iter()
+        .filter_map(|c| report.results.iter().find(|r| r.id == c.measure.id))
+        .collect();
+    let passed = results.iter().filter(|r| r.passed).count();
+    let mut text = format!(
+        "Your script, graded as idlab check grades it (seed {}): {passed} of {} checks of this step pass.",
+        report.conditions.seed,
+        results.len()
+    );
+    for r in results.iter().filter(|r| !r.passed) {
+        if let Some(h) = &r.hint {
+            text.push_str(&format!(" {}: {}", r.id, h.text));
+        }
+    }
+    text
 }
 
 /// `?guide=URL`: the URL if the query names one.
@@ -321,6 +378,13 @@ pub struct CheckSnapshot {
     comparison: &'static str,
     unit: &'static str,
     note: String,
+    /// The applied script's grade of this check, as `idlab check` gives it (null until graded,
+    /// and for the checks read on the student's own run only).
+    graded: Option<bool>,
+    /// Its hint when it fails.
+    hint: Option<String>,
+    /// The mistake the hint names, by id.
+    cause: Option<&'static str>,
 }
 
 /// One step in `idlab.state().guide`.
@@ -329,6 +393,10 @@ pub struct StepSnapshot {
     title: String,
     current: bool,
     checks: Vec<CheckSnapshot>,
+    /// The applied script's grade of the step: every graded check passed (null until graded).
+    graded: Option<bool>,
+    /// The first failed check's hint.
+    hint: Option<String>,
 }
 
 /// `idlab.state().guide`: the steps in order, each with its checks.
@@ -339,29 +407,49 @@ pub fn snapshot(page: &Page) -> Vec<StepSnapshot> {
         .steps
         .iter()
         .enumerate()
-        .map(|(i, s)| StepSnapshot {
-            title: s.title.clone(),
-            current: i == live.step(),
-            checks: s
+        .map(|(i, s)| {
+            let graded: Vec<_> = s
                 .checks
                 .iter()
-                .zip(states.by_ref())
-                .map(|(c, st)| {
-                    let m = c.measure;
-                    CheckSnapshot {
-                        id: m.id,
-                        name: c.name.clone().unwrap_or_else(|| {
-                            m.live_name(st.threshold.or(m.threshold).unwrap_or(f64::NAN))
-                        }),
-                        passed: st.passed,
-                        value: st.value,
-                        threshold: st.threshold,
-                        comparison: m.comparison.symbol(),
-                        unit: m.unit,
-                        note: st.note.clone(),
-                    }
-                })
-                .collect(),
+                .filter_map(|c| page.grade.result(c.measure.id))
+                .collect();
+            StepSnapshot {
+                title: s.title.clone(),
+                current: i == live.step(),
+                graded: (!graded.is_empty()).then(|| graded.iter().all(|r| r.passed)),
+                hint: graded
+                    .iter()
+                    .find(|r| !r.passed)
+                    .and_then(|r| r.hint.as_ref())
+                    .map(|h| h.text.clone()),
+                checks: s
+                    .checks
+                    .iter()
+                    .zip(states.by_ref())
+                    .map(|(c, st)| {
+                        let m = c.measure;
+                        let r = page.grade.result(m.id);
+                        CheckSnapshot {
+                            id: m.id,
+                            name: c.name.clone().unwrap_or_else(|| {
+                                m.live_name(st.threshold.or(m.threshold).unwrap_or(f64::NAN))
+                            }),
+                            passed: st.passed,
+                            value: st.value,
+                            threshold: st.threshold,
+                            comparison: m.comparison.symbol(),
+                            unit: m.unit,
+                            note: st.note.clone(),
+                            graded: r.map(|r| r.passed),
+                            hint: r.and_then(|r| r.hint.as_ref()).map(|h| h.text.clone()),
+                            cause: r
+                                .and_then(|r| r.hint.as_ref())
+                                .and_then(|h| h.cause)
+                                .map(|c| c.id()),
+                        }
+                    })
+                    .collect(),
+            }
         })
         .collect()
 }

@@ -208,6 +208,8 @@ pub enum Output {
     GuideWatch,
     /// The guide's status line (a refused guide file's message).
     GuideStatus,
+    /// The applied script's grade at the current step, as `idlab check` gives it, with hints.
+    GuideGrade,
     /// The ghost run's metrics beside the page's run (a table), or why there is none.
     CompareMetrics,
     /// The last link made by `#share-link` (a read-only field).
@@ -304,7 +306,7 @@ page_ids!(
 page_ids!(
     Output,
     "output",
-    46,
+    47,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -349,6 +351,7 @@ page_ids!(
         (Output::GuideDo, "guide-do"),
         (Output::GuideWatch, "guide-watch"),
         (Output::GuideStatus, "guide-status"),
+        (Output::GuideGrade, "guide-grade"),
         (Output::CompareMetrics, "compare-metrics"),
         (Output::ShareLinkUrl, "share-link-url"),
         (Output::LinkStatus, "link-status"),

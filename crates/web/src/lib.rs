@@ -32,6 +32,7 @@ pub mod ghost;
 pub mod ghost_scene;
 pub mod ghost_table;
 pub mod gpu;
+pub mod guide_grade;
 pub mod guide_live;
 pub mod ids;
 pub mod link;

@@ -8,6 +8,7 @@ use idlab_script::ScriptError;
 
 use crate::frames::FrameHistory;
 use crate::ghost::Ghost;
+use crate::guide_grade::ScriptGrade;
 use crate::guide_live::LiveGuide;
 use crate::scripted::Scripted;
 
@@ -27,6 +28,8 @@ pub struct Page {
     pub script: Scripted,
     /// The lab guide and its live checks, read on this lab's own log.
     pub guide: LiveGuide,
+    /// The applied script graded as `idlab check` grades it (steps 2 and 3).
+    pub grade: ScriptGrade,
     /// False while paused.
     pub running: bool,
     /// Simulated seconds per real second.
@@ -60,6 +63,7 @@ impl Page {
             lab: Lab::new(),
             script: Scripted::default(),
             guide: LiveGuide::default(),
+            grade: ScriptGrade::default(),
             running: true,
             speed: 1.0,
             pending_s: 0.0,
@@ -134,6 +138,7 @@ impl Page {
     /// A refused script's line and message go to the status; the run goes on.
     pub fn apply_script(&mut self, text: &str) -> Result<(), ScriptError> {
         let result = self.script.apply(&mut self.lab, text);
+        self.regrade();
         self.invalidate();
         result
     }
@@ -141,7 +146,16 @@ impl Page {
     /// Stop: no script applied; ID runs the built-in computed torque again.
     pub fn stop_script(&mut self) {
         self.script.stop(&mut self.lab);
+        self.regrade();
         self.invalidate();
+    }
+
+    /// Grades the applied script on the guide shown (again), or clears the grade without one.
+    pub fn regrade(&mut self) {
+        match self.script.applied_text().map(str::to_string) {
+            Some(text) => self.grade.start(self.guide.guide(), &text),
+            None => self.grade.clear(),
+        }
     }
 
     /// After a sheet action changed the lab (a button, a switch, a scenario): the script takes

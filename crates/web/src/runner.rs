@@ -25,6 +25,10 @@ use crate::view::View;
 /// Charts redraw at most this often, ms.
 pub const CHART_INTERVAL_MS: f64 = 100.0;
 
+/// Main-thread time a frame gives the applied script's grade, ms (a grade takes about a
+/// second of it: some 60 frames).
+const GRADE_MS_PER_FRAME: f64 = 8.0;
+
 /// What one animation frame works on.
 pub struct Runner {
     page: Rc<RefCell<Page>>,
@@ -86,6 +90,7 @@ impl Runner {
         self.last_ms = Some(now_ms);
         let mut page = self.page.borrow_mut();
         page.tick(dt_s, dom::now_ms);
+        page.grade.advance(GRADE_MS_PER_FRAME, dom::now_ms);
         outputs::refresh(&self.document, &mut page);
         script_panel::show(&self.document, &page);
         crate::guide_panel::show(&self.document, &page);

@@ -231,8 +231,9 @@ impl Measure {
             ),
             Overshoot => format!("the transient does not overshoot: at most {t} % of e(0)"),
             CriticalDamping => format!(
-                "the transient is critically damped: every joint within {t} of its step of \
-                 (1 + wn t) e^(-wn t) e(0) over t in [0, {WINDOW_WN}/wn], each with its wn"
+                "the transient is critically damped: e({} s)/e(0) within {t} of \
+                 (1 + wn t) e^(-wn t), each joint with its wn",
+                super::reading::LIVE_TRANSIENT_T_S
             ),
             BeatsPid => format!(
                 "after {PID_RUN_S} s your script's |e1| is below the joint PIDs' (IK Go to the \

@@ -21,7 +21,6 @@
 use idlab_core::control::CommandKind;
 use idlab_core::lab::scenario::RobotPreset;
 use idlab_core::{all_terms, presets, Orientation, Robot, Workspace};
-use nalgebra::{DMatrix, DVector};
 
 use super::conditions::Condition;
 use super::experiments::{Outcome, Purpose, TrialSpec};
@@ -191,25 +190,111 @@ struct Stretch {
     after_change: bool,
 }
 
+/// A vector of joint values (the diagnosis' few sums need no matrix library: plain loops
+/// keep the page's code small).
+type V = Vec<f64>;
+
+/// A square matrix, row by row.
+#[derive(Debug, Clone)]
+struct Sq {
+    n: usize,
+    a: V,
+}
+
+impl Sq {
+    fn of(m: &nalgebra::DMatrix<f64>) -> Sq {
+        let n = m.nrows();
+        Sq {
+            n,
+            a: (0..n * n).map(|k| m[(k / n, k % n)]).collect(),
+        }
+    }
+
+    fn at(&self, i: usize, k: usize) -> f64 {
+        self.a[i * self.n + k]
+    }
+
+    /// self x.
+    fn mul(&self, x: &[f64]) -> V {
+        (0..self.n)
+            .map(|i| (0..self.n).map(|k| self.at(i, k) * x[k]).sum())
+            .collect()
+    }
+
+    /// self^T x.
+    fn tmul(&self, x: &[f64]) -> V {
+        (0..self.n)
+            .map(|i| (0..self.n).map(|k| self.at(k, i) * x[k]).sum())
+            .collect()
+    }
+
+    fn diagonal(&self) -> V {
+        (0..self.n).map(|i| self.at(i, i)).collect()
+    }
+
+    /// x with self x = b, by Gaussian elimination with partial pivoting; None when singular.
+    fn solve(&self, b: &[f64]) -> Option<V> {
+        let n = self.n;
+        let mut a = self.a.clone();
+        let mut x = b.to_vec();
+        for col in 0..n {
+            let pivot =
+                (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+            let p = a[pivot * n + col].abs();
+            if p.is_nan() || p <= 1e-300 {
+                return None;
+            }
+            for k in 0..n {
+                a.swap(col * n + k, pivot * n + k);
+            }
+            x.swap(col, pivot);
+            for row in col + 1..n {
+                let f = a[row * n + col] / a[col * n + col];
+                for k in col..n {
+                    a[row * n + k] -= f * a[col * n + k];
+                }
+                x[row] -= f * x[col];
+            }
+        }
+        for col in (0..n).rev() {
+            let s: f64 = (col + 1..n).map(|k| a[col * n + k] * x[k]).sum();
+            x[col] = (x[col] - s) / a[col * n + col];
+        }
+        Some(x)
+    }
+}
+
+fn add(a: &[f64], b: &[f64]) -> V {
+    a.iter().zip(b).map(|(x, y)| x + y).collect()
+}
+
+fn sub(a: &[f64], b: &[f64]) -> V {
+    a.iter().zip(b).map(|(x, y)| x - y).collect()
+}
+
+fn scale(k: f64, a: &[f64]) -> V {
+    a.iter().map(|x| k * x).collect()
+}
+
 /// One call, with the model's terms at its state.
 struct Row {
     trial: usize,
     t_s: f64,
     stretch: Stretch,
     wn: Vec<f64>,
-    du: DVector<f64>,
-    u_star: DVector<f64>,
-    m: DMatrix<f64>,
-    c: DMatrix<f64>,
-    b: DMatrix<f64>,
-    phi: DVector<f64>,
-    phi_other: DVector<f64>,
-    qd: DVector<f64>,
-    ep: DVector<f64>,
-    ev: DVector<f64>,
-    aq: DVector<f64>,
+    du: V,
+    u_star: V,
+    m: Sq,
+    c: Sq,
+    b: Sq,
+    phi: V,
+    phi_other: V,
+    qd: V,
+    ep: V,
+    ev: V,
+    aq: V,
     /// The diagonal of M at the trial's first call (PD + gravity's gains).
-    m0: DVector<f64>,
+    m0: V,
 }
 
 fn other(o: Orientation) -> Orientation {
@@ -240,7 +325,7 @@ fn rows(trials: &[(&TrialSpec, &Outcome)], gravity_only: bool) -> Vec<Row> {
         let other_model = presets::scara_model(other(spec.robot.orientation()));
         let mut ws = Workspace::new(model);
         let mut ws_other = Workspace::new(&other_model);
-        let mut m0: Option<DVector<f64>> = None;
+        let mut m0: Option<V> = None;
         for call in &outcome.calls {
             if call.kind != CommandKind::Torque {
                 continue;
@@ -268,40 +353,42 @@ fn row(
     model: &Robot,
     (ws, ws_other): (&mut Workspace, &mut Workspace),
     other_model: &Robot,
-    m0: &mut Option<DVector<f64>>,
+    m0: &mut Option<V>,
     gravity_only: bool,
 ) -> Row {
     let n = call.q.len();
     all_terms(model, ws, &call.q, &call.qd);
     all_terms(other_model, ws_other, &call.q, &call.qd);
-    let v = |x: &[f64]| DVector::from_column_slice(x);
     let [q_d, qd_d, qdd_d] = &call.reference;
-    let ep = v(q_d) - v(&call.q);
-    let ev = v(qd_d) - v(&call.qd);
-    let mut aq = DVector::zeros(n);
-    for k in 0..n {
-        let w = call.wn.get(k).copied().unwrap_or(0.0);
-        aq[k] = qdd_d[k] + w * w * ep[k] + 2.0 * w * ev[k];
-    }
-    let qd = v(&call.qd);
+    let ep = sub(q_d, &call.q);
+    let ev = sub(qd_d, &call.qd);
+    let aq: V = (0..n)
+        .map(|k| {
+            let w = call.wn.get(k).copied().unwrap_or(0.0);
+            qdd_d[k] + w * w * ep[k] + 2.0 * w * ev[k]
+        })
+        .collect();
+    let (m, c, b) = (Sq::of(&ws.m), Sq::of(&ws.c), Sq::of(&ws.b));
+    let phi = ws.phi.as_slice().to_vec();
+    let qd = call.qd.clone();
     let u_star = if gravity_only {
-        ws.phi.clone()
+        phi.clone()
     } else {
-        &ws.m * &aq + &ws.c * &qd + &ws.b * &qd + &ws.phi
+        add(&add(&m.mul(&aq), &add(&c.mul(&qd), &b.mul(&qd))), &phi)
     };
-    let m0 = m0.get_or_insert_with(|| ws.m.diagonal()).clone();
+    let m0 = m0.get_or_insert_with(|| m.diagonal()).clone();
     Row {
         trial,
         t_s: call.t_s,
         stretch: stretch_of(spec, call.t_s),
         wn: call.wn.clone(),
-        du: v(&call.values) - &u_star,
+        du: sub(&call.values, &u_star),
         u_star,
-        m: ws.m.clone(),
-        c: ws.c.clone(),
-        b: ws.b.clone(),
-        phi: ws.phi.clone(),
-        phi_other: ws_other.phi.clone(),
+        m,
+        c,
+        b,
+        phi,
+        phi_other: ws_other.phi.as_slice().to_vec(),
         qd,
         ep,
         ev,
@@ -311,30 +398,33 @@ fn row(
 }
 
 /// A predicted du at a call.
-type Predict = fn(&Row) -> DVector<f64>;
+type Predict = fn(&Row) -> V;
 
 fn control_candidates() -> Vec<(Cause, Predict)> {
     vec![
-        (Cause::ZeroTorque, |r| -&r.u_star),
+        (Cause::ZeroTorque, |r| scale(-1.0, &r.u_star)),
         (Cause::OuterLoopMissing, |r| {
-            -(&r.m * &r.aq + &r.c * &r.qd + &r.b * &r.qd)
+            scale(
+                -1.0,
+                &add(&r.m.mul(&r.aq), &add(&r.c.mul(&r.qd), &r.b.mul(&r.qd))),
+            )
         }),
-        (Cause::OuterLoopMissing, |r| -(&r.m * &r.aq)),
-        (Cause::GravityMissing, |r| -&r.phi),
-        (Cause::GravitySign, |r| -2.0 * &r.phi),
-        (Cause::GravityOrientation, |r| &r.phi_other - &r.phi),
-        (Cause::InertiaMissing, |r| &r.aq - &r.m * &r.aq),
+        (Cause::OuterLoopMissing, |r| scale(-1.0, &r.m.mul(&r.aq))),
+        (Cause::GravityMissing, |r| scale(-1.0, &r.phi)),
+        (Cause::GravitySign, |r| scale(-2.0, &r.phi)),
+        (Cause::GravityOrientation, |r| sub(&r.phi_other, &r.phi)),
+        (Cause::InertiaMissing, |r| sub(&r.aq, &r.m.mul(&r.aq))),
         (Cause::InertiaInverse, |r| {
-            let inv = r.m.clone().try_inverse().unwrap_or_else(|| r.m.clone());
-            inv * &r.aq - &r.m * &r.aq
+            let inv = r.m.solve(&r.aq).unwrap_or_else(|| r.m.mul(&r.aq));
+            sub(&inv, &r.m.mul(&r.aq))
         }),
-        (Cause::CoriolisMissing, |r| -(&r.c * &r.qd)),
-        (Cause::CoriolisSign, |r| -2.0 * (&r.c * &r.qd)),
+        (Cause::CoriolisMissing, |r| scale(-1.0, &r.c.mul(&r.qd))),
+        (Cause::CoriolisSign, |r| scale(-2.0, &r.c.mul(&r.qd))),
         (Cause::CoriolisTransposed, |r| {
-            (r.c.transpose() - &r.c) * &r.qd
+            sub(&r.c.tmul(&r.qd), &r.c.mul(&r.qd))
         }),
-        (Cause::DampingMissing, |r| -(&r.b * &r.qd)),
-        (Cause::DampingSign, |r| -2.0 * (&r.b * &r.qd)),
+        (Cause::DampingMissing, |r| scale(-1.0, &r.b.mul(&r.qd))),
+        (Cause::DampingSign, |r| scale(-2.0, &r.b.mul(&r.qd))),
         (Cause::PdGravity, |r| pd(r, false, true)),
         (Cause::PdGravity, |r| pd(r, false, false)),
         (Cause::PdGravity, |r| pd(r, true, true)),
@@ -343,51 +433,55 @@ fn control_candidates() -> Vec<(Cause, Predict)> {
 }
 
 /// PD plus gravity's du: u = D (K0 ep + K1 ev) + phi (+ B qd), D = I or diag(M(q0)).
-fn pd(r: &Row, frozen: bool, with_b: bool) -> DVector<f64> {
+fn pd(r: &Row, frozen: bool, with_b: bool) -> V {
     let n = r.ep.len();
-    let mut u = DVector::zeros(n);
-    for k in 0..n {
-        let w = r.wn.get(k).copied().unwrap_or(0.0);
-        let d = if frozen { r.m0[k] } else { 1.0 };
-        u[k] = d * (w * w * r.ep[k] + 2.0 * w * r.ev[k]);
-    }
-    u += &r.phi;
+    let mut u: V = (0..n)
+        .map(|k| {
+            let w = r.wn.get(k).copied().unwrap_or(0.0);
+            let d = if frozen { r.m0[k] } else { 1.0 };
+            d * (w * w * r.ep[k] + 2.0 * w * r.ev[k]) + r.phi[k]
+        })
+        .collect();
     if with_b {
-        u += &r.b * &r.qd;
+        u = add(&u, &r.b.mul(&r.qd));
     }
-    u - &r.u_star
+    sub(&u, &r.u_star)
 }
 
 fn gravity_candidates() -> Vec<(Cause, Predict)> {
     vec![
-        (Cause::ZeroTorque, |r| -&r.phi),
-        (Cause::GravitySign, |r| -2.0 * &r.phi),
-        (Cause::GravityOrientation, |r| &r.phi_other - &r.phi),
+        (Cause::ZeroTorque, |r| scale(-1.0, &r.phi)),
+        (Cause::GravitySign, |r| scale(-2.0, &r.phi)),
+        (Cause::GravityOrientation, |r| sub(&r.phi_other, &r.phi)),
     ]
 }
 
 /// Per-joint weights: one over each joint's RMS of u* (N m and N alike).
-fn weights(rows: &[Row]) -> DVector<f64> {
+fn weights(rows: &[Row]) -> V {
     let n = rows.first().map_or(0, |r| r.du.len());
-    let mut w = DVector::zeros(n);
-    for k in 0..n {
-        let ms = rows.iter().map(|r| r.u_star[k] * r.u_star[k]).sum::<f64>() / rows.len() as f64;
-        w[k] = 1.0 / ms.sqrt().max(1e-6);
-    }
-    w
+    (0..n)
+        .map(|k| {
+            let ms =
+                rows.iter().map(|r| r.u_star[k] * r.u_star[k]).sum::<f64>() / rows.len() as f64;
+            1.0 / ms.sqrt().max(1e-6)
+        })
+        .collect()
 }
 
-fn wnorm2(w: &DVector<f64>, x: &DVector<f64>) -> f64 {
+fn wnorm2(w: &[f64], x: &[f64]) -> f64 {
     x.iter().zip(w.iter()).map(|(a, b)| (a * b) * (a * b)).sum()
 }
 
 /// The share of du that `predict` leaves unexplained over `rows`.
-fn residual(rows: &[&Row], w: &DVector<f64>, predict: &dyn Fn(&Row) -> DVector<f64>) -> f64 {
+fn residual(rows: &[&Row], w: &[f64], predict: &dyn Fn(&Row) -> V) -> f64 {
     let total: f64 = rows.iter().map(|r| wnorm2(w, &r.du)).sum();
     if total <= 0.0 {
         return 0.0;
     }
-    let left: f64 = rows.iter().map(|r| wnorm2(w, &(&r.du - predict(r)))).sum();
+    let left: f64 = rows
+        .iter()
+        .map(|r| wnorm2(w, &sub(&r.du, &predict(r))))
+        .sum();
     left / total
 }
 
@@ -410,7 +504,7 @@ struct GainFit {
 /// A test of one joint's fitted gains: (joint, wn of every joint, K0, K1).
 type GainTest<'a> = dyn Fn(usize, &[f64], f64, f64) -> bool + 'a;
 
-fn fit_gains(rows: &[&Row], w: &DVector<f64>) -> GainFit {
+fn fit_gains(rows: &[&Row], w: &[f64]) -> GainFit {
     let n = w.len();
     let mut stretches = Vec::new();
     let mut left = 0.0;
@@ -427,45 +521,52 @@ fn fit_gains(rows: &[&Row], w: &DVector<f64>) -> GainFit {
             .iter()
             .filter(|r| r.wn == wn && r.stretch.after_change == after_change)
             .collect();
-        let mut ata = DMatrix::<f64>::zeros(2 * n, 2 * n);
-        let mut atb = DVector::<f64>::zeros(2 * n);
-        let mut excitation = vec![0.0; 2 * n];
+        // The normal equations of the 2n gains, row by row: a_i = w_i (M_ik ep_k | M_ik ev_k).
+        let m2 = 2 * n;
+        let mut ata = vec![0.0; m2 * m2];
+        let mut atb = vec![0.0; m2];
+        let mut excitation = vec![0.0; m2];
         for r in &these {
-            let mut a = DMatrix::<f64>::zeros(n, 2 * n);
             for i in 0..n {
-                for k in 0..n {
-                    a[(i, k)] = w[i] * r.m[(i, k)] * r.ep[k];
-                    a[(i, n + k)] = w[i] * r.m[(i, k)] * r.ev[k];
+                let a: V = (0..m2)
+                    .map(|j| {
+                        let k = j % n;
+                        let e = if j < n { r.ep[k] } else { r.ev[k] };
+                        w[i] * r.m.at(i, k) * e
+                    })
+                    .collect();
+                let b = w[i] * r.du[i];
+                for j in 0..m2 {
+                    atb[j] += a[j] * b;
+                    for l in 0..m2 {
+                        ata[j * m2 + l] += a[j] * a[l];
+                    }
                 }
             }
-            let b = r.du.component_mul(w);
-            ata += a.transpose() * &a;
-            atb += a.transpose() * b;
             for k in 0..n {
                 excitation[k] += r.ep[k].abs();
                 excitation[n + k] += r.ev[k].abs();
             }
         }
-        let scale = (0..2 * n)
-            .map(|i| ata[(i, i)])
+        let big = (0..m2)
+            .map(|i| ata[i * m2 + i])
             .fold(0.0, f64::max)
             .max(1e-300);
-        for i in 0..2 * n {
-            ata[(i, i)] += 1e-12 * scale;
+        for i in 0..m2 {
+            ata[i * m2 + i] += 1e-12 * big;
         }
-        let x = ata
-            .clone()
-            .lu()
+        let x = Sq { n: m2, a: ata }
             .solve(&atb)
-            .unwrap_or_else(|| DVector::zeros(2 * n));
+            .unwrap_or_else(|| vec![0.0; m2]);
         for r in &these {
-            let mut pred = DVector::zeros(n);
-            for i in 0..n {
-                for k in 0..n {
-                    pred[i] += r.m[(i, k)] * (x[k] * r.ep[k] + x[n + k] * r.ev[k]);
-                }
-            }
-            left += wnorm2(w, &(&r.du - pred));
+            let pred: V = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|k| r.m.at(i, k) * (x[k] * r.ep[k] + x[n + k] * r.ev[k]))
+                        .sum()
+                })
+                .collect();
+            left += wnorm2(w, &sub(&r.du, &pred));
         }
         let k0 = (0..n).map(|k| wn[k] * wn[k] + x[k]).collect();
         let k1 = (0..n).map(|k| 2.0 * wn[k] + x[n + k]).collect();
@@ -644,7 +745,7 @@ fn pattern(
     rows: &[Row],
     wrong: &[&Row],
     right: &dyn Fn(&Row) -> bool,
-    w: &DVector<f64>,
+    w: &[f64],
 ) -> Option<Diagnosis> {
     if wrong.len() == rows.len() {
         return None;
@@ -727,7 +828,7 @@ fn pattern(
 fn best_fit(
     wrong: &[&Row],
     candidates: &[(Cause, Predict)],
-    w: &DVector<f64>,
+    w: &[f64],
     control: bool,
 ) -> Option<Diagnosis> {
     let mut best: Option<(f64, Cause, String)> = None;
@@ -749,7 +850,7 @@ fn best_fit(
                 if ca == cb {
                     continue;
                 }
-                let r = residual(wrong, w, &|row: &Row| fa(row) + fb(row));
+                let r = residual(wrong, w, &|row: &Row| add(&fa(row), &fb(row)));
                 let (da, db) = (
                     wrong.iter().map(|row| wnorm2(w, &fa(row))).sum::<f64>(),
                     wrong.iter().map(|row| wnorm2(w, &fb(row))).sum::<f64>(),

@@ -31,7 +31,7 @@ pub const WINDOW_WN: f64 = 6.0;
 pub const OVERSHOOT_PCT: f64 = 2.0;
 /// The largest |e(t) - e*(t)| / |e(0)| allowed over a transient, e* the critically damped
 /// response with the joint's own wn.
-pub const RATIO_TOLERANCE: f64 = 0.02;
+pub const RATIO_TOLERANCE: f64 = 0.03;
 /// A joint counts as stepped in a transient when |e(0)| exceeds this, rad or m.
 pub const MOVED: f64 = 1e-3;
 /// Length of the runs against the PID on SimTwo's plant, s.

@@ -5,12 +5,10 @@
 
 use idlab_core::Robot;
 
-use super::experiments::{
-    BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S, WINDOW_WN,
-};
+use super::experiments::{BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S};
 use super::measure::{
     at, band_entry, joint_name, joints, largest_drift, largest_error, revolute_move, sheet_unit,
-    short, transient_window, JointTransient, Sample,
+    short, JointTransient, Sample,
 };
 
 /// One check's number, or why there is none, and what else the run showed.
@@ -88,23 +86,59 @@ pub fn set_point(
     ))
 }
 
-/// 2d / 3d on the student's own run: (overshoot, critical damping) over each joint's
-/// [0, 6 / wn] from the run's first sample.
-pub fn transient_pair(
-    robot: &Robot,
-    samples: &[Sample],
-    wn: &[f64],
-    period_s: f64,
-) -> Option<(Reading, Reading)> {
-    let slowest = wn.iter().copied().fold(f64::INFINITY, f64::min);
-    let end = WINDOW_WN / slowest;
-    reached(samples, end, period_s)?;
-    Some(
-        match transient_window(robot, samples, (0.0, end), wn, (WINDOW_WN, MOVED), None) {
-            Ok(joints) => transient_readings(robot, &joints, "", "(1 + wn t) e^(-wn t) e(0)"),
-            Err(e) => (Reading::failed(e.clone()), Reading::failed(e)),
-        },
-    )
+/// How long the page's live transient reading waits after ID on, s.
+pub const LIVE_TRANSIENT_S: f64 = 2.0;
+/// When the live reading compares e(t)/e(0) with (1 + wn t) e^(-wn t), s.
+pub const LIVE_TRANSIENT_T_S: f64 = 0.5;
+
+/// 2d / 3d on the student's own run in the page (SimTwo's plant, with its g = 9.81 and motor
+/// limits that the model lacks): the overshoot beyond zero over the first
+/// [`LIVE_TRANSIENT_S`], and the largest |e(t)/e(0) - (1 + wn t) e^(-wn t)| at
+/// [`LIVE_TRANSIENT_T_S`], both over the joints that start away from their set point, as
+/// SimTwo's plots show a transient. `idlab check` (and the page's grade of the applied
+/// script) judge the whole transient against computed torque's own run instead
+/// ([`super::measure::transient_window`]), which this plant's offsets would fail.
+pub fn transient_pair(samples: &[Sample], wn: &[f64], period_s: f64) -> Option<(Reading, Reading)> {
+    reached(samples, LIVE_TRANSIENT_S, period_s)?;
+    let first = samples.first()?;
+    if first.t.abs() > 1e-9 {
+        let e = format!("the log starts at t = {} s, not 0", first.t);
+        return Some((Reading::failed(e.clone()), Reading::failed(e)));
+    }
+    let e0 = &first.e;
+    let moved: Vec<usize> = (0..e0.len()).filter(|&k| e0[k].abs() > MOVED).collect();
+    let Some(at) = super::measure::at(samples, LIVE_TRANSIENT_T_S, period_s / 2.0) else {
+        let e = format!("no sample at t = {LIVE_TRANSIENT_T_S} s");
+        return Some((Reading::failed(e.clone()), Reading::failed(e)));
+    };
+    if moved.is_empty() {
+        let e = String::from("no joint starts away from its set point");
+        return Some((Reading::failed(e.clone()), Reading::failed(e)));
+    }
+    let mut overshoot: f64 = 0.0;
+    for s in samples.iter().filter(|s| s.t <= LIVE_TRANSIENT_S + 1e-9) {
+        for &k in &moved {
+            overshoot = overshoot.max(-s.e[k] / e0[k] * 100.0);
+        }
+    }
+    let mut deviation: f64 = 0.0;
+    let mut ratios = Vec::new();
+    for &k in &moved {
+        let w = wn[k] * at.t;
+        let ratio = at.e[k] / e0[k];
+        deviation = deviation.max((ratio - (1.0 + w) * (-w).exp()).abs());
+        ratios.push(format!("joint {}: {}", k + 1, short(ratio)));
+    }
+    Some((
+        Reading::value(
+            overshoot,
+            String::from("largest -e(t)/e(0) over the joints that move"),
+        ),
+        Reading::value(
+            deviation,
+            format!("e({LIVE_TRANSIENT_T_S} s)/e(0): {}", ratios.join(", ")),
+        ),
+    ))
 }
 
 /// (overshoot, critical damping) from the joints' transients of one or more windows, each
