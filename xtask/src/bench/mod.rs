@@ -2,6 +2,7 @@
 //! Chromium.
 
 mod budgets;
+mod grade;
 mod lab_run;
 mod peer;
 mod script;
@@ -13,6 +14,11 @@ use peer::{captured, median_peer, median_rows, print_comparison};
 /// core's benchmarks (ns per call; a filter keeps the rows whose robot, routine or controller
 /// contains it, and skips the page), then the page's budgets from a release `dist/` in
 /// headless Chromium.
+///
+/// The native benches end with the row `grade` ([`grade`]): a class of 60 submissions graded by
+/// the release `idlab grade`, as students per minute and the seconds a class of 300 takes; the
+/// filter `grade` runs it alone (the core's and the script engine's benches are then skipped),
+/// `--no-build` grades with the `target/release/idlab` already built.
 ///
 /// `--json` prints one JSON object per line instead of tables: the core's rows as
 /// `{"robot","routine","ns"}` (routines `fk`, `crba`, `coriolis`, `gravity`, `rnea`,
@@ -71,7 +77,7 @@ pub fn bench(extra: &[String]) -> Result<(), ()> {
         // The page's budgets come as JSON only when asked for (`--page --json`).
         page = false;
     }
-    if native {
+    if native && !grade::only(&filter) {
         bench_native(&filter, json, peer.as_deref(), rounds)?;
         // The script engine's bench: ns per `control` call, a simulated second with a script.
         if peer.is_none() && !json {
@@ -82,6 +88,10 @@ pub fn bench(extra: &[String]) -> Result<(), ()> {
             }
             crate::run("cargo", &args)?;
         }
+    }
+    // Students graded per minute by the release `idlab grade` (`bench grade` runs it alone).
+    if native && peer.is_none() && grade::kept(&filter) {
+        grade::bench_grade(build_first, json)?;
     }
     if page && filter.is_empty() {
         bench_page(build_first, json)?;
