@@ -75,6 +75,44 @@ fn a_script_that_pulls_back_to_the_set_point_fails_stays_where_pushed() {
         ["4-horizontal-stays", "4-vertical-stays"],
         "{results:#?}"
     );
+    // Its hint says so, and so does PD plus gravity's.
+    for law in ["computed_torque.rhai", "pd_gravity.rhai"] {
+        let results = grade("computed_torque.rhai", Some(law));
+        for r in results.iter().filter(|r| !r.passed) {
+            let hint = r.hint.as_ref().unwrap();
+            assert_eq!(
+                hint.cause.map(|c| c.id()),
+                Some("pulls-back"),
+                "{law}: {r:#?}"
+            );
+            assert!(hint.text.contains("u = phi(q) alone"), "{}", hint.text);
+        }
+    }
+}
+
+/// Step 4's hints speak of u = phi: a gravity-only law that commands nothing is told so, with
+/// the pen axis' drift in mm (not deg).
+#[test]
+fn a_gravity_script_with_no_torque_is_told_what_step_4_wants() {
+    let results = grade("computed_torque.rhai", Some("starting_point.rhai"));
+    let holds = results
+        .iter()
+        .find(|r| r.id == "4-horizontal-holds")
+        .unwrap();
+    assert!(!holds.passed);
+    assert!(
+        holds.note.starts_with("joint 3 (pen axis) drifts"),
+        "{}",
+        holds.note
+    );
+    assert!(holds.note.contains(" mm "), "{}", holds.note);
+    let hint = holds.hint.as_ref().unwrap();
+    assert_eq!(hint.cause.map(|c| c.id()), Some("zero-torque"));
+    assert!(
+        hint.text.contains("step 4's law is u = phi(q)"),
+        "{}",
+        hint.text
+    );
 }
 
 #[test]

@@ -129,7 +129,7 @@ pub const MEASURES: [Measure; 13] = [
         "4",
         Holds,
         H,
-        (Below, Some(DRIFT), "deg"),
+        (Below, Some(DRIFT), "deg (mm)"),
     ),
     measure(
         "4-horizontal-gives-way",
@@ -143,14 +143,14 @@ pub const MEASURES: [Measure; 13] = [
         "4",
         Stays,
         H,
-        (Below, Some(DRIFT), "deg"),
+        (Below, Some(DRIFT), "deg (mm)"),
     ),
     measure(
         "4-vertical-holds",
         "4",
         Holds,
         V,
-        (Below, Some(DRIFT), "deg"),
+        (Below, Some(DRIFT), "deg (mm)"),
     ),
     measure(
         "4-vertical-gives-way",
@@ -164,7 +164,7 @@ pub const MEASURES: [Measure; 13] = [
         "4",
         Stays,
         V,
-        (Below, Some(DRIFT), "deg"),
+        (Below, Some(DRIFT), "deg (mm)"),
     ),
 ];
 

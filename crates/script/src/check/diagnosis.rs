@@ -157,15 +157,22 @@ pub struct Diagnosis {
     pub detail: String,
     /// How much of du the cause leaves unexplained (0: all of it explained).
     pub residual: f64,
+    /// True for step 4's gravity-only law (its advice is about u = phi alone).
+    pub gravity_only: bool,
 }
 
 impl Diagnosis {
     /// The hint's text: the advice, with the numbers.
     pub fn text(&self) -> String {
+        let advice = match (self.gravity_only, self.cause) {
+            (true, Cause::ZeroTorque) => "the gravity-only law commands no torque: step 4's law is u = phi(q) (s.phi), which holds the arm against gravity",
+            (true, Cause::GravitySign) => "gravity is pushed the wrong way: step 4's law is u = +phi(q), not -phi(q)",
+            (_, cause) => cause.advice(),
+        };
         if self.detail.is_empty() {
-            self.cause.advice().to_string()
+            advice.to_string()
         } else {
-            format!("{} ({})", self.cause.advice(), self.detail)
+            format!("{advice} ({})", self.detail)
         }
     }
 }
@@ -453,6 +460,23 @@ fn gravity_candidates() -> Vec<(Cause, Predict)> {
         (Cause::ZeroTorque, |r| scale(-1.0, &r.phi)),
         (Cause::GravitySign, |r| scale(-2.0, &r.phi)),
         (Cause::GravityOrientation, |r| sub(&r.phi_other, &r.phi)),
+        // u = the whole computed torque, or u = M aq + phi, or PD plus gravity: each pulls
+        // the arm back to the reference.
+        (Cause::PullsBack, |r| {
+            add(&r.m.mul(&r.aq), &add(&r.c.mul(&r.qd), &r.b.mul(&r.qd)))
+        }),
+        (Cause::PullsBack, |r| r.m.mul(&r.aq)),
+        (Cause::PullsBack, |r| pd(r, true, true)),
+        (Cause::PullsBack, |r| pd(r, true, false)),
+        (Cause::PullsBack, |r| {
+            let n = r.ep.len();
+            (0..n)
+                .map(|k| {
+                    let w = r.wn.get(k).copied().unwrap_or(0.0);
+                    w * w * r.ep[k] + 2.0 * w * r.ev[k]
+                })
+                .collect()
+        }),
     ]
 }
 
@@ -716,7 +740,10 @@ pub fn control_law(trials: &[(&TrialSpec, &Outcome)]) -> Option<Diagnosis> {
 /// The gravity-only law's diagnosis (step 4: u* = phi).
 pub fn gravity_law(trials: &[(&TrialSpec, &Outcome)]) -> Option<Diagnosis> {
     let rows = rows(trials, true);
-    diagnose(&rows, &gravity_candidates(), false)
+    diagnose(&rows, &gravity_candidates(), false).map(|d| Diagnosis {
+        gravity_only: true,
+        ..d
+    })
 }
 
 fn diagnose(rows: &[Row], candidates: &[(Cause, Predict)], control: bool) -> Option<Diagnosis> {
@@ -765,6 +792,7 @@ fn pattern(
                 String::new()
             },
             residual: fit.residual,
+            gravity_only: false,
         });
     }
     // Right at the sheet's numbers only.
@@ -779,6 +807,7 @@ fn pattern(
                 cause,
                 detail: fmt_gains(&fit),
                 residual: fit.residual,
+                gravity_only: false,
             });
         }
         if wrong.iter().any(|r| !r.stretch.sheet_target) {
@@ -786,6 +815,7 @@ fn pattern(
                 cause: Cause::ReferenceSpecialCased,
                 detail: String::from("right at the sheet's set point, wrong at the others"),
                 residual: 0.0,
+                gravity_only: false,
             });
         }
     }
@@ -820,6 +850,7 @@ fn pattern(
             cause: Cause::TimeSpecialCased,
             detail: format!("its torque changes at t = {lo:.3} s in every run"),
             residual: 0.0,
+            gravity_only: false,
         }),
         _ => None,
     }
@@ -872,6 +903,7 @@ fn best_fit(
             cause,
             detail: fmt_gains(&fit),
             residual: fit.residual,
+            gravity_only: false,
         });
     }
     match best {
@@ -883,6 +915,7 @@ fn best_fit(
                 detail
             },
             residual: r,
+            gravity_only: false,
         }),
         _ => None,
     }

@@ -169,7 +169,12 @@ impl Grading {
             let mut result = CheckResult::grade(measure, check.name.as_deref(), threshold, reading);
             result.points = check.points;
             if !result.passed {
-                result.hint = Some(hint(&result, diagnosis_of(measure)));
+                let law = if measure.kind.gravity_only() {
+                    "u = phi(q)"
+                } else {
+                    "u = M aq + C qd + B qd + phi"
+                };
+                result.hint = Some(hint(&result, diagnosis_of(measure), law));
             }
             results.push(result);
         }
@@ -181,7 +186,7 @@ impl Grading {
 }
 
 /// The hint of a failed check: what its reading saw, and the diagnosis' cause.
-fn hint(result: &CheckResult, d: Option<Diagnosis>) -> Hint {
+fn hint(result: &CheckResult, d: Option<Diagnosis>, law: &str) -> Hint {
     let seen = if result.note.is_empty() {
         String::new()
     } else {
@@ -195,7 +200,7 @@ fn hint(result: &CheckResult, d: Option<Diagnosis>) -> Hint {
         None => Hint {
             cause: None,
             text: format!(
-                "{seen}the law's torques differ from u = M aq + C qd + B qd + phi in no way the grader knows; compare your law with the guide's equations term by term"
+                "{seen}the law's torques differ from {law} in no way the grader knows; compare your law with the guide's equations term by term"
             ),
         },
     }

@@ -143,19 +143,37 @@ pub fn largest_error(
     worst
 }
 
-/// The largest |q - `from`| of any joint (sheet units) over the samples with
-/// `from_s <= t <= to_s`.
+/// The largest |q - `from`| of any joint (sheet units: deg, mm for the pen axis) over the
+/// samples with `from_s <= t <= to_s`, and the joint.
 pub fn largest_drift(
     robot: &Robot,
     samples: &[Sample],
     from: &[f64],
     (from_s, to_s): (f64, f64),
-) -> f64 {
-    samples
+) -> (f64, usize) {
+    let mut worst = (0.0, 0);
+    for s in samples
         .iter()
         .filter(|s| s.t >= from_s - 1e-9 && s.t <= to_s + 1e-9)
-        .flat_map(|s| (0..s.q.len()).map(|k| sheet(robot, k, s.q[k] - from[k]).abs()))
-        .fold(0.0, f64::max)
+    {
+        for k in 0..s.q.len() {
+            let d = sheet(robot, k, s.q[k] - from[k]).abs();
+            if d.is_nan() || d > worst.0 {
+                worst = (d, k);
+            }
+        }
+    }
+    worst
+}
+
+/// "joint 3 (pen axis) drifts 60.0 mm": a drift in its joint's own unit.
+pub fn drift_note(robot: &Robot, (value, k): (f64, usize), what: &str) -> String {
+    format!(
+        "{} {what} {} {} (the largest of any joint)",
+        joint_name(robot, k),
+        short(value),
+        sheet_unit(robot, k)
+    )
 }
 
 /// The largest |q - `from`| of the revolute joints, deg.

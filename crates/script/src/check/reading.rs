@@ -7,8 +7,8 @@ use idlab_core::Robot;
 
 use super::experiments::{BAND, BAND_HELD_S, MOVED, PID_RUN_S, SETTLE_S, SET_POINT_S, STAY_S};
 use super::measure::{
-    at, band_entry, joint_name, joints, largest_drift, largest_error, revolute_move, sheet_unit,
-    short, JointTransient, Sample,
+    at, band_entry, drift_note, joint_name, joints, largest_drift, largest_error, revolute_move,
+    sheet_unit, short, JointTransient, Sample,
 };
 
 /// One check's number, or why there is none, and what else the run showed.
@@ -218,10 +218,10 @@ pub fn gravity_only(
             "pushed at t = {} s, before the pose had held {hold_s} s",
             short(p0)
         )),
-        _ => Reading::value(
-            largest_drift(robot, samples, &pose, (0.0, hold_s)),
-            String::from("largest |q - q0| (mm for the pen axis)"),
-        ),
+        _ => {
+            let drift = largest_drift(robot, samples, &pose, (0.0, hold_s));
+            Reading::value(drift.0, drift_note(robot, drift, "drifts"))
+        }
     });
     let Some((_, p1)) = push else {
         return [hold, None, None];
@@ -248,11 +248,14 @@ pub fn gravity_only(
     let stays = match settled {
         Some(Ok(q)) => reached(samples, t_settled + STAY_S, period_s).map(|end| {
             let drift = (0..end.q.len())
-                .map(|k| super::measure::sheet(robot, k, end.q[k] - q[k]).abs())
-                .fold(0.0, f64::max);
+                .map(|k| (super::measure::sheet(robot, k, end.q[k] - q[k]).abs(), k))
+                .fold(
+                    (0.0, 0),
+                    |a, b| if b.0.is_nan() || b.0 > a.0 { b } else { a },
+                );
             Reading::value(
-                drift,
-                String::from("largest change of q (mm for the pen axis)"),
+                drift.0,
+                drift_note(robot, drift, &format!("moves {STAY_S} s after settling by")),
             )
         }),
         Some(Err(e)) => Some(Reading::failed(e)),
