@@ -20,25 +20,96 @@ pub fn robot(spec: &str) -> Result<Robot, InputError> {
     idlab_core::json::robot_from_json(&text).map_err(|e| InputError(format!("--robot {spec}: {e}")))
 }
 
-/// The text of the file `path` given to `flag`, refused past
-/// [`idlab_core::bounds::MAX_INPUT_BYTES`] (so `/dev/zero` or a huge file cannot exhaust memory).
-pub fn read_file(flag: &str, path: &str) -> Result<String, InputError> {
+/// What kind of thing a path that is not a regular file names, for the messages.
+fn kind_of(t: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a folder"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// The text of the file `path` given to `flag` (a control script, a robot file, a scenario, a
+/// path file, a guide file), at most [`idlab_core::bounds::MAX_INPUT_BYTES`]; see
+/// [`read_bounded`].
+pub fn read_file(flag: &str, path: impl AsRef<std::path::Path>) -> Result<String, InputError> {
+    read_bounded(
+        flag,
+        path.as_ref(),
+        idlab_core::bounds::MAX_INPUT_BYTES,
+        "idlab_core::bounds::MAX_INPUT_BYTES",
+    )
+}
+
+/// The one reader of every file the CLI takes. A path that is not a regular file (a FIFO, a
+/// device such as `/dev/zero`, a folder) is refused before it is opened (opening a FIFO would
+/// wait for a writer forever), and so is a file larger than `max` bytes (the constant `bound`),
+/// also one that grows while it is read.
+fn read_bounded(
+    flag: &str,
+    path: &std::path::Path,
+    max: u64,
+    bound: &str,
+) -> Result<String, InputError> {
     use std::io::Read;
-    let max = idlab_core::bounds::MAX_INPUT_BYTES;
-    let file = std::fs::File::open(path)
-        .map_err(|e| InputError(format!("{flag} {path}: cannot read the file: {e}")))?;
-    let mut bytes = Vec::new();
-    file.take(max + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| InputError(format!("{flag} {path}: cannot read the file: {e}")))?;
-    if bytes.len() as u64 > max {
-        return Err(InputError(format!(
-            "{flag} {path}: the file is larger than {max} bytes"
+    let shown = path.display();
+    let refuse = |why: String| InputError(format!("{flag} {shown}: {why}"));
+    let cannot = |e: std::io::Error| refuse(format!("cannot read the file: {e}"));
+    // Follows links, as opening does: a link to a regular file is read.
+    let meta = std::fs::metadata(path).map_err(cannot)?;
+    if !meta.file_type().is_file() {
+        return Err(refuse(format!(
+            "{} where a regular file belongs: refused before reading",
+            kind_of(meta.file_type())
         )));
     }
+    let too_large = |len: u64| {
+        refuse(format!(
+            "the file is larger than {max} bytes ({} MiB, {bound}){}",
+            max / (1024 * 1024),
+            if len > max {
+                format!(": {len} bytes")
+            } else {
+                String::new()
+            }
+        ))
+    };
+    if meta.len() > max {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    // The path may have been swapped between the two looks: the opened file is looked at too.
+    let opened = file.metadata().map_err(cannot)?;
+    if !opened.file_type().is_file() {
+        return Err(refuse(format!(
+            "{} where a regular file belongs",
+            kind_of(opened.file_type())
+        )));
+    }
+    let mut bytes = Vec::new();
+    file.take(max + 1).read_to_end(&mut bytes).map_err(cannot)?;
+    if bytes.len() as u64 > max {
+        return Err(too_large(0));
+    }
     String::from_utf8(bytes).map_err(|e| {
-        InputError(format!(
-            "{flag} {path}: cannot read the file: not UTF-8 text (byte {})",
+        refuse(format!(
+            "cannot read the file: not UTF-8 text (byte {})",
             e.utf8_error().valid_up_to()
         ))
     })

@@ -16,6 +16,7 @@ mod check;
 mod compare;
 mod dynamics;
 mod grade;
+mod output;
 mod simulate;
 
 /// The idlab command line.
@@ -114,14 +115,16 @@ fn main() -> ExitCode {
     match result {
         Ok(report) => {
             // A reader that has gone (`idlab compare | head -1`) is not an error of ours: the
-            // rest of the output is simply not wanted, and the status stays the run's.
-            write_stdout(&report.stdout);
+            // rest of the output is simply not wanted, and the status stays the run's. Any other
+            // failed write (a full disk) is: the output is lost, so the status is not 0.
+            let written = write_stdout(&report.stdout);
             match report.failure {
                 Some(msg) => {
                     write_stderr(&msg);
                     ExitCode::from(1)
                 }
-                None => ExitCode::SUCCESS,
+                None if written => ExitCode::SUCCESS,
+                None => ExitCode::from(1),
             }
         }
         Err(InputError(msg)) => {
@@ -131,14 +134,18 @@ fn main() -> ExitCode {
     }
 }
 
-/// Writes the report and a newline; a closed or full stdout ends the output quietly.
-fn write_stdout(text: &str) {
+/// Writes the report and a newline: false when it could not be written (a full disk, said on
+/// stderr); a closed stdout (the reader gone) ends the output quietly and counts as written.
+fn write_stdout(text: &str) -> bool {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     let result = writeln!(out, "{}", text.trim_end()).and_then(|()| out.flush());
-    if let Err(e) = result {
-        if e.kind() != std::io::ErrorKind::BrokenPipe {
-            write_stderr(&format!("cannot write the output: {e}"));
+    match result {
+        Ok(()) => true,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => true,
+        Err(e) => {
+            write_stderr(&format!("cannot write the output to stdout: {e}"));
+            false
         }
     }
 }

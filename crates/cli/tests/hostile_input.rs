@@ -198,10 +198,10 @@ fn l3_echoed_control_characters_stay_out_of_the_terminal() {
 }
 
 #[test]
-fn l5_endless_files_are_refused_at_the_bound() {
+fn l5_endless_files_are_refused_before_reading() {
     for flag in ["--scenario", "--path"] {
         let line = bad(&["simulate", flag, "/dev/zero"]);
-        assert_names(&line, &[flag, "larger than"]);
+        assert_names(&line, &[flag, "character device"]);
     }
     let line = bad(&[
         "dynamics",
@@ -212,7 +212,7 @@ fn l5_endless_files_are_refused_at_the_bound() {
         "--qd",
         "0,0,0",
     ]);
-    assert_names(&line, &["--robot", "larger than"]);
+    assert_names(&line, &["--robot", "character device"]);
 }
 
 /// L4: a JSON array where a file has an object is refused with its path (serde's derived

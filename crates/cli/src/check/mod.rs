@@ -112,15 +112,10 @@ fn threshold_text(r: &CheckResult) -> String {
     )
 }
 
-fn read(flag: &str, file: &str) -> Result<String, InputError> {
-    std::fs::read_to_string(file)
-        .map_err(|e| InputError(format!("{flag} {file}: cannot read the file: {e}")))
-}
-
 /// Reads a guide file, or the shipped guide without one.
 pub(crate) fn load_guide(file: Option<&str>) -> Result<Guide, InputError> {
     match file {
-        Some(file) => Guide::from_json(&read("--guide", file)?)
+        Some(file) => Guide::from_json(&crate::args::read_file("--guide", file)?)
             .map_err(|e| InputError(format!("--guide {file}: {e}"))),
         None => Ok(Guide::lab()),
     }
@@ -149,11 +144,11 @@ pub fn run(a: &CheckArgs) -> Result<Report, InputError> {
         limit_memory(mib)?;
     }
     let start = Instant::now();
-    let control = read("--script", &a.script)?;
+    let control = crate::args::read_file("--script", &a.script)?;
     let gravity = a
         .gravity_script
         .as_deref()
-        .map(|f| read("--gravity-script", f).map(|text| (f, text)))
+        .map(|f| crate::args::read_file("--gravity-script", f).map(|text| (f, text)))
         .transpose()?;
     let scripts = GuideScripts {
         control: Source {

@@ -121,24 +121,18 @@ fn check_out(
         if input.canonicalize().is_ok_and(|i| i == out_at) {
             return Err(bad(format!("is the input {}", input.display())));
         }
+        // The gradebook is written over whatever is there (each results.json only when missing).
+        if crate::output::same_file(&out_at.join(GRADEBOOK), &input) {
+            return Err(bad(format!(
+                "its {GRADEBOOK} is the input {}: writing it would destroy the input",
+                input.display()
+            )));
+        }
     }
     if out_at.exists() && !out_at.is_dir() {
         return Err(bad(String::from("is a file, not a folder")));
     }
     Ok(out_at)
-}
-
-/// Writes `text` to `path` whole or not at all: to a temporary file beside it, then renamed.
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let name = path
-        .file_name()
-        .map_or_else(|| String::from("out"), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written
 }
 
 /// What grading a student needs besides the student.
@@ -302,7 +296,7 @@ pub fn run(a: &GradeArgs) -> Result<Report, InputError> {
                     let written = path
                         .parent()
                         .map_or(Ok(()), std::fs::create_dir_all)
-                        .and_then(|()| write_atomically(&path, &text));
+                        .and_then(|()| crate::output::write_atomically(&path, text.as_bytes()));
                     if let Err(e) = written {
                         if let Ok(mut f) = failures.lock() {
                             f.push(format!("{}: cannot write it: {e}", path.display()));
@@ -318,8 +312,8 @@ pub fn run(a: &GradeArgs) -> Result<Report, InputError> {
     let mut all = Vec::with_capacity(students.len());
     for s in &students {
         let path = results_of(s);
-        let results = std::fs::read_to_string(&path)
-            .map_err(|e| e.to_string())
+        let results = crate::args::read_file("--out", &path)
+            .map_err(|InputError(e)| e)
             .and_then(|t| serde_json::from_str::<Results>(&t).map_err(|e| e.to_string()))
             .unwrap_or_else(|e| {
                 Results::ungraded(
@@ -341,12 +335,14 @@ pub fn run(a: &GradeArgs) -> Result<Report, InputError> {
         .collect();
     let ids: Vec<&str> = guide.checks().map(|(_, c)| c.measure().id).collect();
     let book = out.join(GRADEBOOK);
-    write_atomically(&book, &gradebook::csv(&ids, &rows)).map_err(|e| {
-        InputError(format!(
-            "{}: cannot write the gradebook: {e}",
-            book.display()
-        ))
-    })?;
+    crate::output::write_atomically(&book, gradebook::csv(&ids, &rows).as_bytes()).map_err(
+        |e| {
+            InputError(format!(
+                "{}: cannot write the gradebook: {e}",
+                book.display()
+            ))
+        },
+    )?;
 
     let count = |status: &str| rows.iter().filter(|r| r.status() == status).count();
     let stdout = format!(

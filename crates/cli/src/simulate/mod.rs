@@ -1,7 +1,5 @@
 //! `idlab simulate`: one run of the lab (robot, plant, controller, reference) and its metrics.
 
-use std::io::Write;
-
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 use idlab_core::sim::metrics::metrics;
@@ -188,6 +186,18 @@ pub(crate) fn run_session(
 
 /// Runs the command: the JSON summary, and the divergence error if the run stopped early.
 pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
+    // The log never takes the place of an input (a student's script overwritten by its run).
+    if let Some(csv) = a.csv.as_deref() {
+        crate::output::refuse_inputs(
+            "--csv",
+            csv,
+            &[
+                ("--script", a.script.as_deref()),
+                ("--scenario", a.scenario.as_deref()),
+                ("--path", a.path.as_deref()),
+            ],
+        )?;
+    }
     let (s, provenance) = scenario(a)?;
     let mut session = s.build().map_err(|e| provenance.explain(&e))?;
     if a.print_scenario {
@@ -197,13 +207,14 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     }
     // The script is compiled and checked before anything is written.
     let script = a.script.as_deref().map(script::load).transpose()?;
-    // Open the CSV before the run, so that a bad path fails fast.
-    let mut csv = a
+    // Start the CSV before the run, so that a bad path fails fast; it is put in place whole
+    // after the run.
+    let csv = a
         .csv
         .as_deref()
         .map(|file| {
-            std::fs::File::create(file)
-                .map(|f| (file, std::io::BufWriter::new(f)))
+            crate::output::OutputFile::create(std::path::Path::new(file))
+                .map(|f| (file, f))
                 .map_err(|e| InputError(format!("--csv {file}: cannot create the file: {e}")))
         })
         .transpose()?;
@@ -213,11 +224,11 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     };
     let (control_period_s, error) = run_session(&s, script, &mut session);
     let m = metrics(&session);
-    if let Some((file, w)) = csv.as_mut() {
-        w.write_all(session.log().to_csv().as_bytes())
-            .and_then(|()| w.flush())
-            .map_err(|e| InputError(format!("--csv {file}: cannot write the file: {e}")))?;
-    }
+    let written = csv.and_then(|(file, f)| {
+        f.commit(session.log().to_csv().as_bytes())
+            .err()
+            .map(|e| format!("cannot write --csv {file}: {e}"))
+    });
     let out = Output {
         robot: s.robot.name().to_string(),
         controller,
@@ -241,8 +252,12 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
     };
     let json =
         serde_json::to_string(&out).map_err(|e| InputError(format!("cannot write JSON: {e}")))?;
+    let failure = match (error, written) {
+        (Some(e), Some(w)) => Some(format!("{e}; {w}")),
+        (e, w) => e.or(w),
+    };
     Ok(Report {
         stdout: json,
-        failure: error,
+        failure,
     })
 }
