@@ -4,7 +4,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use rhai::{ASTNode, Engine, Expr, Position, Stmt, AST};
+use rhai::{ASTFlags, ASTNode, Engine, Expr, Position, Stmt, AST};
+
+use crate::state::STATE_FIELDS;
 
 /// Functions the engine handles itself (keywords that look like calls).
 const KEYWORD_FUNCTIONS: [&str; 9] = [
@@ -96,7 +98,17 @@ pub(crate) fn first_unknown_call(engine: &Engine, ast: &AST) -> Option<UnknownCa
                     .collect::<Vec<_>>()
                     .join(" or ")
             ),
-            None => format!("unknown function {name} (with {arity} argument(s))"),
+            None => {
+                let mut message = format!("unknown function {name} (with {arity} argument(s))");
+                // The lab's Pascal ignores letter case; Rhai does not.
+                if let Some(other) = known
+                    .keys()
+                    .find(|k| k.eq_ignore_ascii_case(name) && k.as_str() != name)
+                {
+                    message.push_str(&format!("; did you mean {other}? (Rhai minds letter case)"));
+                }
+                message
+            }
         };
         found = Some(UnknownCall {
             name: name.to_string(),
@@ -106,4 +118,182 @@ pub(crate) fn first_unknown_call(engine: &Engine, ast: &AST) -> Option<UnknownCa
         false
     });
     found
+}
+
+/// Edit distance (Levenshtein) between two names.
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = if ca == *cb {
+                diagonal
+            } else {
+                1 + diagonal.min(above).min(row[j])
+            };
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+/// The field of `s` closest to `name`, when it is close (a typo or another letter case):
+/// compared without case first, then with.
+pub(crate) fn closest_field(name: &str) -> Option<&'static str> {
+    let lower = name.to_lowercase();
+    STATE_FIELDS
+        .iter()
+        .map(|f| (distance(&lower, &f.to_lowercase()), distance(name, f), *f))
+        .min_by_key(|(without_case, with_case, _)| (*without_case, *with_case))
+        .filter(|(without_case, ..)| *without_case <= 2.min(name.chars().count()))
+        .map(|(.., f)| f)
+}
+
+/// What a read of a field that `s` does not hold gets: the fields it holds, and the closest
+/// one. `s` is the name control gives its parameter.
+pub(crate) fn field_hint(s: &str, name: &str) -> String {
+    let mut hint = String::new();
+    if let Some(f) = closest_field(name) {
+        hint.push_str(&format!("did you mean `{s}.{f}`? "));
+    }
+    hint.push_str(&format!("{s} holds {}", STATE_FIELDS.join(", ")));
+    hint
+}
+
+/// A read of a field of control's parameter that the state does not hold.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct UnknownField {
+    pub(crate) name: String,
+    pub(crate) position: Position,
+    pub(crate) message: String,
+}
+
+/// The first `s.x` in `fn control(s)` whose `x` the state does not hold (nor the script
+/// stores into `s` itself, `s.x = ...`). A control that declares or assigns its parameter
+/// anew is left to the run.
+pub(crate) fn first_unknown_field(ast: &AST, control: &str, param: &str) -> Option<UnknownField> {
+    let body =
+        ast.clone_functions_only_filtered(|_, _, _, name, arity| name == control && arity == 1);
+    let is_param = |e: &Expr| matches!(e, Expr::Variable(x, ..) if x.1.as_str() == param);
+    // The first property of `s.<this>...`.
+    fn property(e: &Expr) -> Option<(String, Position)> {
+        match e {
+            Expr::Property(x, pos) => Some((x.2.to_string(), *pos)),
+            Expr::Dot(x, _, _) | Expr::Index(x, _, _) => property(&x.lhs),
+            _ => None,
+        }
+    }
+    let mut stored = BTreeSet::new();
+    let mut rebound = false;
+    let mut reads = Vec::new();
+    body.walk(&mut |path: &[ASTNode]| {
+        match path.last() {
+            Some(ASTNode::Stmt(Stmt::Var(x, ..))) if x.0.name.as_str() == param => rebound = true,
+            Some(ASTNode::Stmt(Stmt::Assignment(x))) => {
+                let lhs = &x.1.lhs;
+                if is_param(lhs) {
+                    rebound = true;
+                }
+                if let Expr::Dot(d, ..) = lhs {
+                    if is_param(&d.lhs) {
+                        if let Some((name, _)) = property(&d.rhs) {
+                            stored.insert(name);
+                        }
+                    }
+                }
+            }
+            Some(ASTNode::Expr(Expr::Dot(d, ..))) if is_param(&d.lhs) => {
+                if let Some(read) = property(&d.rhs) {
+                    reads.push(read);
+                }
+            }
+            _ => {}
+        }
+        true
+    });
+    if rebound {
+        return None;
+    }
+    reads
+        .into_iter()
+        .find(|(name, _)| !STATE_FIELDS.contains(&name.as_str()) && !stored.contains(name))
+        .map(|(name, position)| UnknownField {
+            message: format!("{param} has no field {name}: {}", field_hint(param, &name)),
+            name,
+            position,
+        })
+}
+
+/// What the compiler lets pass but is most likely a mistake: an integer division of two
+/// literals that is not exact (`7/10` is 0), and `^` (XOR in Rhai, not a power). Each with
+/// its position, in the order of the text.
+pub(crate) fn warnings(ast: &AST) -> Vec<(Position, String)> {
+    let mut found = Vec::new();
+    ast.walk(&mut |path: &[ASTNode]| {
+        if let Some(ASTNode::Expr(Expr::FnCall(call, pos))) = path.last() {
+            if !call.is_operator_call() {
+                return true;
+            }
+            match (call.name.as_str(), &call.args[..]) {
+                ("/", [Expr::IntegerConstant(a, at), Expr::IntegerConstant(b, _)])
+                    if *b != 0 && a % b != 0 =>
+                {
+                    found.push((
+                        *at,
+                        format!(
+                            "{a}/{b} is {} in integer arithmetic; write {a}.0/{b}.0",
+                            a / b
+                        ),
+                    ));
+                }
+                ("^", _) => found.push((
+                    *pos,
+                    String::from(
+                        "`^` is XOR in Rhai (integers only), not a power: use `**` for \
+                         powers, as in x ** 2",
+                    ),
+                )),
+                _ => {}
+            }
+        }
+        true
+    });
+    found.sort_by_key(|(p, _)| crate::script::line_col(*p));
+    found
+}
+
+/// A variable that Rhai says is undefined inside a function but that the script declares at
+/// its top level (which a function does not see): the message that says so and how to fix
+/// it. `lenient` is the script compiled without strict variables.
+pub(crate) fn top_level_variable(lenient: &AST, name: &str, at: Position) -> Option<String> {
+    let constant = lenient.statements().iter().find_map(|stmt| match stmt {
+        Stmt::Var(x, flags, _) if x.0.name.as_str() == name => {
+            Some(flags.contains(ASTFlags::CONSTANT))
+        }
+        _ => None,
+    })?;
+    let at = crate::script::line_col(at);
+    let function = lenient
+        .iter_fn_def()
+        .find(|f| {
+            crate::script::line_col(f.body.start_position()) <= at
+                && at <= crate::script::line_col(f.body.end_position())
+        })
+        .map_or_else(
+            || String::from(crate::script::CONTROL_FN),
+            |f| f.name.to_string(),
+        );
+    let what = if constant { "constant" } else { "variable" };
+    let fix = if function == crate::script::CONTROL_FN {
+        "write it inside control, or keep it in s.memory"
+    } else {
+        "write it inside that function, or pass it as a parameter"
+    };
+    Some(format!(
+        "{name} is declared at the top level: a top-level {what} is not visible inside fn \
+         {function}; {fix}"
+    ))
 }

@@ -45,6 +45,21 @@ pub enum ScriptError {
         /// Which function, and what exists under that name.
         message: String,
     },
+    /// A read of a field that the state `s` does not hold, in `fn control(s)` (found before
+    /// the run).
+    #[error("{file}:{line}:{col}: {message}")]
+    UnknownField {
+        /// The script's name.
+        file: String,
+        /// Line, 1-based.
+        line: usize,
+        /// Column, 1-based.
+        col: usize,
+        /// The field's name.
+        name: String,
+        /// The fields `s` holds, and the closest one.
+        message: String,
+    },
     /// The script's top-level statements failed when it was applied (before the run).
     #[error("{file}:{line}:{col}: {message}")]
     Load {
@@ -85,9 +100,29 @@ impl ScriptError {
             ScriptError::Syntax { line, col, .. }
             | ScriptError::NoControl { line, col, .. }
             | ScriptError::UnknownFunction { line, col, .. }
+            | ScriptError::UnknownField { line, col, .. }
             | ScriptError::Load { line, col, .. }
             | ScriptError::Run { line, col, .. } => (*line, *col),
         }
+    }
+}
+
+/// What compiles and runs but is most likely a mistake (`7/10` is 0 in integer arithmetic),
+/// found when the script is compiled: [`crate::Script::warnings`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScriptWarning {
+    /// Line, 1-based.
+    pub line: usize,
+    /// Column, 1-based.
+    pub col: usize,
+    /// What is wrong and what to write instead.
+    pub message: String,
+}
+
+/// `LINE:COL: warning: MESSAGE` (the caller puts the file's name before it).
+impl fmt::Display for ScriptWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: warning: {}", self.line, self.col, self.message)
     }
 }
 

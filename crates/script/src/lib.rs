@@ -38,7 +38,7 @@ mod runner;
 mod script;
 mod state;
 
-pub use error::{Failure, ScriptError};
+pub use error::{Failure, ScriptError, ScriptWarning};
 pub use linalg::{Matrix, Vector};
 pub use runner::{is_vertical, RunError, ScriptRunner};
 pub use script::{Script, CONTROL_FN};

@@ -107,6 +107,23 @@ impl Vector {
         }
     }
 
+    /// The element-wise (Hadamard) product a .* b.
+    pub fn hadamard(&self, other: &Vector) -> Result<Vector, String> {
+        self.same_len(other, "hadamard(a, b)")?;
+        Ok(Vector(
+            self.0.iter().zip(&other.0).map(|(a, b)| a * b).collect(),
+        ))
+    }
+
+    /// The vector as an n x 1 matrix (the lab's shape for a vector).
+    pub fn to_column(&self) -> Matrix {
+        Matrix {
+            rows: self.len(),
+            cols: 1,
+            data: self.0.clone(),
+        }
+    }
+
     /// Element `i`, or an error naming the length.
     pub fn get(&self, i: i64) -> Result<f64, String> {
         let k = index(i, self.len(), "vector")?;
@@ -232,6 +249,45 @@ impl Matrix {
         }
         self.data[k * self.cols..(k + 1) * self.cols].copy_from_slice(&v.0);
         Ok(())
+    }
+
+    /// An n x 1 matrix as a Vector (the lab's shape for a vector), or `None` for another
+    /// shape.
+    pub fn as_column(&self) -> Option<Vector> {
+        (self.cols == 1).then(|| Vector(self.data.clone()))
+    }
+
+    /// Element (i, j) of a script's 0-based indices, or an error naming the shape.
+    pub fn get(&self, i: i64, j: i64) -> Result<f64, String> {
+        let (r, c) = self.cell(i, j)?;
+        Ok(self.at(r, c))
+    }
+
+    /// Sets element (i, j), 0-based.
+    pub fn set(&mut self, i: i64, j: i64, value: f64) -> Result<(), String> {
+        let (r, c) = self.cell(i, j)?;
+        self.data[r * self.cols + c] = value;
+        Ok(())
+    }
+
+    fn cell(&self, i: i64, j: i64) -> Result<(usize, usize), String> {
+        let inside = |k: i64, n: usize| usize::try_from(k).ok().filter(|&k| k < n);
+        match (inside(i, self.rows), inside(j, self.cols)) {
+            (Some(r), Some(c)) => Ok((r, c)),
+            _ => Err(format!(
+                "element ({i}, {j}) is outside the {}x{} matrix (rows 0..{}, columns 0..{})",
+                self.rows,
+                self.cols,
+                self.rows as i64 - 1,
+                self.cols as i64 - 1
+            )),
+        }
+    }
+
+    /// The element-wise (Hadamard) product of two matrices of one shape.
+    pub fn hadamard(&self, other: &Matrix) -> Result<Matrix, String> {
+        self.same_shape(other, "hadamard(a, b)")?;
+        Ok(self.zip(other, |a, b| a * b))
     }
 
     /// The diagonal as a vector.
@@ -360,6 +416,86 @@ impl Matrix {
     }
 }
 
+/// Significant digits a script's printed numbers keep.
+pub const PRINT_DIGITS: usize = 6;
+
+/// `x` as a script prints it inside a Vector or a Matrix: at most [`PRINT_DIGITS`]
+/// significant digits, trailing zeros dropped (`0.25`, `-1.5`, `3`), in scientific notation
+/// below 1e-4 or from 1e6 on (`1.23457e-5`), `NaN`, `inf`, `-inf`.
+pub fn format_number(x: f64) -> String {
+    if x == 0.0 {
+        return String::from("0");
+    }
+    if x.is_nan() {
+        return String::from("NaN");
+    }
+    if x.is_infinite() {
+        return String::from(if x > 0.0 { "inf" } else { "-inf" });
+    }
+    let a = x.abs();
+    if (1e-4..1e6).contains(&a) {
+        let magnitude = a.log10().floor() as i64;
+        let decimals = usize::try_from(PRINT_DIGITS as i64 - 1 - magnitude).unwrap_or(0);
+        let text = format!("{x:.decimals$}");
+        trim_zeros(&text).to_string()
+    } else {
+        let text = format!("{x:.prec$e}", prec = PRINT_DIGITS - 1);
+        match text.split_once('e') {
+            Some((mantissa, exponent)) => format!("{}e{exponent}", trim_zeros(mantissa)),
+            None => text,
+        }
+    }
+}
+
+/// `1.500` -> `1.5`, `2.000` -> `2` (only after a decimal point).
+fn trim_zeros(text: &str) -> &str {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        text
+    }
+}
+
+impl Matrix {
+    /// The matrix as a script prints it: one row a line, the columns right-aligned, every
+    /// line after the first indented by `indent` spaces (so that the rows line up under a
+    /// prefix of that width): `[[1, 0],\n [0, 1]]`.
+    pub fn to_text(&self, indent: usize) -> String {
+        if self.rows == 0 {
+            return String::from("[]");
+        }
+        let cells: Vec<String> = self.data.iter().map(|x| format_number(*x)).collect();
+        let widths: Vec<usize> = (0..self.cols)
+            .map(|j| {
+                (0..self.rows)
+                    .map(|i| cells[i * self.cols + j].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut out = String::from("[");
+        for i in 0..self.rows {
+            if i > 0 {
+                out.push_str(",\n");
+                out.push_str(&" ".repeat(indent + 1));
+            }
+            out.push('[');
+            for j in 0..self.cols {
+                if j > 0 {
+                    out.push_str(", ");
+                }
+                let cell = &cells[i * self.cols + j];
+                out.push_str(&" ".repeat(widths[j] - cell.chars().count()));
+                out.push_str(cell);
+            }
+            out.push(']');
+        }
+        out.push(']');
+        out
+    }
+}
+
+/// `[1, 2.5, -0.333333]`: each element by [`format_number`].
 impl fmt::Display for Vector {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "[")?;
@@ -367,29 +503,16 @@ impl fmt::Display for Vector {
             if i > 0 {
                 write!(f, ", ")?;
             }
-            write!(f, "{x}")?;
+            f.write_str(&format_number(*x))?;
         }
         write!(f, "]")
     }
 }
 
+/// [`Matrix::to_text`] with no indent: one row a line.
 impl fmt::Display for Matrix {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "[")?;
-        for i in 0..self.rows {
-            if i > 0 {
-                write!(f, ", ")?;
-            }
-            write!(f, "[")?;
-            for j in 0..self.cols {
-                if j > 0 {
-                    write!(f, ", ")?;
-                }
-                write!(f, "{}", self.at(i, j))?;
-            }
-            write!(f, "]")?;
-        }
-        write!(f, "]")
+        f.write_str(&self.to_text(0))
     }
 }
 

@@ -5,11 +5,12 @@ use std::rc::Rc;
 
 use rhai::debugger::{DebuggerCommand, DebuggerEvent};
 use rhai::{
-    ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, Position, Scope, Stmt, AST,
+    ASTNode, CallFnOptions, Dynamic, Engine, EvalAltResult, Map, ParseErrorType, Position, Scope,
+    Stmt, AST,
 };
 
 use crate::api::model::ModelContext;
-use crate::error::{Failure, ScriptError};
+use crate::error::{Failure, ScriptError, ScriptWarning};
 use crate::Limits;
 
 /// The function every script defines.
@@ -25,6 +26,8 @@ pub struct Script {
     pub(crate) ctx: Rc<RefCell<ModelContext>>,
     /// Where a bad result is reported: control's last statement.
     result_position: Position,
+    /// What compiles but is most likely a mistake.
+    warnings: Vec<ScriptWarning>,
 }
 
 /// A copy with an engine of its own (nothing shared with the original, so that two runs of one
@@ -40,6 +43,7 @@ impl Clone for Script {
             limits: self.limits.clone(),
             ctx,
             result_position: self.result_position,
+            warnings: self.warnings.clone(),
         }
     }
 }
@@ -84,20 +88,39 @@ impl Script {
         limits: Limits,
     ) -> Result<Script, ScriptError> {
         let ctx = Rc::new(RefCell::new(ModelContext::default()));
-        let engine = crate::api::engine(&limits, &ctx);
+        let mut engine = crate::api::engine(&limits, &ctx);
         let file = name.to_string();
-        let ast = engine.compile(source).map_err(|e| {
-            let (line, col) = line_col(e.position());
-            ScriptError::Syntax {
-                file: file.clone(),
-                line,
-                col,
-                message: e.err_type().to_string(),
+        let ast = match engine.compile(source) {
+            Ok(ast) => ast,
+            Err(e) => {
+                let (line, col) = line_col(e.position());
+                let mut message = e.err_type().to_string();
+                // A top-level name used in a function: Rhai's functions do not see it.
+                if let ParseErrorType::VariableUndefined(name) = e.err_type() {
+                    engine.set_strict_variables(false);
+                    if let Ok(lenient) = engine.compile(source) {
+                        if let Some(m) =
+                            crate::calls::top_level_variable(&lenient, name, e.position())
+                        {
+                            message = m;
+                        }
+                    }
+                }
+                return Err(ScriptError::Syntax {
+                    file,
+                    line,
+                    col,
+                    message,
+                });
             }
-        })?;
+        };
         let control = ast.iter_fn_def().find(|f| f.name == CONTROL_FN);
-        let (start, end) = match control {
-            Some(f) if f.params.len() == 1 => (f.body.start_position(), f.body.end_position()),
+        let (start, end, param) = match control {
+            Some(f) if f.params.len() == 1 => (
+                f.body.start_position(),
+                f.body.end_position(),
+                f.params[0].to_string(),
+            ),
             Some(f) => {
                 let (line, col) = line_col(f.body.start_position());
                 return Err(ScriptError::NoControl {
@@ -129,6 +152,23 @@ impl Script {
                 message: call.message,
             });
         }
+        if let Some(field) = crate::calls::first_unknown_field(&ast, CONTROL_FN, &param) {
+            let (line, col) = line_col(field.position);
+            return Err(ScriptError::UnknownField {
+                file,
+                line,
+                col,
+                name: field.name,
+                message: field.message,
+            });
+        }
+        let warnings = crate::calls::warnings(&ast)
+            .into_iter()
+            .map(|(p, message)| {
+                let (line, col) = line_col(p);
+                ScriptWarning { line, col, message }
+            })
+            .collect();
         // control's last statement: the last one at its body's top level.
         let mut result_position = start;
         ast.walk(&mut |path: &[ASTNode]| {
@@ -147,6 +187,7 @@ impl Script {
             limits,
             ctx,
             result_position,
+            warnings,
         };
         // The top-level statements run once, now, so that their errors come before the run.
         let mut scope = Scope::new();
@@ -173,6 +214,13 @@ impl Script {
     /// The script's name (its file), as the messages give it.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// What compiles but is most likely a mistake (an integer division that is not exact,
+    /// `^` written for a power), in the order of the text: for the command line and the page to
+    /// list beside the script.
+    pub fn warnings(&self) -> Vec<ScriptWarning> {
+        self.warnings.clone()
     }
 
     /// The limits it runs under.
@@ -283,6 +331,17 @@ impl Script {
                         Err(_) => format!("the script threw {value}"),
                     };
                     return (p, Failure::Error(message));
+                }
+                EvalAltResult::ErrorPropertyNotFound(ref name, p)
+                    if !crate::state::STATE_FIELDS.contains(&name.as_str()) =>
+                {
+                    return (
+                        p,
+                        Failure::Error(format!(
+                            "Property not found: {name} ({})",
+                            crate::calls::field_hint("s", name)
+                        )),
+                    );
                 }
                 other => {
                     let p = other.position();

@@ -8,7 +8,7 @@ use rhai::{Array, Dynamic, Map, INT};
 use crate::api::memory::Memory;
 use crate::api::model::insert_terms;
 use crate::error::Failure;
-use crate::linalg::Vector;
+use crate::linalg::{Matrix, Vector};
 
 /// The names `s` holds, in the README's order.
 pub const STATE_FIELDS: [&str; 20] = [
@@ -105,6 +105,14 @@ pub(crate) fn command(result: Dynamic, n: usize) -> Result<(CommandKind, Vec<f64
 
 fn numbers(value: Dynamic, what: &str) -> Result<Vec<f64>, Failure> {
     if let Some(v) = value.clone().try_cast::<Vector>() {
+        return Ok(v.0);
+    }
+    // The lab's n x 1 matrix is a vector.
+    if let Some(v) = value
+        .clone()
+        .try_cast::<Matrix>()
+        .and_then(|m| m.as_column())
+    {
         return Ok(v.0);
     }
     if value.is_array() {

@@ -238,7 +238,12 @@ fn a_type_error_in_the_script_stops_at_its_line() {
     }
     let (e, _, _) = run_error("fn control(s) {\n    s.phi + \"x\"\n}\n");
     assert!(matches!(e, ScriptError::Run { line: 2, .. }), "{e:?}");
-    let (e, _, _) = run_error("fn control(s) {\n    s.phi + s.torque\n}\n");
+    // A field s does not hold is found before the run (tests/hints.rs).
+    let e = compile_error("fn control(s) {\n    s.phi + s.torque\n}\n");
+    assert!(
+        matches!(e, ScriptError::UnknownField { line: 2, .. }),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("torque"), "{e}");
 }
 
