@@ -201,9 +201,9 @@ impl Measure {
                  its step"
             ),
             CriticalDamping => format!(
-                "{o}, exact model, 1 ms, three conditions: every joint follows \
-                 (e0 + (ed0 + wn e0) t) e^(-wn t) with its own wn to within {t} of its step \
-                 over t in [0, {WINDOW_WN}/wn]"
+                "{o}, exact model, 1 ms, three conditions: every joint's transient within {t} \
+                 of its step of computed torque's own run (critically damped, each joint at \
+                 its wn) over t in [0, {WINDOW_WN}/wn]"
             ),
             BeatsPid => format!(
                 "{o}, SimTwo's plant (g = 9.81, friction), 40 ms: |e1| after {PID_RUN_S} s \
