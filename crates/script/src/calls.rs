@@ -238,16 +238,15 @@ pub(crate) fn warnings(ast: &AST) -> Vec<(Position, String)> {
                 return true;
             }
             match (call.name.as_str(), &call.args[..]) {
-                ("/", [Expr::IntegerConstant(a, at), Expr::IntegerConstant(b, _)])
-                    if *b != 0 && a % b != 0 =>
-                {
-                    found.push((
-                        *at,
-                        format!(
-                            "{a}/{b} is {} in integer arithmetic; write {a}.0/{b}.0",
-                            a / b
-                        ),
-                    ));
+                ("/", [Expr::IntegerConstant(a, at), Expr::IntegerConstant(b, _)]) => {
+                    if let (Some(q), Some(r)) = (a.checked_div(*b), a.checked_rem(*b)) {
+                        if r != 0 {
+                            found.push((
+                                *at,
+                                format!("{a}/{b} is {q} in integer arithmetic; write {a}.0/{b}.0"),
+                            ));
+                        }
+                    }
                 }
                 ("^", _) => found.push((
                     *pos,

@@ -268,3 +268,19 @@ fn an_unknown_function_in_another_letter_case_names_the_right_one() {
          (Rhai minds letter case)"
     );
 }
+
+#[test]
+fn extreme_integer_literals_divide_without_a_panic() {
+    let script = Script::compile(
+        "x.rhai",
+        "fn control(s) {\n    let a = -9223372036854775807 / -1;\n    let b = 5 / 0;\n    s.phi\n}\n",
+    )
+    .unwrap();
+    assert!(script.warnings().is_empty());
+    // -7/2 rounds toward zero.
+    let script = Script::compile("y.rhai", "fn control(s) { s.phi * (-7/2) }").unwrap();
+    assert_eq!(
+        script.warnings()[0].message,
+        "-7/2 is -3 in integer arithmetic; write -7.0/2.0"
+    );
+}
