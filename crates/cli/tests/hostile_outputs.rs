@@ -278,6 +278,45 @@ fn the_csv_is_written_whole_in_place_of_the_old_one() {
 }
 
 #[test]
+fn an_interrupted_run_leaves_the_old_csv_whole() {
+    // Before, the CSV was emptied when the run started: a run killed midway (a grader's
+    // timeout, Ctrl-C) left an empty file where the last run's log was.
+    let dir = TempDir::new("csv-killed");
+    let script = dir.file("ok.rhai", &shipped("scripts/computed_torque.rhai"));
+    let csv = dir.file("run.csv", "old");
+    let mut child = idlab_cmd(&[
+        "simulate",
+        "--script",
+        &script,
+        "--duration",
+        "600",
+        "--dt",
+        "0.0001",
+        "--control-period",
+        "0.001",
+        "--csv",
+        &csv,
+    ])
+    .stdout(Stdio::null())
+    .stderr(Stdio::null())
+    .spawn()
+    .unwrap();
+    // Killed once the run is under way (its temporary file is there), or after 3 s.
+    let start = Instant::now();
+    while dir.names().len() < 3 && start.elapsed() < Duration::from_secs(3) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the run is still going"
+    );
+    child.kill().unwrap();
+    let _ = child.wait();
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "old");
+}
+
+#[test]
 fn a_full_disk_for_the_csv_is_an_error() {
     // Before: the write error was an input error (exit 2) after the run; a file written to a
     // full disk must never end in exit 0.
