@@ -206,7 +206,8 @@ fn the_starting_point_leaves_step_2_red_with_its_value_shown() {
     assert_eq!(*threshold, Some(0.1));
     let (class, shown) = row("2c-set-point");
     assert_eq!(class, "failed");
-    assert!(shown.ends_with(" deg") && shown != "-", "{shown}");
+    // deg for the revolute joints, mm for the pen axis: the check grades every joint.
+    assert!(shown.ends_with(" deg (mm)") && shown != "-", "{shown}");
 }
 
 #[wasm_bindgen_test]
