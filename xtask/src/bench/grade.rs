@@ -32,8 +32,10 @@ enum Expect {
     Zero,
 }
 
-/// The hostile submissions: name, content.
-fn hostile() -> Vec<(&'static str, Vec<u8>)> {
+/// The hostile submissions: name, content, and their grade (the 10 MB file is a wrong law, u =
+/// phi, under its padding: graded as one, it keeps the two overshoot checks a law that never
+/// moves passes).
+fn hostile() -> Vec<(&'static str, Vec<u8>, Expect)> {
     let mut big = Vec::with_capacity(10 << 20);
     while big.len() < 10 << 20 {
         big.extend_from_slice(
@@ -42,14 +44,19 @@ fn hostile() -> Vec<(&'static str, Vec<u8>)> {
     }
     big.extend_from_slice(b"fn control(s) { s.phi }\n");
     vec![
-        ("loop.rhai", b"fn control(s) { loop {} }\n".to_vec()),
-        ("big.rhai", big),
-        ("empty.rhai", Vec::new()),
+        (
+            "loop.rhai",
+            b"fn control(s) { loop {} }\n".to_vec(),
+            Expect::Zero,
+        ),
+        ("big.rhai", big, Expect::Less),
+        ("empty.rhai", Vec::new(), Expect::Zero),
         (
             "garbage.rhai",
             (0..4096u32)
                 .map(|i| (i.wrapping_mul(2654435761) >> 24) as u8)
                 .collect(),
+            Expect::Zero,
         ),
     ]
 }
@@ -140,9 +147,9 @@ fn class(dir: &Path) -> Result<(PathBuf, Vec<(String, Expect)>), ()> {
         expected.push((format!("law-{i}"), Expect::Less));
     }
     let hostile = hostile();
-    for (name, bytes) in &hostile {
+    for (name, bytes, grade) in &hostile {
         write(submissions.join(name), bytes)?;
-        expected.push((name.trim_end_matches(".rhai").to_string(), Expect::Zero));
+        expected.push((name.trim_end_matches(".rhai").to_string(), *grade));
     }
     for i in 0..WITH_GRAVITY {
         let folder = submissions.join(format!("folder-{i:03}"));
