@@ -103,3 +103,24 @@ fn a_malformed_guide_exits_2_naming_the_field() {
     ]);
     assert!(missing.contains("--guide /no/such.json"), "{missing}");
 }
+
+/// Every output names the seed and the conditions it drew: the markdown table's header line
+/// and the JSON's `seed` and `conditions` agree, and another seed draws other conditions.
+#[test]
+fn the_seed_and_its_conditions_are_in_every_output() {
+    let solution = shipped("scripts/computed_torque.rhai");
+    let markdown = |seed: &str| {
+        let out = idlab(&["check", "--script", solution.as_str(), "--seed", seed]);
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let (_, json) = check_json(&["--seed", "7"]);
+    assert_eq!(json["seed"], 7);
+    let conditions = json["conditions"].as_str().unwrap();
+    assert!(conditions.starts_with("seed 7: "), "{conditions}");
+    let text = markdown("7");
+    assert!(
+        text.contains(&format!("Conditions, {conditions}.")),
+        "{text}"
+    );
+    assert!(!markdown("8").contains(conditions));
+}

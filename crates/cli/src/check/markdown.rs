@@ -9,6 +9,7 @@ pub(super) fn render(g: &Graded) -> String {
     let results = g.results();
     let mut out = String::new();
     let _ = writeln!(out, "# idlab check: {}\n", g.script);
+    let _ = writeln!(out, "Conditions, {}.\n", g.grade.conditions.describe());
     let _ = writeln!(
         out,
         "| step | check | measured | threshold | result | note |\n|---|---|---:|---|---|---|"
