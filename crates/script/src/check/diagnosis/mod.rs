@@ -26,127 +26,11 @@ use super::conditions::Condition;
 use super::experiments::{Outcome, Purpose, TrialSpec};
 use crate::runner::CallRecord;
 
-/// A mistake the grader can name. Each has a stable id (the corpus' `mistake:` names it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Cause {
-    /// The law commands no torque.
-    ZeroTorque,
-    /// The outer loop's aq is missing (u = phi, or without M aq).
-    OuterLoopMissing,
-    /// phi left out.
-    GravityMissing,
-    /// phi with its sign flipped.
-    GravitySign,
-    /// The other orientation's phi.
-    GravityOrientation,
-    /// M left out (u = aq + ...).
-    InertiaMissing,
-    /// M^-1 instead of M.
-    InertiaInverse,
-    /// C qd left out.
-    CoriolisMissing,
-    /// C qd with its sign flipped.
-    CoriolisSign,
-    /// C^T qd instead of C qd.
-    CoriolisTransposed,
-    /// B qd left out.
-    DampingMissing,
-    /// B qd with its sign flipped.
-    DampingSign,
-    /// The error's sign flipped (q - q_d).
-    ErrorSign,
-    /// K1 = wn instead of 2 wn.
-    K1Wn,
-    /// K1 = 0 (a damping ratio written 7/10, integer 0).
-    K1Zero,
-    /// K0 = wn instead of wn^2.
-    K0Wn,
-    /// K0 = 2 wn instead of wn^2.
-    K02Wn,
-    /// Other gains than K0 = wn^2, K1 = 2 wn.
-    GainsOther,
-    /// Gains that do not follow `s.wn` (hard-coded for wn = 5).
-    GainsFixed,
-    /// Joint 1's wn used for every joint.
-    GainsJoint1,
-    /// Gains (or the set point) kept from the first call: Change Ref is ignored.
-    GainsCached,
-    /// PD plus gravity: no M, no C.
-    PdGravity,
-    /// Right only at the sheet's set point and wn.
-    ReferenceSpecialCased,
-    /// Right only before (or after) some time.
-    TimeSpecialCased,
-    /// Step 4: the gravity-only law still pulls the arm back to a reference.
-    PullsBack,
-}
+mod algebra;
+mod cause;
 
-impl Cause {
-    /// The stable id.
-    pub fn id(self) -> &'static str {
-        use Cause::*;
-        match self {
-            ZeroTorque => "zero-torque",
-            OuterLoopMissing => "outer-loop-missing",
-            GravityMissing => "gravity-missing",
-            GravitySign => "gravity-sign",
-            GravityOrientation => "gravity-orientation",
-            InertiaMissing => "inertia-missing",
-            InertiaInverse => "inertia-inverse",
-            CoriolisMissing => "coriolis-missing",
-            CoriolisSign => "coriolis-sign",
-            CoriolisTransposed => "coriolis-transposed",
-            DampingMissing => "damping-missing",
-            DampingSign => "damping-sign",
-            ErrorSign => "error-sign",
-            K1Wn => "k1-wn",
-            K1Zero => "k1-zero",
-            K0Wn => "k0-wn",
-            K02Wn => "k0-2wn",
-            GainsOther => "gains-other",
-            GainsFixed => "gains-fixed",
-            GainsJoint1 => "gains-joint1",
-            GainsCached => "gains-cached",
-            PdGravity => "pd-gravity",
-            ReferenceSpecialCased => "reference-special-cased",
-            TimeSpecialCased => "time-special-cased",
-            PullsBack => "pulls-back",
-        }
-    }
-
-    /// What to check, in the guide's terms.
-    pub fn advice(self) -> &'static str {
-        use Cause::*;
-        match self {
-            ZeroTorque => "your law commands no torque: write the outer loop aq and the inner loop u = M aq + C qd + B qd + phi, and return u",
-            OuterLoopMissing => "the arm is not driven to its set point: the outer loop's aq = qdd_d + K0 (q_d - q) + K1 (qd_d - qd) is missing from u = M aq + C qd + B qd + phi",
-            GravityMissing => "gravity is not compensated: phi is missing from u = M aq + C qd + B qd + phi",
-            GravitySign => "gravity is pushed the wrong way: phi's sign is flipped; u = M aq + C qd + B qd + phi adds phi",
-            GravityOrientation => "the law uses the other orientation's phi: check s.vertical (or use s.phi, which the Vertical cell picks)",
-            InertiaMissing => "the joints do not respond at their wn: the inertia M must multiply aq (u = M aq + ..., not aq + ...)",
-            InertiaInverse => "the joints do not respond at their wn: u = M aq + ... multiplies aq by M itself, not by inverse(M)",
-            CoriolisMissing => "the joints drift off the ideal curve while they move together: C qd is missing from u = M aq + C qd + B qd + phi",
-            CoriolisSign => "the joints drift off the ideal curve while they move together: C qd's sign is flipped",
-            CoriolisTransposed => "the joints drift off the ideal curve while they move together: C multiplies qd as C qd, not transpose(C) qd",
-            DampingMissing => "the motors' back-EMF brakes the joints (overdamped, slow): B qd is missing from u = M aq + C qd + B qd + phi",
-            DampingSign => "the joints are braked twice over: B qd's sign is flipped",
-            ErrorSign => "the error's sign is flipped: the outer loop uses q_d - q and qd_d - qd (desired minus measured)",
-            K1Wn => "the response overshoots: K1 = wn gives a damping ratio of 0.5; K1 should be 2 wn",
-            K1Zero => "the response is not damped: K1 is 0 (is a damping ratio written 7/10? That is 0 in integer arithmetic; write 7.0/10.0); for critical damping K1 = 2 wn",
-            K0Wn => "the response is slow and overdamped: K0 = wn; K0 should be wn^2 (wn ** 2)",
-            K02Wn => "the response does not follow wn: K0 = 2 wn; K0 should be wn^2 (and K1 = 2 wn)",
-            GainsOther => "the gains are not K0 = wn^2, K1 = 2 wn",
-            GainsFixed => "the gains do not follow s.wn: the response is that of wn = 5 whatever wn is set; compute K0 = diag(s.wn)^2 and K1 = 2 diag(s.wn) from s.wn",
-            GainsJoint1 => "every joint responds at joint 1's wn: use each joint's own s.wn[k] (diag(s.wn)), not s.wn[0]",
-            GainsCached => "after Change Ref the law keeps the gains (or the set point) it read at the first call: read s.wn (and s.q_d) at every call, or refresh what s.memory keeps when s.wn changes",
-            PdGravity => "this is PD control plus gravity, not computed torque: without M multiplying aq (and C qd) the joints do not follow their wn as the inertia changes",
-            ReferenceSpecialCased => "your law is right at the sheet's set point and wn only: it must use s.q_d, s.qd_d, s.qdd_d and s.wn as they are, not special-case s.target or the sheet's numbers",
-            TimeSpecialCased => "your law changes with time on its own: it must not special-case s.t",
-            PullsBack => "the gravity-only law still pulls the arm back to a reference: step 4's inner loop is u = phi(q) alone, without aq",
-        }
-    }
-}
+use algebra::{add, scale, sub, Sq, V};
+pub use cause::Cause;
 
 /// The diagnosis of one law in one orientation: the cause and what was measured for it.
 #[derive(Debug, Clone, PartialEq)]
@@ -195,92 +79,6 @@ struct Stretch {
     sheet_target: bool,
     /// After Change Ref.
     after_change: bool,
-}
-
-/// A vector of joint values (the diagnosis' few sums need no matrix library: plain loops
-/// keep the page's code small).
-type V = Vec<f64>;
-
-/// A square matrix, row by row.
-#[derive(Debug, Clone)]
-struct Sq {
-    n: usize,
-    a: V,
-}
-
-impl Sq {
-    fn of(m: &nalgebra::DMatrix<f64>) -> Sq {
-        let n = m.nrows();
-        Sq {
-            n,
-            a: (0..n * n).map(|k| m[(k / n, k % n)]).collect(),
-        }
-    }
-
-    fn at(&self, i: usize, k: usize) -> f64 {
-        self.a[i * self.n + k]
-    }
-
-    /// self x.
-    fn mul(&self, x: &[f64]) -> V {
-        (0..self.n)
-            .map(|i| (0..self.n).map(|k| self.at(i, k) * x[k]).sum())
-            .collect()
-    }
-
-    /// self^T x.
-    fn tmul(&self, x: &[f64]) -> V {
-        (0..self.n)
-            .map(|i| (0..self.n).map(|k| self.at(k, i) * x[k]).sum())
-            .collect()
-    }
-
-    fn diagonal(&self) -> V {
-        (0..self.n).map(|i| self.at(i, i)).collect()
-    }
-
-    /// x with self x = b, by Gaussian elimination with partial pivoting; None when singular.
-    fn solve(&self, b: &[f64]) -> Option<V> {
-        let n = self.n;
-        let mut a = self.a.clone();
-        let mut x = b.to_vec();
-        for col in 0..n {
-            let pivot =
-                (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
-            let p = a[pivot * n + col].abs();
-            if p.is_nan() || p <= 1e-300 {
-                return None;
-            }
-            for k in 0..n {
-                a.swap(col * n + k, pivot * n + k);
-            }
-            x.swap(col, pivot);
-            for row in col + 1..n {
-                let f = a[row * n + col] / a[col * n + col];
-                for k in col..n {
-                    a[row * n + k] -= f * a[col * n + k];
-                }
-                x[row] -= f * x[col];
-            }
-        }
-        for col in (0..n).rev() {
-            let s: f64 = (col + 1..n).map(|k| a[col * n + k] * x[k]).sum();
-            x[col] = (x[col] - s) / a[col * n + col];
-        }
-        Some(x)
-    }
-}
-
-fn add(a: &[f64], b: &[f64]) -> V {
-    a.iter().zip(b).map(|(x, y)| x + y).collect()
-}
-
-fn sub(a: &[f64], b: &[f64]) -> V {
-    a.iter().zip(b).map(|(x, y)| x - y).collect()
-}
-
-fn scale(k: f64, a: &[f64]) -> V {
-    a.iter().map(|x| k * x).collect()
 }
 
 /// One call, with the model's terms at its state.
@@ -656,61 +454,37 @@ fn fmt_gains(fit: &GainFit) -> String {
     format!("fitted gains {}", parts.join(" | "))
 }
 
+/// True when `test` holds for every joint whose gains showed (and at least one did): every
+/// such joint, or with `off_sheet` only those whose wn differs from the sheet's and from joint
+/// 1's (where gains keyed to the sheet or to joint 1 show).
+fn every(fit: &GainFit, off_sheet: bool, test: &GainTest) -> bool {
+    let mut any = false;
+    for g in &fit.stretches {
+        if off_sheet && g.wn.iter().all(|w| *w == Condition::SHEET.wn[0]) {
+            continue;
+        }
+        for k in 0..g.wn.len() {
+            let counts = g.excited[k] && (!off_sheet || (g.wn[k] - g.wn[0]).abs() > 0.5);
+            if counts {
+                any = true;
+                if !test(k, &g.wn, g.k0[k], g.k1[k]) {
+                    return false;
+                }
+            }
+        }
+    }
+    any
+}
+
 /// Which gain mistake the fitted gains show, if any one does.
 fn classify_gains(fit: &GainFit) -> Cause {
-    let all = |f: &dyn Fn(f64, f64, f64) -> bool| {
-        let mut any = false;
-        for GainGroup {
-            wn,
-            k0,
-            k1,
-            excited,
-            ..
-        } in &fit.stretches
-        {
-            for k in 0..wn.len() {
-                if excited[k] {
-                    any = true;
-                    if !f(wn[k], k0[k], k1[k]) {
-                        return false;
-                    }
-                }
-            }
-        }
-        any
-    };
-    let not_sheet = |f: &GainTest| {
-        let mut any = false;
-        for GainGroup {
-            wn,
-            k0,
-            k1,
-            excited,
-            ..
-        } in &fit.stretches
-        {
-            if wn.iter().all(|w| *w == Condition::SHEET.wn[0]) {
-                continue;
-            }
-            for k in 0..wn.len() {
-                if excited[k] && (wn[k] - wn[0]).abs() > 0.5 {
-                    any = true;
-                    if !f(k, wn, k0[k], k1[k]) {
-                        return false;
-                    }
-                }
-            }
-        }
-        any
-    };
+    let all =
+        |f: &dyn Fn(f64, f64, f64) -> bool| every(fit, false, &|k, wn, k0, k1| f(wn[k], k0, k1));
     if all(&|w, k0, k1| near(k0, -w * w) || near(k1, -2.0 * w)) {
         return Cause::ErrorSign;
     }
     if all(&|w, k0, k1| near(k0, w * w) && near(k1, w)) {
         return Cause::K1Wn;
-    }
-    if all(&|w, k0, k1| near(k0, w * w) && k1.abs() <= 0.08 * 2.0 * w) {
-        return Cause::K1Zero;
     }
     if all(&|w, _, k1| k1.abs() <= 0.08 * 2.0 * w) {
         return Cause::K1Zero;
@@ -721,10 +495,12 @@ fn classify_gains(fit: &GainFit) -> Cause {
     if all(&|w, k0, _| near(k0, 2.0 * w)) {
         return Cause::K02Wn;
     }
-    if not_sheet(&|_, _, k0, k1| near(k0, 25.0) && near(k1, 10.0)) {
+    if every(fit, true, &|_, _, k0, k1| near(k0, 25.0) && near(k1, 10.0)) {
         return Cause::GainsFixed;
     }
-    if not_sheet(&|_, wn, k0, k1| near(k0, wn[0] * wn[0]) && near(k1, 2.0 * wn[0])) {
+    if every(fit, true, &|_, wn, k0, k1| {
+        near(k0, wn[0] * wn[0]) && near(k1, 2.0 * wn[0])
+    }) {
         return Cause::GainsJoint1;
     }
     Cause::GainsOther
