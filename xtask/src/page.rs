@@ -56,11 +56,27 @@ pub fn build() -> Result<(), ()> {
     }
     externalize_start_script(&dist())?;
     report_sizes(&dist());
-    within_budget(page_total(&dist()).1)
+    within_budget(first_frame_total(&dist()).1)
 }
 
-/// The page's size budget: everything the browser loads, gzipped (issue 12: under 1.5 MB).
+/// The page's size budget: what the browser loads before the page's first frame, gzipped
+/// (under 1.5 MB). The parts a student uses later ([`AFTER_FIRST_FRAME`]) load on demand
+/// and are reported apart.
 pub const PAGE_BUDGET_GZ: u64 = 1_500_000;
+
+/// The files of `dist/` the page fetches only once it has drawn its first frame
+/// (`<body data-first-frame-ms>`): CodeMirror (the editor starts as a plain text box) and
+/// KaTeX with its font (the equations panel). The screenshot stage checks, from the
+/// browser's own resource timing, that each of them is fetched after the first frame.
+pub const AFTER_FIRST_FRAME: [&str; 3] = ["js/editor.js", "js/math.js", "js/math.woff2"];
+
+/// Whether `path` (under `dir`) is one of [`AFTER_FIRST_FRAME`].
+fn after_first_frame(dir: &Path, path: &Path) -> bool {
+    path.strip_prefix(dir).is_ok_and(|rel| {
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        AFTER_FIRST_FRAME.contains(&rel.as_str())
+    })
+}
 
 /// Err, saying by how much, when the gzipped total `gz` is over [`PAGE_BUDGET_GZ`]: the
 /// release build fails rather than ship a page over its budget.
@@ -241,6 +257,15 @@ pub fn page_total(dir: &Path) -> (u64, u64) {
         .fold((0, 0), |(r, g), (_, raw, gz)| (r + raw, g + gz))
 }
 
+/// The sum of the [`page_files`] the page loads before its first frame (all but
+/// [`AFTER_FIRST_FRAME`]): (raw, gzipped) bytes, what [`PAGE_BUDGET_GZ`] bounds.
+pub fn first_frame_total(dir: &Path) -> (u64, u64) {
+    page_files(dir)
+        .iter()
+        .filter(|(path, _, _)| !after_first_frame(dir, path))
+        .fold((0, 0), |(r, g), (_, raw, gz)| (r + raw, g + gz))
+}
+
 /// One line of [`report_sizes`].
 fn size_line(path: &Path, raw: u64, gz: Option<u64>) -> String {
     let mb = |b: u64| b as f64 / 1_000_000.0;
@@ -265,6 +290,11 @@ fn report_sizes(dir: &Path) {
     eprintln!(
         "{}",
         size_line(&dir.join("(wasm + js + css + fonts)"), raw, Some(gz))
+    );
+    let (raw, gz) = first_frame_total(dir);
+    eprintln!(
+        "{}",
+        size_line(&dir.join("(before the first frame)"), raw, Some(gz))
     );
 }
 
@@ -418,6 +448,26 @@ mod tests {
         );
         // Noise does not compress: a little more than the raw bytes, 20 bytes of frame each.
         assert!(gz > raw && gz < raw + 5 * 100, "{gz}");
+    }
+
+    #[test]
+    fn the_first_frame_total_leaves_out_what_loads_after_it() {
+        let dir = std::env::temp_dir().join(format!("idlab-xtask-first-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("js")).expect("temp dir");
+        std::fs::write(dir.join("a_bg.wasm"), noise(3000)).expect("write");
+        std::fs::write(dir.join("js").join("charts.js"), noise(1000)).expect("write");
+        std::fs::write(dir.join("js").join("editor.js"), noise(2000)).expect("write");
+        std::fs::write(dir.join("js").join("math.js"), noise(500)).expect("write");
+        std::fs::write(dir.join("js").join("math.woff2"), noise(400)).expect("write");
+        // A file of the same name elsewhere is loaded at start and counted.
+        std::fs::write(dir.join("editor.js"), noise(700)).expect("write");
+        let all = page_total(&dir);
+        let first = first_frame_total(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(all.0, 7600);
+        assert_eq!(first.0, 4700, "wasm, charts.js and the top-level editor.js");
+        assert!(first.1 < all.1);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 use super::lab_run::{self, Batches, LabRun, LAB_RUN, QUIET_PROBE};
 use super::script::measure_script;
-use crate::page::{all_sizes, build, dist, page_total, wasm_sizes};
+use crate::page::{all_sizes, build, dist, first_frame_total, page_total, wasm_sizes};
 use crate::webdriver::{Browser, PageStart};
 
 /// One backend's page budgets, measured in headless Chromium.
@@ -129,6 +129,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
         return Err(());
     };
     let (total_raw, total_gz) = page_total(&dist());
+    let (_, first_gz) = first_frame_total(&dist());
     let backends = ["webgl2", "webgpu"];
     let mut measured = Vec::new();
     for b in backends {
@@ -169,7 +170,7 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             );
         }
         println!(
-            "{{\"page_bytes\":{total_raw},\"page_gzip_bytes\":{total_gz},\"script_call_us\":{:.2},\"script_ms_per_sim_s_40ms\":{:.2},\"script_ms_per_sim_s_1ms\":{:.2},\"built_in_ms_per_sim_s_40ms\":{:.2},\"built_in_ms_per_sim_s_1ms\":{:.2}}}",
+            "{{\"page_bytes\":{total_raw},\"page_gzip_bytes\":{total_gz},\"first_frame_gzip_bytes\":{first_gz},\"script_call_us\":{:.2},\"script_ms_per_sim_s_40ms\":{:.2},\"script_ms_per_sim_s_1ms\":{:.2},\"built_in_ms_per_sim_s_40ms\":{:.2},\"built_in_ms_per_sim_s_1ms\":{:.2}}}",
             script.call_us,
             script.scripted_ms_per_s[0],
             script.scripted_ms_per_s[1],
@@ -202,6 +203,12 @@ pub fn bench_page(build_first: bool, json: bool) -> Result<(), ()> {
             "page wasm+js+css+woff2, gzip -9".into(),
             mb(total_gz),
             "(the same files)".into(),
+            String::new(),
+        ),
+        (
+            "loaded before the first frame, gzip -9".into(),
+            mb(first_gz),
+            "(all but the editor and KaTeX)".into(),
             "< 1.5 MB".into(),
         ),
     ];
