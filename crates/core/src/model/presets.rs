@@ -164,12 +164,17 @@ pub fn planar_2r() -> Robot {
 
 /// The classic PUMA 560 (standard DH, Armstrong/Corke inertial parameters, gravity -z0).
 ///
-/// Two adjustments make the published tensors physical without changing the dynamics that
-/// matter: link 1 (whose centre of mass is on the fixed base axis) gets a nominal 1 kg mass and
-/// Ixx = Izz = 0.175 kg m^2 beside its Iyy = 0.35 (only Iyy acts: the link turns about y1);
-/// link 3's Izz is raised from 0.0125 to 0.02 kg m^2 to satisfy the triangle inequality. Gear
-/// ratios, rotor inertias, viscous and Coulomb friction are the published motor-side values;
-/// Km = Kb = 0.22 and R = 2.1 ohm are nominal.
+/// The published tensors are made physical without changing M(q), C(q, qd) or phi(q) at all.
+/// Link 1, whose centre of mass is on the fixed base axis, gets a nominal 1 kg mass and
+/// Ixx = Izz = 0.175 kg m^2 beside its Iyy (only Iyy acts: the link turns about y1, which is
+/// z0). Link 3's published (Ixx, Iyy, Izz) = (0.066, 0.086, 0.0125) breaks the triangle
+/// inequality (Ixx + Izz < Iyy); 0.004 kg m^2 is added to its Ixx and Izz and taken off link 1's
+/// Iyy (0.35 -> 0.346). That is exact: joint 2 and 3 turn link 3 about y3, which neither moment
+/// touches, and joint 1's axis z0 lies in link 3's x3-z3 plane, so the two added moments add
+/// 0.004 (cos^2 + sin^2) = 0.004 to M11 whatever q, the amount link 1 gives back. A test holds M,
+/// C and phi at the nominal pose to Robotics Toolbox's published values (`tests/puma560.rs`).
+/// Gear ratios, rotor inertias, viscous and Coulomb friction are the published motor-side
+/// values; Km = Kb = 0.22 and R = 2.1 ohm are nominal.
 pub fn puma560() -> Robot {
     // (d, a, alpha, mass, com, [Ixx, Iyy, Izz], gear, jm, bm, coulomb)
     type Row = (f64, f64, f64, f64, [f64; 3], [f64; 3], f64, f64, f64, f64);
@@ -180,7 +185,7 @@ pub fn puma560() -> Robot {
             PI / 2.0,
             1.0,
             [0.0, 0.0, 0.0],
-            [0.175, 0.35, 0.175],
+            [0.175, 0.346, 0.175],
             62.6111,
             200e-6,
             1.48e-3,
@@ -204,7 +209,7 @@ pub fn puma560() -> Robot {
             -PI / 2.0,
             4.8,
             [-0.0203, -0.0141, 0.070],
-            [0.066, 0.086, 0.02],
+            [0.070, 0.086, 0.0165],
             53.7063,
             200e-6,
             1.38e-3,
