@@ -13,7 +13,7 @@ use std::process::Command;
 use crate::root;
 
 #[allow(dead_code)]
-#[path = "../../crates/web/src/equations_tex.rs"]
+#[path = "../../crates/web/src/equations/tex.rs"]
 mod equations_tex;
 
 /// Where the sources and their MathML go (imported by `web/js/math.js`).

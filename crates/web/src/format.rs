@@ -1,4 +1,4 @@
-//! Numbers and colours as the page writes and reads them.
+//! Numbers as the page writes and reads them.
 
 /// Significant digits of a cell's value as written into its input: enough for anything a
 /// student types, few enough that 0.6 reads `0.6` and 25.000000000000004 reads `25`.
@@ -35,23 +35,6 @@ pub fn cell_text(v: f64) -> String {
     } else {
         s.to_string()
     }
-}
-
-/// `#rrggbb` (as `<input type="color">` gives it) to RGB; None for anything else, whatever
-/// characters it holds.
-pub fn parse_color(hex: &str) -> Option<[u8; 3]> {
-    let digits = hex.strip_prefix('#')?.as_bytes();
-    if digits.len() != 6 {
-        return None;
-    }
-    let nibble = |b: u8| char::from(b).to_digit(16);
-    let byte = |i: usize| Some((nibble(digits[i])? * 16 + nibble(digits[i + 1])?) as u8);
-    Some([byte(0)?, byte(2)?, byte(4)?])
-}
-
-/// RGB as `#rrggbb`.
-pub fn color_hex(rgb: [u8; 3]) -> String {
-    format!("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2])
 }
 
 /// The speed as the page shows it beside the slider.
@@ -126,24 +109,6 @@ mod tests {
         for v in [0.6, 0.4, 0.075, 0.12, -20.0, 50.0, 5.0, 0.15, 1.0 / 3.0] {
             let back: f64 = cell_text(v).parse().expect("a number");
             assert!((back - v).abs() <= 1e-9 * v.abs(), "{v} -> {back}");
-        }
-    }
-
-    #[test]
-    fn colours_parse_and_print() {
-        assert_eq!(parse_color("#800000"), Some([128, 0, 0]));
-        assert_eq!(parse_color("#A0b1C2"), Some([0xa0, 0xb1, 0xc2]));
-        assert_eq!(color_hex([128, 0, 0]), "#800000");
-        assert_eq!(parse_color(&color_hex([1, 2, 255])), Some([1, 2, 255]));
-    }
-
-    #[test]
-    fn bad_colours_are_refused_without_panicking() {
-        for bad in [
-            "", "#", "800000", "#80000", "#8000000", "#80000g", "#+f+f+f", "#ééé", "#€€", "#0€000",
-            "#00000é",
-        ] {
-            assert_eq!(parse_color(bad), None, "{bad:?}");
         }
     }
 }

@@ -6,111 +6,55 @@
 //! there is a 3D view) that draws the renderer's [`idlab_render::Frame`] with wgpu (WebGPU, else
 //! WebGL2). Physics, control and the sheet's semantics live in `idlab-core`.
 //!
-//! Natively this crate is its pure part, tested with `cargo test`: the page ids ([`ids`]), the
-//! clock ([`page`], [`frames`]), the scene and its trace ([`scene`], [`trace_sync`]), the drag
-//! geometry ([`drag`]), the chart data ([`chart_data`]), number formats ([`format`]) and the lab
-//! guide's live checks ([`guide_live`]). What
-//! touches the browser is compiled for `wasm32` only:
+//! One folder per part of the page. In each, the logic without the DOM is compiled everywhere
+//! and tested natively with `cargo test`; what touches the browser is compiled for `wasm32`
+//! only, said once in the folder's `mod.rs` ([`wasm32_only!`]) and tested in headless browsers
+//! (`cargo xtask test-web`):
 //!
-//! - [`app`]: start-up, the `App` handle, destroy;
-//! - [`runner`]: the one frame loop; [`view`]: surface, renderer and scene; [`gpu`]: wgpu start;
-//! - [`dom`]: the one listener registry, element lookups, the clock;
-//! - [`sheet`], [`outputs`], [`controls`]: the lab's controls, what the page shows, the page's
-//!   own controls; [`charts`]: the charts (the uPlot bundle, fed one buffer per chart) and the
-//!   exports; [`input`]: pointer and wheel on the view;
-//! - [`api`]: `window.idlab`; [`panic`]: the error banner; [`guide_panel`]: the lab guide;
-//! - [`bundle`]: the page's JavaScript bundles from npm (`web/js/`), imported when needed.
+//! - [`shell`]: the page's state ([`shell::page::Page`]), its ids and frame accounting; in the
+//!   browser, start-up, the one frame loop, `window.idlab`, the panic screen and the readouts;
+//! - [`browser`] (`wasm32`): the DOM helpers and listener registry, downloads, the one timer,
+//!   the JavaScript bundles' import;
+//! - [`view`]: the 3D scene, the ghost's arm, the pen trace and the drag geometry; in the
+//!   browser, the surface, the GPU start and pointer input;
+//! - [`sheet`] (`wasm32`): the lab's sheet and the page's own controls;
+//! - [`charts`]: the chart data and the redraw throttle; in the browser, the uPlot charts;
+//! - [`script`]: the shipped scripts and the applied script; in the browser, the editor and
+//!   the "Control script" panel;
+//! - [`guide`]: the lab guide's live checks and grading; in the browser, its panel;
+//! - [`ghost`]: the ghost run and its metrics table; in the browser, its panel;
+//! - [`link`]: the page's links (the format, capture and restore); in the browser, Share;
+//! - [`equations`]: the closed forms and their TeX; in the browser, the panel and typesetting;
+//! - [`format`], [`colour`]: numbers and colours as the page writes and reads them.
 
-pub mod chart_data;
-pub mod closed_form;
-pub mod drag;
-pub mod equations_tex;
-pub mod examples;
-pub mod format;
-pub mod frames;
-pub mod ghost;
-pub mod ghost_scene;
-pub mod ghost_table;
-pub mod gpu;
-pub mod guide_grade;
-pub mod guide_live;
-pub mod ids;
-pub mod link;
-pub mod link_restore;
-pub mod page;
-pub mod scene;
-pub mod script_text;
-pub mod scripted;
-pub mod trace_sync;
+/// Items compiled for `wasm32` only (the browser's part of a folder), said once per folder.
+macro_rules! wasm32_only {
+    ($($item:item)*) => {
+        $(#[cfg(target_arch = "wasm32")] $item)*
+    };
+}
 
-#[cfg(target_arch = "wasm32")]
-pub mod api;
-#[cfg(target_arch = "wasm32")]
-pub mod app;
-#[cfg(target_arch = "wasm32")]
-pub mod bundle;
-#[cfg(target_arch = "wasm32")]
 pub mod charts;
-#[cfg(target_arch = "wasm32")]
-pub mod controls;
-#[cfg(target_arch = "wasm32")]
-pub mod dom;
-#[cfg(target_arch = "wasm32")]
-pub mod editor;
-#[cfg(target_arch = "wasm32")]
+pub mod colour;
 pub mod equations;
-#[cfg(target_arch = "wasm32")]
-pub mod equations_typeset;
-#[cfg(target_arch = "wasm32")]
-pub mod ghost_panel;
-#[cfg(target_arch = "wasm32")]
-pub mod guide_panel;
-#[cfg(target_arch = "wasm32")]
-pub mod input;
-#[cfg(target_arch = "wasm32")]
-pub mod outputs;
-#[cfg(target_arch = "wasm32")]
-pub mod panic;
-#[cfg(target_arch = "wasm32")]
-pub mod runner;
-#[cfg(target_arch = "wasm32")]
-pub mod script_panel;
-#[cfg(target_arch = "wasm32")]
-pub mod share;
-#[cfg(target_arch = "wasm32")]
-pub mod sheet;
-#[cfg(target_arch = "wasm32")]
+pub mod format;
+pub mod ghost;
+pub mod guide;
+pub mod link;
+pub mod script;
+pub mod shell;
 pub mod view;
 
-#[cfg(test)]
-mod page_check;
-#[cfg(test)]
-mod scripted_tests;
-
-#[cfg(all(test, target_arch = "wasm32"))]
-mod browser_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod equations_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod ghost_browser_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod guide_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod lab_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod link_browser_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod script_tests;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod test_page;
-#[cfg(all(test, target_arch = "wasm32"))]
-mod view_tests;
+wasm32_only! {
+    pub mod browser;
+    pub mod sheet;
+}
 
 /// Module start (wasm-bindgen calls it when the page loads the module): the panic hook, then
 /// the lab on the page. Not in test builds, whose harness has no lab page.
 #[cfg(all(target_arch = "wasm32", not(test)))]
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
 pub fn start() {
-    panic::install();
-    wasm_bindgen_futures::spawn_local(app::run());
+    shell::panic::install();
+    wasm_bindgen_futures::spawn_local(shell::app::run());
 }

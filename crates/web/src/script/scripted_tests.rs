@@ -1,0 +1,218 @@
+//! The page's script logic (`scripted.rs`) natively: Apply, ID, Stop, and every failure
+//! falling back to the PIDs while the run goes on.
+#![allow(clippy::unwrap_used)]
+
+use std::time::{Duration, Instant};
+
+use idlab_core::control::Controller;
+use idlab_core::lab::{Button, Lab, Mode};
+use idlab_core::presets::{Orientation, PlantOptions};
+use idlab_core::SessionConfig;
+
+use crate::script::examples::find;
+use crate::script::scripted::{Status, APPLIED, RUNNING, STOPPED};
+use crate::shell::page::Page;
+
+fn clock() -> f64 {
+    0.0
+}
+
+fn solution() -> &'static str {
+    find("computed_torque", false).unwrap().text
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// A page with `text` applied and ID on.
+fn driven(text: &str) -> Page {
+    let mut page = Page::new();
+    page.apply_script(text).unwrap();
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    page
+}
+
+#[test]
+fn the_shipped_solution_through_id_gives_the_built_in_run() {
+    for vertical in [false, true] {
+        // The robot upright (RotUp 90 deg) with the Vertical phi, or flat with the flat one;
+        // without the plant's Coulomb friction (which the model lacks and a PD outer loop
+        // leaves as a steady error of about a degree).
+        let lab = || {
+            let orientation = if vertical {
+                Orientation::Vertical
+            } else {
+                Orientation::Horizontal
+            };
+            let options = PlantOptions {
+                coulomb: false,
+                ..PlantOptions::default()
+            };
+            Lab::configured(orientation, options, SessionConfig::default()).unwrap()
+        };
+        let mut scripted = Page::new();
+        scripted.lab = lab();
+        scripted.apply_script(solution()).unwrap();
+        scripted.lab.press(Button::IdToggle).unwrap();
+        scripted.sheet_changed();
+        assert_eq!(scripted.script.status().status, Status::Running);
+        assert_eq!(scripted.script.status().message, RUNNING);
+        let mut built_in = Page::new();
+        built_in.lab = lab();
+        built_in.lab.press(Button::IdToggle).unwrap();
+        scripted.advance(10.0, clock);
+        built_in.advance(10.0, clock);
+        assert!(scripted.stopped.is_none());
+        let (a, b) = (scripted.lab.readouts(), built_in.lab.readouts());
+        for k in 0..3 {
+            assert!(
+                (a.q[k] - b.q[k]).abs() < 1e-9,
+                "vertical {vertical}: {a:?} {b:?}"
+            );
+        }
+        // The joints' errors (deg, deg, m) are below 0.1 deg.
+        assert!(max_abs(&a.error[..2]) < 0.1, "{:?}", a.error);
+        // The script's commands, not the built-in controller, went to the motors.
+        assert!(matches!(
+            scripted.lab.session().controller(),
+            Controller::Manual(_)
+        ));
+    }
+}
+
+#[test]
+fn id_switches_between_the_pids_and_the_script_and_stop_gives_the_built_in() {
+    let mut page = Page::new();
+    page.apply_script(solution()).unwrap();
+    assert_eq!(page.script.status().status, Status::Off);
+    assert_eq!(page.script.status().message, APPLIED);
+    assert!(!page.script.driving());
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    assert!(page.script.driving());
+    page.advance(0.5, clock);
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    assert!(!page.script.driving());
+    assert_eq!(page.lab.mode(), Mode::Pid);
+    assert!(
+        page.lab.pids_on(),
+        "ID off: the joint PIDs (the axis controllers) take over"
+    );
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    assert!(page.script.driving());
+    page.advance(0.2, clock);
+    page.stop_script();
+    assert_eq!(page.script.status().message, STOPPED);
+    assert!(!page.script.applied());
+    assert_eq!(page.lab.mode(), Mode::InverseDynamics);
+    assert!(matches!(
+        page.lab.session().controller(),
+        Controller::ComputedTorque(_)
+    ));
+}
+
+#[test]
+fn a_syntax_error_is_marked_and_changes_nothing_else() {
+    let mut page = Page::new();
+    let before = page.script.version();
+    let e = page
+        .apply_script("fn control(s) {\n    let u = s.phi +;\n    u\n}\n")
+        .unwrap_err();
+    assert!(e.to_string().starts_with("script.rhai:2:"), "{e}");
+    let status = page.script.status();
+    assert_eq!(status.status, Status::Error);
+    assert_eq!(status.line, Some(2));
+    assert!(status.col.is_some());
+    assert!(page.script.version() > before);
+    assert!(!page.script.applied());
+    page.advance(0.5, clock);
+    assert!((page.lab.session().t_s() - 0.5).abs() < 1e-9);
+    assert_eq!(page.lab.mode(), Mode::Pid);
+}
+
+/// Drives the page with `text` for 2 s; the status must be an error at `line`, the PIDs must
+/// hold the arm and the clock must have run the whole 2 s.
+fn fails_at(text: &str, line: usize, what: &str) {
+    let mut page = driven(text);
+    let started = Instant::now();
+    page.advance(2.0, clock);
+    assert!(started.elapsed() < Duration::from_secs(20), "no hang");
+    let status = page.script.status().clone();
+    assert_eq!(status.status, Status::Error, "{status:?}");
+    assert_eq!(status.line, Some(line), "{status:?}");
+    assert!(
+        status.message.contains(what),
+        "{what} in {}",
+        status.message
+    );
+    assert!(page.stopped.is_none(), "the simulation keeps running");
+    assert!((page.lab.session().t_s() - 2.0).abs() < 1e-9);
+    assert_eq!(page.lab.mode(), Mode::Pid, "the PIDs took over");
+    // They hold the arm where the error left it.
+    let held = page.lab.pid_target();
+    page.advance(1.0, clock);
+    let q = page.lab.session().q();
+    assert!((q[0] - held[0]).abs() < 0.05, "{q:?} {held:?}");
+    assert_eq!(page.script.status().status, Status::Error, "the mark stays");
+}
+
+#[test]
+fn run_errors_mark_their_line_and_the_pids_hold_the_arm() {
+    // A NaN in the command after a while.
+    fails_at(
+        "fn control(s) {\n    if s.t > 0.5 {\n        return [0.0 / 0.0, 0.0, 0.0];\n    }\n    s.phi\n}\n",
+        3,
+        "NaN",
+    );
+    // A wrong-length result.
+    fails_at(
+        "fn control(s) {\n    let u = s.phi;\n    [u[0], u[1]]\n}\n",
+        3,
+        "2 values",
+    );
+    // An endless loop, stopped by the operation limit.
+    fails_at(
+        "fn control(s) {\n    let n = 0;\n    loop {\n        n += 1;\n    }\n}\n",
+        4,
+        "operations",
+    );
+}
+
+#[test]
+fn id_on_again_restarts_a_failed_script_and_a_new_apply_replaces_it() {
+    let mut page = driven("fn control(s) {\n    [1.0, 2.0]\n}\n");
+    page.advance(0.1, clock);
+    assert_eq!(page.script.status().status, Status::Error);
+    assert!(page.script.applied(), "still applied: ID runs it again");
+    page.apply_script(solution()).unwrap();
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    assert_eq!(page.script.status().status, Status::Running);
+    page.advance(1.0, clock);
+    assert_eq!(page.script.status().status, Status::Running);
+}
+
+#[test]
+fn a_refused_apply_while_driving_hands_the_arm_to_the_pids() {
+    let mut page = driven(solution());
+    page.advance(0.5, clock);
+    page.apply_script("fn control(s) {").unwrap_err();
+    assert!(!page.script.driving());
+    assert_eq!(page.lab.mode(), Mode::Pid);
+    page.advance(0.5, clock);
+    assert!(page.stopped.is_none());
+}
+
+#[test]
+fn reset_leaves_the_script_applied_but_not_driving() {
+    let mut page = driven(solution());
+    page.advance(0.3, clock);
+    page.reset();
+    assert!(page.script.applied());
+    assert!(!page.script.driving());
+    assert_eq!(page.script.status().message, APPLIED);
+}
