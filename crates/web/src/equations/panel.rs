@@ -285,7 +285,7 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> [[f64; 3]; 3] {
 }
 
 /// Says how the formulas are drawn on `<body data-equations>`.
-pub(crate) fn set_state(document: &Document, what: &str) {
+fn set_state(document: &Document, what: &str) {
     if let Some(body) = document.body() {
         dom::set_attribute(&body, STATE_ATTR, Some(what));
     }
@@ -304,7 +304,10 @@ impl Equations {
         equations.refresh();
         let (doc, formulas) = (document.clone(), equations.inner.borrow().formulas.clone());
         wasm_bindgen_futures::spawn_local(async move {
-            typeset::after_first_frame(&doc, &formulas).await;
+            match typeset::after_first_frame(&doc, &formulas).await {
+                Ok(()) => set_state(&doc, "katex"),
+                Err(why) => set_state(&doc, &format!("text: {why}")),
+            }
         });
         Ok(equations)
     }

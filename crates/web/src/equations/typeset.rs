@@ -1,14 +1,13 @@
 //! The "Equations" panel's typesetting: after the page's first frame, the bundle
 //! `web/js/math.js` (the formulas' MathML, typeset by KaTeX at build time) is imported and
-//! draws every formula of the panel once; without it the TeX source stays as text and
-//! `<body data-equations>` says why.
+//! draws every formula of the panel once; without it the TeX source stays as text, and the
+//! panel says why on `<body data-equations>`.
 
 use wasm_bindgen::JsValue;
 use web_sys::{Document, Element};
 
 use crate::browser::timer::sleep_ms;
 use crate::browser::{bundle, dom};
-use crate::equations::panel::set_state;
 
 /// The typesetting bundle (`web/js/math.js`).
 pub const BUNDLE: &str = "math.js";
@@ -35,25 +34,19 @@ async fn wait_for_first_frame(document: &Document) {
 }
 
 /// Imports the MathML bundle after the first frame and typesets each of `formulas` (its TeX in
-/// `data-tex`) once.
-pub async fn after_first_frame(document: &Document, formulas: &[Element]) {
+/// `data-tex`) once; Err(why) if the bundle could not be had (the formulas stay as text).
+pub async fn after_first_frame(document: &Document, formulas: &[Element]) -> Result<(), String> {
     wait_for_first_frame(document).await;
     let typeset = match bundle::import(BUNDLE).await {
         Ok(module) => bundle::function(&module, "typeset"),
         Err(e) => Err(e),
     };
-    let typeset = match typeset {
-        Ok(f) => f,
-        Err(why) => {
-            set_state(document, &format!("text: {why}"));
-            return;
-        }
-    };
+    let typeset = typeset?;
     for el in formulas {
         let tex = el.get_attribute("data-tex").unwrap_or_default();
         if let Err(e) = typeset.call2(&JsValue::NULL, el, &JsValue::from_str(&tex)) {
             dom::warn("cannot typeset a formula", &e);
         }
     }
-    set_state(document, "katex");
+    Ok(())
 }

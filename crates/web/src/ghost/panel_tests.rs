@@ -20,10 +20,11 @@ use crate::ghost::table;
 use crate::script::examples;
 use crate::shell::ids::{Control, Output};
 use crate::shell::test_page::*;
+use crate::view::arm::LINK1;
 use crate::view::ghost_arm::GHOST_COLOR;
 use crate::view::gpu::Want;
 use crate::view::render_tests::{render_pixels, HEIGHT, WIDTH};
-use crate::view::scene::{Scene, LINK1};
+use crate::view::scene::Scene;
 
 wasm_bindgen_test_configure!(run_in_browser);
 

@@ -6,7 +6,8 @@ use idlab_core::sim::{ForceKind, PointForce};
 use idlab_render::Viewport;
 use nalgebra::{Point3, Vector3};
 
-use crate::view::scene::{self, Scene};
+use crate::view::arm;
+use crate::view::scene::Scene;
 
 /// Stiffness of the mouse-drag spring, N/m (SimTwo drags bodies through a soft spring).
 pub const DRAG_STIFFNESS_N_PER_M: f64 = 30.0;
@@ -29,9 +30,9 @@ pub struct Grab {
 /// The robot link drawn as scene body `body`, if it is one that can be dragged.
 pub fn link_of(body: usize) -> Option<usize> {
     match body {
-        scene::LINK1 => Some(0),
-        scene::LINK2 => Some(1),
-        scene::PEN => Some(2),
+        arm::LINK1 => Some(0),
+        arm::LINK2 => Some(1),
+        arm::PEN => Some(2),
         _ => None,
     }
 }
@@ -111,7 +112,7 @@ mod tests {
     }
 
     fn centre_pixel(s: &Scene, body: usize) -> [f32; 2] {
-        let centre = pose_origin(&s.bodies[body].pose);
+        let centre = pose_origin(&s.arm.bodies[body].pose);
         s.frame().project(&centre, VIEWPORT).unwrap()
     }
 
@@ -119,7 +120,7 @@ mod tests {
     fn a_link_is_grabbed_at_a_point_of_its_own_frame() {
         for orientation in [Orientation::Horizontal, Orientation::Vertical] {
             let s = scene(orientation);
-            for (body, link) in [(scene::LINK1, 0), (scene::LINK2, 1)] {
+            for (body, link) in [(arm::LINK1, 0), (arm::LINK2, 1)] {
                 let g = Grab::at(&s, centre_pixel(&s, body), VIEWPORT).unwrap();
                 assert_eq!(g.link, link);
                 // Back to the lab frame, the local point is where the ray hit.
@@ -128,7 +129,7 @@ mod tests {
                 let hit = g.plane_point.coords.cast::<f64>();
                 assert!((lab - hit).norm() < 1e-5, "{orientation:?} link {link}");
                 // The hit is on the link's box: within half its length of its centre, along x.
-                let a = s.bodies[body].size[0] as f64;
+                let a = s.arm.bodies[body].size[0] as f64;
                 assert!(g.point_local.x.abs() <= a + 1e-6 && g.point_local.x <= 1e-6);
             }
         }
@@ -141,13 +142,13 @@ mod tests {
             Grab::at(&s, [2.0, 2.0], VIEWPORT).is_none(),
             "the background"
         );
-        assert_eq!(link_of(scene::PEN + 1), None, "a housing is not dragged");
+        assert_eq!(link_of(arm::PEN + 1), None, "a housing is not dragged");
     }
 
     #[test]
     fn the_target_under_the_grab_pixel_is_the_grabbed_point() {
         let s = scene(Orientation::Horizontal);
-        let pixel = centre_pixel(&s, scene::LINK2);
+        let pixel = centre_pixel(&s, arm::LINK2);
         let g = Grab::at(&s, pixel, VIEWPORT).unwrap();
         let t = g.target(&s, pixel, VIEWPORT).unwrap();
         assert!((t - g.plane_point.coords.cast::<f64>()).norm() < 1e-4);
@@ -156,7 +157,7 @@ mod tests {
     #[test]
     fn a_moved_cursor_gives_a_target_on_the_plane_under_the_cursor() {
         let s = scene(Orientation::Vertical);
-        let pixel = centre_pixel(&s, scene::LINK1);
+        let pixel = centre_pixel(&s, arm::LINK1);
         let g = Grab::at(&s, pixel, VIEWPORT).unwrap();
         let moved = [pixel[0] + 60.0, pixel[1] - 40.0];
         let t = g.target(&s, moved, VIEWPORT).unwrap();
@@ -172,7 +173,7 @@ mod tests {
     #[test]
     fn a_ray_along_the_plane_gives_no_target() {
         let s = scene(Orientation::Horizontal);
-        let pixel = centre_pixel(&s, scene::LINK2);
+        let pixel = centre_pixel(&s, arm::LINK2);
         let g = Grab::at(&s, pixel, VIEWPORT).unwrap();
         // A plane that contains the ray through the pixel (horizontal: lab = world).
         let (_, dir) = s.camera.ray(pixel, VIEWPORT).unwrap();

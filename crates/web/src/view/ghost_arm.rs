@@ -5,7 +5,7 @@
 use idlab_render::{Body, GhostFrame, Rgba, TracePoint};
 
 use crate::ghost::run::Ghost;
-use crate::view::scene::Scene;
+use crate::view::arm::{ArmBodies, PEN_COLOR};
 use crate::view::trace_sync::{Synced, TraceFeed, TraceSync};
 
 /// The ghost's colour (a pale blue-white) and its opacity.
@@ -16,7 +16,7 @@ pub const GHOST_TRACE_RGB: [f32; 3] = [0.55, 0.80, 1.0];
 /// The ghost's arm and trace, drawn when there is a ghost run.
 #[derive(Debug, Clone, Default)]
 pub struct GhostArm {
-    /// The ghost's bodies (posed by its own scene), in [`GhostArm::color`].
+    /// The ghost's bodies (posed by its own [`ArmBodies`]), in [`GhostArm::color`].
     pub bodies: Vec<Body>,
     /// Its pen trace.
     pub trace: Vec<TracePoint>,
@@ -24,7 +24,7 @@ pub struct GhostArm {
     pub trace_generation: u64,
     /// The colour and opacity every ghost body is drawn in ([`GHOST_COLOR`] unless changed).
     pub color: Option<Rgba>,
-    arm: Option<Box<Scene>>,
+    arm: Option<ArmBodies>,
     sync: TraceSync,
     shown: bool,
 }
@@ -39,8 +39,8 @@ impl GhostArm {
         };
         let arm = self
             .arm
-            .get_or_insert_with(|| Box::new(Scene::new(session.plant().clone(), session.q())));
-        arm.set_pose(session.q());
+            .get_or_insert_with(|| ArmBodies::new(session.plant().clone(), session.q(), PEN_COLOR));
+        arm.set_pose(session.q(), PEN_COLOR);
         let color = self.color.unwrap_or(GHOST_COLOR);
         self.bodies.clear();
         self.bodies
@@ -63,8 +63,8 @@ impl GhostArm {
     pub fn show_at(&mut self, robot: &idlab_core::Robot, q: &[f64]) {
         let arm = self
             .arm
-            .get_or_insert_with(|| Box::new(Scene::new(robot.clone(), q)));
-        arm.set_pose(q);
+            .get_or_insert_with(|| ArmBodies::new(robot.clone(), q, PEN_COLOR));
+        arm.set_pose(q, PEN_COLOR);
         let color = self.color.unwrap_or(GHOST_COLOR);
         self.bodies = arm.bodies.iter().map(|b| Body { color, ..*b }).collect();
         self.shown = true;

@@ -15,8 +15,10 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
 
 use crate::browser::timer::sleep_ms;
+use crate::view::arm::{LINK1, LINK2};
 use crate::view::gpu::{self, Backend, Want};
-use crate::view::scene::{Scene, BACKGROUND, LINK1, LINK2, TABLE_TOP_Z_M};
+use crate::view::scene::{Scene, BACKGROUND};
+use idlab_core::presets::TABLE_TOP_Z_M;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -161,7 +163,7 @@ async fn links_appear_where_projected(want: Want, expected: Backend) {
         height: HEIGHT,
     };
     for (link, other) in [(LINK1, LINK2), (LINK2, LINK1)] {
-        let body = &scene.bodies[link];
+        let body = &scene.arm.bodies[link];
         let centre = frame
             .project(&pose_origin(&body.pose), viewport)
             .expect("link centre in front of the camera");
@@ -173,7 +175,7 @@ async fn links_appear_where_projected(want: Want, expected: Backend) {
              (residual {residual}, k {k})",
             body.color
         );
-        let (other_residual, _) = shade_residual(p, scene.bodies[other].color);
+        let (other_residual, _) = shade_residual(p, scene.arm.bodies[other].color);
         assert!(
             other_residual > residual,
             "{expected:?}: link {link} looks like link {other}"
@@ -255,7 +257,7 @@ const AXIS_VIEW_M: f32 = 0.6;
 /// axes, over the links; without the checkbox's flag those pixels show something else.
 async fn dh_frames_appear_where_projected(want: Want) {
     let robot = Scene::new(presets::scara(Orientation::Horizontal), &[0.9, -0.5, 0.05]);
-    assert_eq!(robot.dh_frames.len(), 4, "frames 0..3");
+    assert_eq!(robot.arm.dh_frames.len(), 4, "frames 0..3");
     let viewport = Viewport {
         width: WIDTH,
         height: HEIGHT,
@@ -265,10 +267,10 @@ async fn dh_frames_appear_where_projected(want: Want) {
         [0, 1, 2].map(|c| i32::from(data[i + c]))
     };
     let mut checked = [[false; 3]; 4];
-    for (i, axes) in robot.dh_frames.iter().enumerate() {
+    for (i, axes) in robot.arm.dh_frames.iter().enumerate() {
         // This frame alone (frames 2 and 3 overlap on screen), looked at from close by.
         let mut shown = robot.clone();
-        shown.dh_frames = vec![*axes];
+        shown.arm.dh_frames = vec![*axes];
         shown.camera.target = axes.origin();
         shown.camera.distance_m = AXIS_VIEW_M;
         let mut hidden = shown.clone();

@@ -1,31 +1,17 @@
-//! The SCARA as the renderer sees it: link boxes, joint housings and the pen, placed by the
-//! core's forward kinematics, turned by the lab's orientation, with the pen trace kept in step
+//! The SCARA as the renderer sees it: the arm's bodies ([`crate::view::arm`]) on the table,
+//! turned by the lab's orientation, with the pen trace kept in step
 //! with the session's ([`crate::view::trace_sync`]). Plain math, compiled and tested natively too.
 
 use idlab_core::lab::Lab;
+use idlab_core::presets::TABLE_TOP_Z_M;
 use idlab_core::scara_ik::{Elbow, Scara};
-use idlab_core::{forward_kinematics, Robot, Workspace};
-use idlab_render::{Axes, Body, Camera, Frame, Rgba, Table, TracePoint};
-use nalgebra::{Matrix3, Matrix4, Vector3};
+use idlab_core::{Robot, Workspace};
+use idlab_render::{Camera, Frame, Rgba, Table, TracePoint};
 
+use crate::view::arm::{ArmBodies, PEN_COLOR};
 use crate::view::ghost_arm::GhostArm;
 use crate::view::trace_sync::{Synced, TraceFeed, TraceSync};
 
-/// Height of the table's top face in frame 0, m: the pen (a 0.05 m box centred on frame 3)
-/// touches it at SimTwo's pen-down q3 = 0.075 m.
-pub const TABLE_TOP_Z_M: f64 = -0.1;
-/// Link boxes (SimTwo's scene): 0.6 x 0.04 x 0.04 m and 0.4 x 0.04 x 0.04 m.
-pub const LINK_SECTION_M: f64 = 0.04;
-/// The pen as the controller models it, m.
-pub const PEN_SIZE_M: [f64; 3] = [0.02, 0.02, 0.05];
-/// The pen's default colour, SimTwo's R, G, B = 128, 0, 0.
-pub const PEN_COLOR: Rgba = [128.0 / 255.0, 0.0, 0.0, 1.0];
-/// Link 1's colour.
-pub const LINK1_COLOR: Rgba = [0.95, 0.55, 0.10, 1.0];
-/// Link 2's colour.
-pub const LINK2_COLOR: Rgba = [0.15, 0.45, 0.90, 1.0];
-/// Joint housings and the pen carriage.
-pub const HOUSING_COLOR: Rgba = [0.30, 0.31, 0.34, 1.0];
 /// Behind the scene.
 pub const BACKGROUND: Rgba = [0.11, 0.12, 0.14, 1.0];
 
@@ -44,38 +30,12 @@ pub fn pose_at(robot: &Robot, p: [f64; 3]) -> Option<[f64; 3]> {
 /// are about 12 mm).
 pub const TRACE_DOT_M: f32 = 0.004;
 
-/// Length of each drawn DH frame axis, m (a third of link 2, clear of the 0.04 m links).
-pub const DH_AXIS_LENGTH_M: f32 = 0.12;
-/// Width of each drawn DH frame axis, m.
-pub const DH_AXIS_WIDTH_M: f32 = 0.008;
-
-/// Index of link 1 in [`Scene::bodies`] (links first, so picking maps to links directly).
-pub const LINK1: usize = 0;
-/// Index of link 2 in [`Scene::bodies`].
-pub const LINK2: usize = 1;
-/// Index of the pen in [`Scene::bodies`].
-pub const PEN: usize = 2;
-
-/// A rigid pose from a rotation and an origin (f64, frame 0) to the renderer's f32.
-fn pose(rot: &Matrix3<f64>, origin: &Vector3<f64>) -> Matrix4<f32> {
-    let mut m = Matrix4::identity();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&rot.cast::<f32>());
-    m.fixed_view_mut::<3, 1>(0, 3)
-        .copy_from(&origin.cast::<f32>());
-    m
-}
-
-/// The robot, its kinematics workspace and the bodies drawn for it.
+/// The arm, the table, the trace and the camera: what the view draws.
 #[derive(Debug, Clone)]
 pub struct Scene {
-    robot: Robot,
-    ws: Workspace,
-    /// Links, pen, housings, in the order of the index constants above.
-    pub bodies: Vec<Body>,
-    /// The DH frames 0..n (seed Fig. 6) at the last pose: origins and axes from the core's
-    /// forward kinematics.
-    pub dh_frames: Vec<Axes>,
-    /// Whether [`Scene::frame`] draws [`Scene::dh_frames`] (the view's checkbox).
+    /// The arm's bodies and DH frames at the last pose.
+    pub arm: ArmBodies,
+    /// Whether [`Scene::frame`] draws the arm's DH frames (the view's checkbox).
     pub show_dh_frames: bool,
     /// The pen trace (grows while the pen touches the table).
     pub trace: Vec<TracePoint>,
@@ -98,12 +58,8 @@ pub struct Scene {
 impl Scene {
     /// A scene for a three-joint SCARA (RRP) `robot` at joint values `q`.
     pub fn new(robot: Robot, q: &[f64]) -> Scene {
-        let ws = Workspace::new(&robot);
-        let mut scene = Scene {
-            robot,
-            ws,
-            bodies: Vec::with_capacity(8),
-            dh_frames: Vec::with_capacity(4),
+        Scene {
+            arm: ArmBodies::new(robot, q, PEN_COLOR),
             show_dh_frames: false,
             trace: Vec::new(),
             trace_generation: 0,
@@ -113,64 +69,17 @@ impl Scene {
             trace_dot_m: TRACE_DOT_M,
             trace_sync: TraceSync::default(),
             ghost: GhostArm::default(),
-        };
-        scene.set_pose(q);
-        scene
+        }
     }
 
     /// The kinematics workspace of the last [`Scene::set_pose`].
     pub fn workspace(&self) -> &Workspace {
-        &self.ws
+        self.arm.workspace()
     }
 
-    /// Places every body for joint values `q` (forward kinematics, then boxes between frame
-    /// origins: link i spans frame i-1's origin to frame i's) and the DH frames 0..n.
+    /// Places the arm's bodies and DH frames for joint values `q` ([`ArmBodies::set_pose`]).
     pub fn set_pose(&mut self, q: &[f64]) {
-        forward_kinematics(&self.robot, &mut self.ws, q);
-        let (rot, pos) = (&self.ws.rot, &self.ws.pos);
-        self.dh_frames.clear();
-        for (r, o) in rot.iter().zip(pos).take(self.robot.dof() + 1) {
-            self.dh_frames
-                .push(Axes::new(pose(r, o), DH_AXIS_LENGTH_M, DH_AXIS_WIDTH_M));
-        }
-        let links = self.robot.links();
-        let s = LINK_SECTION_M as f32;
-        let link_body = |i: usize, color| {
-            let mid = (pos[i - 1] + pos[i]) * 0.5;
-            Body::cuboid([links[i - 1].a as f32, s, s], pose(&rot[i], &mid), color)
-        };
-        self.bodies.clear();
-        self.bodies.push(link_body(1, LINK1_COLOR));
-        self.bodies.push(link_body(2, LINK2_COLOR));
-        let pen = PEN_SIZE_M.map(|v| v as f32);
-        self.bodies
-            .push(Body::cuboid(pen, pose(&rot[3], &pos[3]), self.pen_color));
-        // Housings, axes along frame 0's z (the SCARA's joint axes are all vertical).
-        let up = Matrix3::identity();
-        // The base column from the table top to just above link 1.
-        let base_top = 0.04;
-        let base_len = base_top - TABLE_TOP_Z_M;
-        let base_centre = Vector3::new(0.0, 0.0, base_top - 0.5 * base_len);
-        self.bodies.push(Body::cylinder(
-            0.09,
-            base_len as f32,
-            pose(&up, &base_centre),
-            HOUSING_COLOR,
-        ));
-        self.bodies.push(Body::cylinder(
-            0.07,
-            0.07,
-            pose(&up, &pos[1]),
-            HOUSING_COLOR,
-        ));
-        // The pen carriage at the end of link 2 (the prismatic joint's guide), above the pen
-        // so that the pen shows below it even when up.
-        let carriage = pos[2] + Vector3::new(0.0, 0.0, 0.015);
-        self.bodies.push(Body::cuboid(
-            [0.05, 0.05, 0.05],
-            pose(&up, &carriage),
-            HOUSING_COLOR,
-        ));
+        self.arm.set_pose(q, self.pen_color);
     }
 
     /// Follows the lab: the pen colour, the bodies at the plant's joints, the orientation
@@ -201,13 +110,13 @@ impl Scene {
     pub fn frame(&self) -> Frame<'_> {
         Frame {
             table: Table::lab(TABLE_TOP_Z_M as f32),
-            bodies: &self.bodies,
+            bodies: &self.arm.bodies,
             rot_up_rad: self.rot_up_rad,
             trace: &self.trace,
             trace_generation: self.trace_generation,
             trace_dot_m: self.trace_dot_m,
             axes: if self.show_dh_frames {
-                &self.dh_frames
+                &self.arm.dh_frames
             } else {
                 &[]
             },
@@ -222,9 +131,13 @@ impl Scene {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::view::arm::{LINK1, LINK2, PEN};
+    use idlab_core::forward_kinematics;
     use idlab_core::{presets, Orientation};
+    use idlab_render::Body;
     use idlab_render::{pose_origin, Viewport};
     use nalgebra::Point3;
+    use nalgebra::Vector3;
 
     #[test]
     fn links_span_the_frame_origins_and_the_pen_sits_at_frame_3() {
@@ -236,13 +149,13 @@ mod tests {
                 + b.pose.fixed_view::<3, 1>(0, 0).into_owned() * (sign * 0.5 * b.size[0])
         };
         let p = |i: usize| Point3::from(ws.pos[i].cast::<f32>());
-        let l1 = &scene.bodies[LINK1];
-        let l2 = &scene.bodies[LINK2];
+        let l1 = &scene.arm.bodies[LINK1];
+        let l2 = &scene.arm.bodies[LINK2];
         assert!((tip_of(l1, -1.0) - p(0)).norm() < 1e-6);
         assert!((tip_of(l1, 1.0) - p(1)).norm() < 1e-6);
         assert!((tip_of(l2, -1.0) - p(1)).norm() < 1e-6);
         assert!((tip_of(l2, 1.0) - p(2)).norm() < 1e-6);
-        assert!((pose_origin(&scene.bodies[PEN].pose) - p(3)).norm() < 1e-6);
+        assert!((pose_origin(&scene.arm.bodies[PEN].pose) - p(3)).norm() < 1e-6);
         assert_eq!(l1.size, [0.6, 0.04, 0.04]);
         assert_eq!(l2.size, [0.4, 0.04, 0.04]);
     }
@@ -255,7 +168,7 @@ mod tests {
     fn the_dh_frames_follow_the_seeds_figure_6() {
         let (q1, q2, q3) = (0.5f64, -0.3f64, 0.04f64);
         let mut scene = Scene::new(presets::scara(Orientation::Horizontal), &[q1, q2, q3]);
-        let f = &scene.dh_frames;
+        let f = &scene.arm.dh_frames;
         assert_eq!(f.len(), 4, "frames 0..3");
         let close =
             |a: Vector3<f32>, b: [f64; 3]| (a - Vector3::from(b.map(|v| v as f32))).norm() < 1e-6;
@@ -282,7 +195,7 @@ mod tests {
         }
         assert!(scene.frame().axes.is_empty(), "hidden unless asked for");
         scene.show_dh_frames = true;
-        assert_eq!(scene.frame().axes, &scene.dh_frames[..]);
+        assert_eq!(scene.frame().axes, &scene.arm.dh_frames[..]);
         scene.set_pose(&[0.0, 0.0, 0.0]);
         assert!(close(
             scene.frame().axes[2].origin().coords,
@@ -295,7 +208,7 @@ mod tests {
         let robot = presets::scara(Orientation::Horizontal);
         let q = pose_at(&robot, SET_POINT_M).expect("the default set point is reachable");
         let scene = Scene::new(robot, &q);
-        let pen = pose_origin(&scene.bodies[PEN].pose);
+        let pen = pose_origin(&scene.arm.bodies[PEN].pose);
         let want = Point3::from(SET_POINT_M.map(|v| v as f32));
         assert!((pen - want).norm() < 1e-5, "{pen}");
     }
@@ -303,7 +216,7 @@ mod tests {
     #[test]
     fn the_pen_touches_the_table_at_pen_down() {
         let scene = Scene::new(presets::scara(Orientation::Horizontal), &[0.0, 0.0, 0.075]);
-        let pen = &scene.bodies[PEN];
+        let pen = &scene.arm.bodies[PEN];
         let bottom = pose_origin(&pen.pose).z - 0.5 * pen.size[2];
         assert!((f64::from(bottom) - TABLE_TOP_Z_M).abs() < 1e-6);
     }
@@ -323,7 +236,7 @@ mod tests {
         assert_eq!(scene.pen_color, [0.0, 1.0, 0.0, 1.0]);
         let mut ws = Workspace::new(lab.session().plant());
         forward_kinematics(lab.session().plant(), &mut ws, lab.session().q());
-        let pen = pose_origin(&scene.bodies[PEN].pose);
+        let pen = pose_origin(&scene.arm.bodies[PEN].pose);
         assert!((pen - Point3::from(ws.pos[3].cast::<f32>())).norm() < 1e-6);
         let trace = lab.session().trace();
         assert!(!trace.is_empty(), "the pen drew");
@@ -344,7 +257,7 @@ mod tests {
             height: 480,
         };
         for i in [LINK1, LINK2] {
-            let centre = pose_origin(&scene.bodies[i].pose);
+            let centre = pose_origin(&scene.arm.bodies[i].pose);
             let pixel = frame
                 .project(&centre, viewport)
                 .expect("in front of the camera");

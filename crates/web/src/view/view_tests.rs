@@ -244,7 +244,7 @@ async fn dragging_a_link_pushes_it_and_releasing_lets_it_stay() {
     // Let a few frames draw (the clock is paused: the arm stays put).
     sleep_ms(300).await;
     let at = app
-        .body_pixel_css(crate::view::scene::LINK2)
+        .body_pixel_css(crate::view::arm::LINK2)
         .expect("link 2 is on screen");
     let q_before = page.borrow().lab.session().q().to_vec();
     pointer("pointerdown", &canvas, at[0], at[1]);
