@@ -1,5 +1,6 @@
 # GitHub Pages: `cargo xtask build` writes a release dist/ with relative paths (it works from
-# the repository's sub-path, https://<owner>.github.io/<repo>/), which is deployed as is.
+# the repository's sub-path, https://<owner>.github.io/<repo>/), and `cargo xtask docs` the
+# book (mdBook, relative links too); the lab is deployed at the root, the book under book/.
 # Settings > Pages > Source must be "GitHub Actions".
 name: Pages
 
@@ -25,8 +26,8 @@ jobs:
     steps:
       - uses: actions/checkout@v4
 
-      # Trunk and wasm-bindgen-cli take ~11 min to build; xtask reinstalls a tool whose
-      # version does not match.
+      # Trunk and wasm-bindgen-cli take ~11 min to build, mdBook ~8; xtask reinstalls a tool
+      # whose version does not match.
       - uses: actions/cache@v4
         with:
           path: |
@@ -34,6 +35,7 @@ jobs:
             ~/.cargo/bin/wasm-bindgen
             ~/.cargo/bin/wasm-bindgen-test-runner
             ~/.cargo/bin/wasm2es6js
+            ~/.cargo/bin/mdbook
             ~/.cargo/registry/index
             ~/.cargo/registry/cache
           key: pages-tools-${{ hashFiles('Cargo.lock', 'xtask/src/tools.rs') }}
@@ -43,6 +45,14 @@ jobs:
         # Installs the wasm32 target, wasm-bindgen-cli (the lock file's version), Trunk
         # 0.21.14 and npm's binaryen (wasm-opt) when missing, then `trunk build --release`.
         run: cargo xtask build
+
+      - name: cargo xtask docs
+        # Installs mdBook at the pinned version when missing, builds the book into
+        # target/book/ and fails on a broken link; the book goes beside the lab.
+        run: |
+          cargo xtask docs
+          rm -rf dist/book
+          cp -r target/book dist/book
 
       - uses: actions/configure-pages@v5
 

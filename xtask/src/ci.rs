@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, editor_check, equations_check, ghost_check, grade_check,
-    guide_shots, layers, link_check, page, screenshot, tools,
+    browser_tests, charts_check, csp, docs, editor_check, equations_check, ghost_check,
+    grade_check, guide_shots, layers, link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -28,6 +28,10 @@ fn stages() -> Vec<Stage> {
     vec![
         ("format", cargo(&["fmt", "--all", "--check"])),
         ("layers", Box::new(layers::layers)),
+        (
+            "docs (the book built, every link resolves)",
+            Box::new(docs::docs),
+        ),
         (
             "setup-web (tools, Chromium)",
             Box::new(|| tools::setup_web(true)),
@@ -152,9 +156,15 @@ fn stage(
 
 /// Everything CI checks, cheapest first; installs the page's tools (and Chromium) first.
 pub fn test() -> Result<(), ()> {
+    run_stages(stages())
+}
+
+/// Runs `stages` in order up to the first that fails, then prints every stage's time; Err
+/// if one failed.
+fn run_stages(stages: Vec<Stage>) -> Result<(), ()> {
     let started = Instant::now();
     let mut times = Vec::new();
-    let result = stages()
+    let result = stages
         .into_iter()
         .try_for_each(|(name, f)| stage(&mut times, name, f));
     eprintln!("xtask: stage times:");
@@ -171,36 +181,63 @@ pub fn test() -> Result<(), ()> {
 
 #[cfg(test)]
 mod tests {
+    use std::cell::RefCell;
+    use std::collections::HashSet;
+    use std::rc::Rc;
+
     use super::*;
 
+    /// A stage that notes its name in `log` when it runs and then passes or fails.
+    fn noted(log: &Rc<RefCell<Vec<&'static str>>>, name: &'static str, ok: bool) -> Stage {
+        let log = Rc::clone(log);
+        (
+            name,
+            Box::new(move || {
+                log.borrow_mut().push(name);
+                if ok {
+                    Ok(())
+                } else {
+                    Err(())
+                }
+            }),
+        )
+    }
+
     #[test]
-    fn the_stages_run_in_their_order() {
+    fn the_stages_run_in_order_and_stop_at_the_first_failure() {
+        let log = Rc::new(RefCell::new(Vec::new()));
+        let all_pass = vec![noted(&log, "a", true), noted(&log, "b", true)];
+        assert_eq!(run_stages(all_pass), Ok(()));
+        assert_eq!(*log.borrow(), ["a", "b"]);
+
+        log.borrow_mut().clear();
+        let second_fails = vec![
+            noted(&log, "a", true),
+            noted(&log, "b", false),
+            noted(&log, "c", true),
+        ];
+        assert_eq!(run_stages(second_fails), Err(()));
+        assert_eq!(*log.borrow(), ["a", "b"], "c must not run after b failed");
+    }
+
+    #[test]
+    fn every_stage_has_a_name_of_its_own_and_a_row_in_the_books_testing_table() {
+        // CI's log and the stage-times table name stages by these names, and the book's
+        // Testing chapter lists every stage by the same name.
         let names: Vec<&str> = stages().iter().map(|(name, _)| *name).collect();
-        assert_eq!(
-            names,
-            [
-                "format",
-                "layers",
-                "setup-web (tools, Chromium)",
-                "clippy (native)",
-                "clippy (wasm32, idlab-web)",
-                "native tests",
-                "no_std build (thumbv7em)",
-                "core build (wasm32)",
-                "script engine build (wasm32)",
-                "browser tests",
-                "release dist/",
-                "screenshot (WebGL2)",
-                "screenshot (WebGPU)",
-                "CSP (a planted inline script is blocked)",
-                "charts (legend, hover, zoom on the served page)",
-                "control script editor (typed into the served page)",
-                "equations (MathML from KaTeX, its font, closed forms vs the live panel)",
-                "links (reopened in a fresh profile, bad ones refused)",
-                "ghost run (the page's metrics vs idlab simulate)",
-                "grade (the page grades scripts as idlab check does)",
-                "guide (the shipped guide walked, a screenshot per step)",
-            ]
+        let unique: HashSet<&str> = names.iter().copied().collect();
+        assert_eq!(unique.len(), names.len(), "a name used twice in {names:?}");
+        let book =
+            std::fs::read_to_string(crate::root().join("docs/testing.md")).unwrap_or_default();
+        let rows: HashSet<&str> = book
+            .lines()
+            .filter_map(|l| l.strip_prefix("| "))
+            .filter_map(|l| l.split(" |").next())
+            .collect();
+        let missing: Vec<&str> = names.into_iter().filter(|n| !rows.contains(n)).collect();
+        assert!(
+            missing.is_empty(),
+            "stages without a row in docs/testing.md's table: {missing:?}"
         );
     }
 }

@@ -18,6 +18,8 @@
 //! - `screenshot [--backend webgl2|webgpu]`: the served page in headless Chromium, as a PNG in
 //!   `artifacts/`, with the time to the first frame ([`screenshot`], over [`webdriver`]).
 //! - `layers`: the core's layer folders and the crates' arrows ([`layers`]).
+//! - `docs`: the book (`docs/`, mdBook) built into `target/book/`, and every relative link of
+//!   the book and the README checked ([`docs`]).
 //! - `csp`: a copy of the built `dist/` with an inline script planted: it must be blocked and
 //!   reported ([`csp`]; the screenshots check `dist/` itself runs without a violation).
 //! - `charts`: the built `dist/`'s charts read as a student reads them: legend values, the
@@ -54,6 +56,7 @@ mod browser_tests;
 mod charts_check;
 mod ci;
 mod csp;
+mod docs;
 mod editor_check;
 mod equations_check;
 mod fuzz;
@@ -85,6 +88,7 @@ fn main() -> ExitCode {
         "test-web" => browser_tests::web_tests(),
         "screenshot" => screenshot::screenshot(&args[1..]),
         "layers" => layers::layers(),
+        "docs" => docs::docs(),
         "fuzz" => fuzz::fuzz(&args[1..]),
         "csp" => csp::planted_inline_script_is_blocked(),
         "charts" => charts_check::charts(),
@@ -96,13 +100,13 @@ fn main() -> ExitCode {
         "guide-shots" => guide_shots::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|docs|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             println!("  autograder [--out DIR]: Gradescope's autograder.zip (default target/autograder/)");
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, fuzz, csp, charts, editor, equations, link, ghost, grade or guide-shots");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, docs, fuzz, csp, charts, editor, equations, link, ghost, grade or guide-shots");
             Err(())
         }
     };

@@ -2,7 +2,7 @@
 //! each checked before it is installed).
 //!
 //! Offline machines reach only the package registries, so every tool comes from one:
-//! rustup, crates.io (wasm-bindgen-cli, trunk, wasm-pack), npm (binaryen's wasm-opt, and the
+//! rustup, crates.io (wasm-bindgen-cli, trunk, wasm-pack, mdbook), npm (binaryen's wasm-opt, and the
 //! page's JavaScript through `web/package-lock.json`, [`crate::js`]) and Debian (chromium,
 //! chromium-driver).
 
@@ -14,6 +14,9 @@ use crate::{output, root, run};
 const TARGETS: [&str; 2] = ["wasm32-unknown-unknown", "thumbv7em-none-eabihf"];
 /// Trunk: 0.22 needs a newer rustc than this workspace's toolchain.
 const TRUNK_VERSION: &str = "0.21.14";
+/// mdBook, which builds the book (`cargo xtask docs`): about 8 min to `cargo install` on 2
+/// cores.
+pub const MDBOOK_VERSION: &str = "0.5.4";
 /// binaryen from npm (Debian's 108 is too old for wasm-bindgen's output); Trunk.toml pins
 /// `wasm_opt = "version_132"` to match.
 const BINARYEN_VERSION: &str = "132.0.0";
@@ -64,10 +67,16 @@ fn locked_version(package: &str) -> Option<String> {
     locked_version_in(&lock, package)
 }
 
-/// The version word a tool prints for `--version` (`trunk 0.21.14` -> `0.21.14`).
+/// The version word of a tool's `--version` text: its second word, without a leading `v`
+/// (`trunk 0.21.14` -> `0.21.14`, `mdbook v0.5.4` -> `0.5.4`).
+fn version_word(text: &str) -> Option<String> {
+    let word = text.split_whitespace().nth(1)?;
+    Some(word.strip_prefix('v').unwrap_or(word).to_string())
+}
+
+/// The version a tool prints for `--version`, if it runs.
 fn tool_version(program: &str) -> Option<String> {
-    let text = output(program, &["--version"])?;
-    text.split_whitespace().nth(1).map(str::to_string)
+    version_word(&output(program, &["--version"])?)
 }
 
 /// `cargo install` of an exact version, first with the crate's own lock file; if that does
@@ -122,6 +131,20 @@ fn ensure_trunk() -> Result<(), ()> {
         return Ok(());
     }
     cargo_install("trunk", Some(TRUNK_VERSION))
+}
+
+/// mdBook at [`MDBOOK_VERSION`], installed from crates.io unless that version is on PATH.
+pub fn ensure_mdbook() -> Result<(), ()> {
+    match tool_version("mdbook") {
+        Some(v) if v == MDBOOK_VERSION => Ok(()),
+        have => {
+            eprintln!(
+                "xtask: mdbook {} found, {MDBOOK_VERSION} needed",
+                have.as_deref().unwrap_or("not")
+            );
+            cargo_install("mdbook", Some(MDBOOK_VERSION))
+        }
+    }
 }
 
 fn ensure_wasm_pack() -> Result<(), ()> {
@@ -215,7 +238,7 @@ pub fn ensure_chromium() -> Result<(), ()> {
 
 /// Everything the page's build needs (wasm target, wasm-bindgen CLI at the locked version,
 /// Trunk, wasm-opt, the page's npm packages); with `browser`, also wasm-pack and Chromium for
-/// the browser tests.
+/// the browser tests, and mdBook for the book.
 pub fn setup_web(browser: bool) -> Result<(), ()> {
     ensure_wasm_target()?;
     ensure_wasm_bindgen()?;
@@ -225,6 +248,7 @@ pub fn setup_web(browser: bool) -> Result<(), ()> {
     if browser {
         ensure_wasm_pack()?;
         ensure_chromium()?;
+        ensure_mdbook()?;
     }
     Ok(())
 }
@@ -266,8 +290,27 @@ version = "0.4.80"
 
     #[test]
     fn the_workspace_lock_pins_the_wasm_bindgen_the_workspace_asks_for() {
-        // Cargo.toml pins `wasm-bindgen = "=0.2.130"`; the CLI installed must be this one.
-        let want = locked_version("wasm-bindgen").expect("wasm-bindgen in Cargo.lock");
-        assert!(want.starts_with("0.2."), "{want}");
+        // Cargo.toml pins wasm-bindgen exactly (`=X`); the lock, from which the CLI's version
+        // is read, must hold that X, or the CLI installed would not match the crate.
+        let manifest: toml::Table = std::fs::read_to_string(root().join("Cargo.toml"))
+            .expect("Cargo.toml")
+            .parse()
+            .expect("Cargo.toml is TOML");
+        let asked = manifest["workspace"]["dependencies"]["wasm-bindgen"]
+            .as_str()
+            .expect("wasm-bindgen = \"=X\" in [workspace.dependencies]");
+        let exact = asked.strip_prefix('=').expect("an exact pin, `=X`");
+        assert_eq!(locked_version("wasm-bindgen").as_deref(), Some(exact));
+    }
+
+    #[test]
+    fn a_tools_version_is_its_second_word_without_a_v() {
+        assert_eq!(version_word("trunk 0.21.14").as_deref(), Some("0.21.14"));
+        assert_eq!(version_word("mdbook v0.5.4\n").as_deref(), Some("0.5.4"));
+        assert_eq!(
+            version_word("wasm-bindgen 0.2.130 (abc)").as_deref(),
+            Some("0.2.130")
+        );
+        assert_eq!(version_word("mdbook"), None);
     }
 }
