@@ -29,7 +29,7 @@ jobs:
     steps:
       - uses: actions/checkout@v4
 
-      # The cargo-installed tools (Trunk, wasm-bindgen-cli, wasm-pack: ~14 min to build)
+      # The cargo-installed tools (Trunk, wasm-bindgen-cli, wasm-pack: ~14 min to build; mdBook ~8)
       # and the registry. xtask reinstalls a tool whose version does not match.
       - uses: actions/cache@v4
         with:
@@ -39,6 +39,7 @@ jobs:
             /usr/local/cargo/bin/wasm-bindgen-test-runner
             /usr/local/cargo/bin/wasm2es6js
             /usr/local/cargo/bin/wasm-pack
+            /usr/local/cargo/bin/mdbook
             /usr/local/cargo/registry/index
             /usr/local/cargo/registry/cache
           key: cargo-tools-${{ hashFiles('Cargo.lock', 'xtask/src/tools.rs') }}
