@@ -490,11 +490,18 @@ fn wrong_shapes_and_names() {
         l["joint"] = json!("spherical");
     });
     rejected(&v, &["link 1", "joint", "spherical"]);
-    // A missing required field names the link and the field.
+    // A link without a motor gets an ideal torque actuator, and is written back without one.
     let v = with_link(2, |l| {
         l.remove("motor");
     });
-    rejected(&v, &["link 2", "motor", "missing"]);
+    let ideal = load(&v).unwrap();
+    assert_eq!(ideal.links()[1].motor, idlab_core::Motor::IDEAL);
+    assert_ne!(ideal.links()[0].motor, idlab_core::Motor::IDEAL);
+    let text = robot_to_json(&ideal);
+    let written: Value = serde_json::from_str(&text).unwrap();
+    assert!(written["links"][1].get("motor").is_none(), "{text}");
+    assert_eq!(robot_from_json(&text).unwrap(), ideal);
+    // A missing required field names the link and the field.
     let v = with_link(1, |l| {
         l["motor"].as_object_mut().unwrap().remove("resistance");
     });

@@ -15,6 +15,9 @@ use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
 #[serde(deny_unknown_fields)]
 struct RobotFile {
     name: String,
+    /// Where the numbers come from (a note for readers; the model does not keep it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    source: Option<String>,
     gravity: [f64; 3],
     links: Vec<LinkFile>,
 }
@@ -38,7 +41,9 @@ struct LinkFile {
     inertia: Option<[[f64; 3]; 3]>,
     #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
     size: Option<[f64; 3]>,
-    motor: MotorFile,
+    /// Absent: an ideal torque actuator ([`Motor::IDEAL`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    motor: Option<MotorFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     limits: Option<LimitsFile>,
 }
@@ -74,7 +79,9 @@ struct LimitsFile {
 const ROBOT_OBJECTS: &[&str] = &["", "links[]", "links[].motor", "links[].limits"];
 
 /// Reads and validates a robot file. Unknown keys, wrong types and every check of
-/// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field.
+/// [`Robot::new`] give a [`ModelError`] that names the key, or the link and field. A link
+/// without `motor` gets an ideal torque actuator ([`Motor::IDEAL`]: torque = command); a
+/// top-level `source` string says where the numbers come from and is not kept.
 pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
     if text.len() as u64 > crate::model::bounds::MAX_INPUT_BYTES {
         return Err(ModelError::TooLarge {
@@ -117,17 +124,9 @@ pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
             }
             _ => return Err(ModelError::InertiaSpec { link: n }),
         };
-        let m = l.motor;
-        links.push(Link {
-            joint: l.joint,
-            theta: l.theta,
-            d: l.d,
-            a: l.a,
-            alpha: l.alpha,
-            mass: l.mass,
-            com: Vector3::from(l.com),
-            inertia,
-            motor: Motor {
+        let motor = match l.motor {
+            None => Motor::IDEAL,
+            Some(m) => Motor {
                 gear_ratio: m.gear_ratio,
                 km: m.km,
                 kb: m.kb,
@@ -139,6 +138,17 @@ pub fn robot_from_json(text: &str) -> Result<Robot, ModelError> {
                 coulomb: m.coulomb,
                 current_rate_max: m.current_rate_max.unwrap_or(f64::INFINITY),
             },
+        };
+        links.push(Link {
+            joint: l.joint,
+            theta: l.theta,
+            d: l.d,
+            a: l.a,
+            alpha: l.alpha,
+            mass: l.mass,
+            com: Vector3::from(l.com),
+            inertia,
+            motor,
             limits: l.limits.map(|x| Limits {
                 min: x.min,
                 max: x.max,
@@ -274,6 +284,7 @@ fn json_steps(text: &str, line: usize, column: usize) -> Vec<Step> {
 pub fn robot_to_json(robot: &Robot) -> String {
     let file = RobotFile {
         name: robot.name().to_string(),
+        source: None,
         gravity: robot.gravity().into(),
         links: robot
             .links()
@@ -290,7 +301,7 @@ pub fn robot_to_json(robot: &Robot) -> String {
                     core::array::from_fn(|c| l.inertia[(r, c)])
                 })),
                 size: None,
-                motor: MotorFile {
+                motor: (!l.motor.is_ideal()).then(|| MotorFile {
                     gear_ratio: l.motor.gear_ratio,
                     km: l.motor.km,
                     kb: l.motor.kb,
@@ -305,7 +316,7 @@ pub fn robot_to_json(robot: &Robot) -> String {
                         .current_rate_max
                         .is_finite()
                         .then_some(l.motor.current_rate_max),
-                },
+                }),
                 limits: l.limits.map(|x| LimitsFile {
                     min: x.min,
                     max: x.max,

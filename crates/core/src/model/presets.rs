@@ -284,8 +284,112 @@ pub fn puma560() -> Robot {
         .expect("the PUMA 560 preset is valid")
 }
 
+/// One revolute or prismatic link of a published DH table with a diagonal tensor.
+/// (joint, theta, d, a, alpha, mass, com, [Ixx, Iyy, Izz], motor, limits)
+type PublishedRow = (
+    JointKind,
+    f64,
+    f64,
+    f64,
+    f64,
+    f64,
+    [f64; 3],
+    [f64; 3],
+    Motor,
+    Limits,
+);
+
+fn published(name: &str, rows: &[PublishedRow]) -> Result<Robot, ModelError> {
+    let links = rows
+        .iter()
+        .map(
+            |&(joint, theta, d, a, alpha, mass, com, inertia, motor, limits)| Link {
+                joint,
+                theta,
+                d,
+                a,
+                alpha,
+                mass,
+                com: Vector3::from(com),
+                inertia: Matrix3::from_diagonal(&Vector3::from(inertia)),
+                motor,
+                limits: Some(limits),
+            },
+        )
+        .collect();
+    Robot::new(name, Vector3::new(0.0, 0.0, -G_ENGINE), links)
+}
+
+/// The Universal Robots UR5 (CB3), gravity -z0, ideal torque actuators ([`Motor::IDEAL`]).
+/// DH table, masses and centres of mass as Universal Robots publishes them ("DH parameters
+/// for calculations of kinematics and dynamics"); the tensors are the cylinder approximations
+/// of Universal Robots' ROS 2 description (`config/ur5/physical_parameters.yaml`) in the DH
+/// frames, as the manufacturer publishes none. Limits +-360 deg. `assets/robots/ur5.json` is
+/// this robot, and `assets/robots/ur5.urdf` converts to the same M(q) (crates/urdf's tests).
+pub fn ur5() -> Robot {
+    use JointKind::Revolute as R;
+    let m = Motor::IDEAL;
+    let lim = Limits {
+        min: -2.0 * PI,
+        max: 2.0 * PI,
+    };
+    let h = PI / 2.0;
+    #[rustfmt::skip]
+    let rows: [PublishedRow; 6] = [
+        (R, 0.0, 0.089159, 0.0, h, 3.7, [0.0, -0.02561, 0.00193],
+         [0.014972358333333331, 0.01040625, 0.014972358333333331], m, lim),
+        (R, 0.0, 0.0, -0.425, 0.0, 8.393, [0.2125, 0.0, 0.11336],
+         [0.0151074, 0.13388583541666665, 0.13388583541666665], m, lim),
+        (R, 0.0, 0.0, -0.39225, 0.0, 2.33, [0.15, 0.0, 0.0265],
+         [0.004095, 0.031216803515624995, 0.031216803515624995], m, lim),
+        (R, 0.0, 0.10915, 0.0, h, 1.219, [0.0, -0.0018, 0.01634],
+         [0.002013889583333333, 0.0021942, 0.002013889583333333], m, lim),
+        (R, 0.0, 0.09465, 0.0, -h, 1.219, [0.0, 0.0018, 0.01634],
+         [0.0018310395833333333, 0.0021942, 0.0018310395833333333], m, lim),
+        (R, 0.0, 0.0823, 0.0, 0.0, 0.1879, [0.0, 0.0, -0.001159],
+         [8.062475833333332e-05, 8.062475833333332e-05, 0.0001321171875], m, lim),
+    ];
+    published("ur5", &rows).expect("the UR5 preset is valid")
+}
+
+/// The Stanford (Scheinman) arm as Robotics Toolbox for MATLAB models it (`mdl_stanford.m`):
+/// kinematics from Stanford AIM-177, masses, centres of mass, tensors and armature inertias from
+/// Paul (1981), tables 6.5-6.6, gear ratios 1, limits from Dobrotin and Scheinman (1973).
+/// Link 5's published tensor (0.003, 0.0004, 0) breaks the triangle inequality: its Izz is
+/// 0.0026 kg m^2 here, the least that satisfies it. Each motor is [`Motor::IDEAL`] with the
+/// published Jm (no motor constants are published), so M = D + diag(Jm) as in the toolbox.
+pub fn stanford() -> Robot {
+    use JointKind::{Prismatic as P, Revolute as R};
+    let jm = |jm: f64| Motor { jm, ..Motor::IDEAL };
+    let deg170 = 2.9670597283903604;
+    let lim = Limits {
+        min: -deg170,
+        max: deg170,
+    };
+    let h = PI / 2.0;
+    #[rustfmt::skip]
+    let rows: [PublishedRow; 6] = [
+        (R, 0.0, 0.412, 0.0, -h, 9.29, [0.0, 0.0175, -0.1105], [0.276, 0.255, 0.071], jm(0.953), lim),
+        (R, 0.0, 0.154, 0.0, h, 5.01, [0.0, -1.054, 0.0], [0.108, 0.018, 0.1], jm(2.193), lim),
+        (P, -h, 0.0, 0.0, 0.0, 4.25, [0.0, 0.0, -6.447], [2.51, 2.51, 0.006], jm(0.782),
+         Limits { min: 0.3048, max: 1.27 }),
+        (R, 0.0, 0.0, 0.0, -h, 1.08, [0.0, 0.092, -0.054], [0.002, 0.001, 0.001], jm(0.106), lim),
+        (R, 0.0, 0.0, 0.0, h, 0.63, [0.0, 0.566, 0.003], [0.003, 0.0004, 0.0026], jm(0.097),
+         Limits { min: -h, max: h }),
+        (R, 0.0, 0.263, 0.0, 0.0, 0.51, [0.0, 0.0, 1.554], [0.013, 0.013, 0.0003], jm(0.02), lim),
+    ];
+    published("stanford", &rows).expect("the Stanford arm preset is valid")
+}
+
 /// The preset names the command line and the page accept.
-pub const NAMES: [&str; 4] = ["scara-horizontal", "scara-vertical", "planar-2r", "puma560"];
+pub const NAMES: [&str; 6] = [
+    "scara-horizontal",
+    "scara-vertical",
+    "planar-2r",
+    "puma560",
+    "ur5",
+    "stanford",
+];
 
 /// A preset by name (see [`NAMES`]).
 pub fn by_name(name: &str) -> Option<Robot> {
@@ -294,6 +398,8 @@ pub fn by_name(name: &str) -> Option<Robot> {
         "scara-vertical" => Some(scara(Orientation::Vertical)),
         "planar-2r" => Some(planar_2r()),
         "puma560" => Some(puma560()),
+        "ur5" => Some(ur5()),
+        "stanford" => Some(stanford()),
         _ => None,
     }
 }

@@ -66,6 +66,28 @@ impl Motor {
         current_rate_max: 500.0,
     };
 
+    /// An ideal torque actuator, for a robot without motor data (a robot file without `motor`,
+    /// every URDF): the joint torque is the command, a torque command exactly, and a voltage
+    /// command of 1 V as 1 N m (Km = 1, R = 1, gear 1; no back-EMF, rotor inertia, friction or
+    /// slew, so B = 0 and M = D), within +-[`bounds::MOTOR_VALUE_MAX`].
+    pub const IDEAL: Motor = Motor {
+        gear_ratio: 1.0,
+        km: 1.0,
+        kb: 0.0,
+        jm: 0.0,
+        bm: 0.0,
+        resistance: 1.0,
+        v_max: bounds::MOTOR_VALUE_MAX,
+        i_max: bounds::MOTOR_VALUE_MAX,
+        coulomb: 0.0,
+        current_rate_max: f64::INFINITY,
+    };
+
+    /// Whether this is [`Motor::IDEAL`].
+    pub fn is_ideal(&self) -> bool {
+        *self == Motor::IDEAL
+    }
+
     /// Viscous coefficient seen by the controller's model, joint side:
     /// B_k = r^2 (Bm + Kb Km / R) (seed eq. 23-24).
     pub fn damping(&self) -> f64 {
