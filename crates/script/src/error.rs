@@ -153,6 +153,16 @@ pub enum Failure {
         /// What the script returned.
         got: usize,
     },
+    /// A value of the command is NaN or infinite, and a division made a non-finite number from
+    /// finite ones at the error's position.
+    NotFiniteFromDivision {
+        /// Joint, 1-based.
+        joint: usize,
+        /// The value.
+        value: f64,
+        /// The division: `2 / 0 = inf`.
+        division: String,
+    },
     /// A value of the command is NaN or infinite.
     NotFinite {
         /// Joint, 1-based.
@@ -183,6 +193,15 @@ impl fmt::Display for Failure {
             Failure::WrongLength { expected, got } => {
                 write!(f, "returned {got} values; the robot has {expected} joints")
             }
+            Failure::NotFiniteFromDivision {
+                joint,
+                value,
+                division,
+            } => write!(
+                f,
+                "the command of joint {joint} is {value}; this division made the first \
+                 non-finite number: {division}"
+            ),
             Failure::NotFinite { joint, value } => {
                 write!(f, "the command of joint {joint} is {value}")
             }

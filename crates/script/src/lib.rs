@@ -38,6 +38,7 @@ mod runner;
 mod script;
 mod state;
 
+pub use api::watch::{watch_columns, Watch, WatchRow, WatchValue};
 pub use error::{Failure, ScriptError, ScriptWarning};
 pub use linalg::{Matrix, Vector};
 pub use runner::{is_vertical, RunError, ScriptRunner};

@@ -9,8 +9,9 @@ use idlab_core::{all_terms, Robot, Session, SessionError, Workspace};
 use rhai::Map;
 
 use crate::api::memory::Memory;
+use crate::api::watch::{Watch, WatchRow};
 
-use crate::error::ScriptError;
+use crate::error::{Failure, ScriptError};
 use crate::script::{line_col, Script};
 use crate::state::{command, state_map, StateInput};
 
@@ -52,6 +53,10 @@ pub struct ScriptRunner {
     error: Option<ScriptError>,
     /// Every call's inputs and command, when asked for ([`ScriptRunner::record_calls`]).
     records: Option<Vec<CallRecord>>,
+    /// What the last call watched.
+    watched: Vec<Watch>,
+    /// Every call's watches, when asked for ([`ScriptRunner::record_watches`]).
+    watch_log: Option<Vec<WatchRow>>,
 }
 
 /// One call of `control` as the grader reads it back: what the script was given and what it
@@ -106,6 +111,8 @@ impl ScriptRunner {
             calls: 0,
             error: None,
             records: None,
+            watched: Vec::new(),
+            watch_log: None,
         }
     }
 
@@ -147,6 +154,23 @@ impl ScriptRunner {
             .unwrap_or_default()
     }
 
+    /// What the last call of `control` watched (`watch(name, value)`, `MatrixToRangeF`), in
+    /// the order of its first watch of each name; a call that failed keeps what it watched
+    /// before the failure.
+    pub fn watched(&self) -> &[Watch] {
+        &self.watched
+    }
+
+    /// Keeps (or stops keeping) every call's watches, with its time, for a log.
+    pub fn record_watches(&mut self, on: bool) {
+        self.watch_log = on.then(Vec::new);
+    }
+
+    /// The calls' watches kept since [`ScriptRunner::record_watches`], one row per call.
+    pub fn watch_log(&self) -> &[WatchRow] {
+        self.watch_log.as_deref().unwrap_or(&[])
+    }
+
     /// Changes `s.wn`.
     pub fn set_wn(&mut self, wn: &[f64]) {
         self.wn = wn.to_vec();
@@ -167,6 +191,8 @@ impl ScriptRunner {
         self.next_sample_s = session.t_s();
         self.last_t_s = session.t_s();
         self.error = None;
+        self.watched.clear();
+        self.script.ctx.borrow_mut().watches.reset();
     }
 
     /// One physics step of `session`, calling the script first when a control sample is due.
@@ -241,6 +267,11 @@ impl ScriptRunner {
             vertical: is_vertical(model),
             model: &self.model_ws,
         };
+        {
+            let mut ctx = self.script.ctx.borrow_mut();
+            ctx.watches.begin_call();
+            ctx.sheet.fill(model, &input);
+        }
         // The memory as it was, for a replay of a call that hits a limit.
         let before = self.memory.deep_clone();
         let s = state_map(&input, &self.memory);
@@ -257,9 +288,29 @@ impl ScriptRunner {
         };
         let result = self
             .script
-            .call_control(s, || state_map(&input, &before))
-            .map_err(|(p, failure)| fail(p, failure))?;
+            .call_control(s, || state_map(&input, &before));
+        self.watched = self.script.ctx.borrow_mut().watches.take();
+        if let Some(log) = &mut self.watch_log {
+            log.push(WatchRow {
+                t_s: t,
+                watches: self.watched.clone(),
+            });
+        }
+        let result = result.map_err(|(p, failure)| fail(p, failure))?;
         let (kind, values) = command(result, model.dof()).map_err(|failure| {
+            // A NaN or infinity: the division that made it, if one did.
+            if let Failure::NotFinite { joint, value } = failure {
+                if let Some((position, division)) =
+                    self.script.non_finite_division(state_map(&input, &before))
+                {
+                    let failure = Failure::NotFiniteFromDivision {
+                        joint,
+                        value,
+                        division,
+                    };
+                    return fail(position, failure);
+                }
+            }
             let position = self.script.result_position(state_map(&input, &before));
             fail(position, failure)
         })?;

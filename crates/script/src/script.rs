@@ -28,6 +28,8 @@ pub struct Script {
     result_position: Position,
     /// What compiles but is most likely a mistake.
     warnings: Vec<ScriptWarning>,
+    /// The text, for the replay that finds a non-finite division.
+    source: Rc<str>,
 }
 
 /// A copy with an engine of its own (nothing shared with the original, so that two runs of one
@@ -44,6 +46,7 @@ impl Clone for Script {
             ctx,
             result_position: self.result_position,
             warnings: self.warnings.clone(),
+            source: self.source.clone(),
         }
     }
 }
@@ -188,6 +191,7 @@ impl Script {
             ctx,
             result_position,
             warnings,
+            source: Rc::from(source),
         };
         // The top-level statements run once, now, so that their errors come before the run.
         let mut scope = Scope::new();
@@ -246,6 +250,13 @@ impl Script {
         })
         .returned
         .unwrap_or(self.result_position)
+    }
+
+    /// The first division in this call that made a NaN or an infinity from finite numbers:
+    /// where, and what it gave. `s` is the call's state as it was: the call runs again with
+    /// checking divisions.
+    pub(crate) fn non_finite_division(&self, s: Map) -> Option<(Position, String)> {
+        crate::api::division::first_non_finite(&self.limits, &self.ctx, &self.source, s)
     }
 
     /// Calls `control(s)`: its result, or where and why it failed. A limit (operations, call

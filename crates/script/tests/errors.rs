@@ -153,19 +153,25 @@ fn a_nan_in_the_command_stops_the_run_at_that_call() {
     assert_eq!(calls, 4);
     match &e {
         ScriptError::Run {
-            failure: Failure::NotFinite { joint: 2, value },
+            failure:
+                Failure::NotFiniteFromDivision {
+                    joint: 2,
+                    value,
+                    division,
+                },
             line,
             t_s,
             ..
         } => {
             assert!(value.is_nan());
-            assert_eq!(*line, 4, "the result's line");
+            assert_eq!(*line, 3, "the division's line");
+            assert_eq!(division, "0 / 0 = NaN");
             assert!((t_s - 0.12).abs() < 1e-9, "{t_s}");
         }
         other => panic!("{other:?}"),
     }
     let text = e.to_string();
-    assert!(text.starts_with("student.rhai:4:"), "{text}");
+    assert!(text.starts_with("student.rhai:3:31:"), "{text}");
     assert!(
         text.contains("at t = 0.120 s") && text.contains("joint 2 is NaN"),
         "{text}"
@@ -179,7 +185,8 @@ fn an_infinite_voltage_is_refused_too() {
         matches!(
             e,
             ScriptError::Run {
-                failure: Failure::NotFinite { joint: 1, .. },
+                failure: Failure::NotFiniteFromDivision { joint: 1, .. },
+                col: 34,
                 ..
             }
         ),

@@ -1,10 +1,13 @@
 //! The engine the scripts run in: Rhai without its file, module, clock or eval facilities,
 //! with limits on every call, plus the lab's types and functions.
 
+pub(crate) mod division;
 pub(crate) mod linalg;
 mod math;
 pub(crate) mod memory;
 pub(crate) mod model;
+pub(crate) mod sheet;
+pub(crate) mod watch;
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -51,5 +54,7 @@ pub(crate) fn engine(limits: &Limits, ctx: &Rc<RefCell<ModelContext>>) -> Engine
     math::register(&mut engine);
     memory::register(&mut engine);
     model::register(&mut engine, ctx);
+    watch::register(&mut engine, ctx);
+    sheet::register(&mut engine, ctx);
     engine
 }

@@ -17,6 +17,10 @@ pub(crate) struct ModelContext {
     model: Option<(Robot, Workspace, Option<Scara>)>,
     /// The arm solution `IK(x, y, z)` takes (the reference's).
     pub(crate) elbow: Elbow,
+    /// What the current call watched (`watch`, `MatrixToRangeF`).
+    pub(crate) watches: super::watch::Watches,
+    /// The sheet's cells the current call reads (`RangeToMatrix`, `GetRCValue`).
+    pub(crate) sheet: super::sheet::Sheet,
 }
 
 impl ModelContext {
