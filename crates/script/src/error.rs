@@ -142,6 +142,8 @@ pub enum Failure {
     },
     /// A string, array or map grew past its limit.
     TooLarge(String),
+    /// The script's budget of compute, memory or time ran out.
+    OverBudget(Exceeded),
     /// An error the script raised or ran into (a type error, a size mismatch, ...).
     Error(String),
     /// The result is not a command.
@@ -184,6 +186,7 @@ impl fmt::Display for Failure {
                 "stopped: functions called {limit} levels deep (a runaway recursion?)"
             ),
             Failure::TooLarge(what) => write!(f, "stopped: {what} grew past its limit"),
+            Failure::OverBudget(what) => write!(f, "stopped: {what}"),
             Failure::Error(message) => f.write_str(message),
             Failure::NotACommand(what) => write!(
                 f,
@@ -206,5 +209,87 @@ impl fmt::Display for Failure {
                 write!(f, "the command of joint {joint} is {value}")
             }
         }
+    }
+}
+
+/// Which of the budget's limits ran out ([`crate::Limits`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Exceeded {
+    /// Floating-point operations of Vector and Matrix arithmetic in one call.
+    FlopsPerCall {
+        /// The limit.
+        limit: u64,
+    },
+    /// Operations and flops over the whole run.
+    WorkPerRun {
+        /// The limit.
+        limit: u64,
+    },
+    /// Bytes of Vectors and Matrices made or copied in one call.
+    BytesPerCall {
+        /// The limit.
+        limit: u64,
+    },
+    /// Bytes `s.memory` would hold.
+    MemoryBytes {
+        /// The limit.
+        limit: u64,
+    },
+    /// Wall-clock time of the script's calls over the submission.
+    Wall {
+        /// The limit, ms.
+        limit_ms: u64,
+    },
+    /// The front end's deadline (the page's frame) passed during a call.
+    Frame,
+}
+
+impl fmt::Display for Exceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Exceeded::FlopsPerCall { limit } => write!(
+                f,
+                "more than {limit} flops of Vector and Matrix arithmetic in one call, the flops \
+                 limit (an n x n matrix product counts n^3)"
+            ),
+            Exceeded::WorkPerRun { limit } => write!(
+                f,
+                "more than {limit} operations and flops over the run, the run's compute limit"
+            ),
+            Exceeded::BytesPerCall { limit } => write!(
+                f,
+                "more than {} of Vectors and Matrices made in one call, the memory limit per call",
+                bytes(*limit)
+            ),
+            Exceeded::MemoryBytes { limit } => write!(
+                f,
+                "s.memory would hold more than {}, its memory limit",
+                bytes(*limit)
+            ),
+            Exceeded::Wall { limit_ms } => write!(
+                f,
+                "the script's calls took {} s of wall-clock time, the time limit (a loop too \
+                 slow?)",
+                *limit_ms as f64 / 1e3
+            ),
+            Exceeded::Frame => f.write_str(
+                "the call took longer than the page's frame allows (a loop too slow for the \
+                 page?)",
+            ),
+        }
+    }
+}
+
+/// A size in bytes, in the largest binary unit that keeps it whole or readable.
+pub(crate) fn bytes(n: u64) -> String {
+    const MIB: u64 = 1 << 20;
+    const KIB: u64 = 1 << 10;
+    if n >= MIB && n % MIB == 0 {
+        format!("{} MiB", n / MIB)
+    } else if n >= KIB && n % KIB == 0 {
+        format!("{} KiB", n / KIB)
+    } else {
+        format!("{n} bytes")
     }
 }

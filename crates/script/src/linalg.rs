@@ -8,15 +8,43 @@ use core::fmt;
 pub const MAX_ELEMENTS: usize = 10_000;
 
 /// A column vector of f64.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub struct Vector(pub Vec<f64>);
 
 /// A matrix of f64, stored row by row.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Matrix {
     rows: usize,
     cols: usize,
     data: Vec<f64>,
+}
+
+// Every operation below charges the script's budget (crate::budget) for its floating-point
+// operations and the bytes of the value it makes; outside a script's call that costs nothing.
+use crate::budget::charge;
+
+/// Bytes of `n` numbers.
+const fn bytes(n: usize) -> usize {
+    8 * n
+}
+
+/// A copy (Rhai copies a value to pass it to a function) is charged as a new value.
+impl Clone for Vector {
+    fn clone(&self) -> Vector {
+        crate::budget::copied(self.0.len());
+        Vector(self.0.clone())
+    }
+}
+
+impl Clone for Matrix {
+    fn clone(&self) -> Matrix {
+        crate::budget::copied(self.data.len());
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.clone(),
+        }
+    }
 }
 
 /// Checks a requested size against [`MAX_ELEMENTS`].
@@ -34,6 +62,7 @@ impl Vector {
     /// `n` zeros.
     pub fn zeros(n: usize) -> Result<Vector, String> {
         check_size("zeros(n)", n)?;
+        charge(n, bytes(n));
         Ok(Vector(vec![0.0; n]))
     }
 
@@ -62,6 +91,7 @@ impl Vector {
     /// Element-wise a + b.
     pub fn add(&self, other: &Vector) -> Result<Vector, String> {
         self.same_len(other, "vector + vector")?;
+        charge(self.len(), bytes(self.len()));
         Ok(Vector(
             self.0.iter().zip(&other.0).map(|(a, b)| a + b).collect(),
         ))
@@ -70,6 +100,7 @@ impl Vector {
     /// Element-wise a - b.
     pub fn sub(&self, other: &Vector) -> Result<Vector, String> {
         self.same_len(other, "vector - vector")?;
+        charge(self.len(), bytes(self.len()));
         Ok(Vector(
             self.0.iter().zip(&other.0).map(|(a, b)| a - b).collect(),
         ))
@@ -77,17 +108,20 @@ impl Vector {
 
     /// k v.
     pub fn scale(&self, k: f64) -> Vector {
+        charge(self.len(), bytes(self.len()));
         Vector(self.0.iter().map(|a| k * a).collect())
     }
 
     /// a . b.
     pub fn dot(&self, other: &Vector) -> Result<f64, String> {
         self.same_len(other, "dot(a, b)")?;
+        charge(self.len(), 0);
         Ok(self.0.iter().zip(&other.0).map(|(a, b)| a * b).sum())
     }
 
     /// The Euclidean norm.
     pub fn norm(&self) -> f64 {
+        charge(self.len(), 0);
         self.0.iter().map(|a| a * a).sum::<f64>().sqrt()
     }
 
@@ -110,6 +144,7 @@ impl Vector {
     /// The element-wise (Hadamard) product a .* b.
     pub fn hadamard(&self, other: &Vector) -> Result<Vector, String> {
         self.same_len(other, "hadamard(a, b)")?;
+        charge(self.len(), bytes(self.len()));
         Ok(Vector(
             self.0.iter().zip(&other.0).map(|(a, b)| a * b).collect(),
         ))
@@ -117,6 +152,7 @@ impl Vector {
 
     /// The vector as an n x 1 matrix (the lab's shape for a vector).
     pub fn to_column(&self) -> Matrix {
+        charge(self.len(), bytes(self.len()));
         Matrix {
             rows: self.len(),
             cols: 1,
@@ -153,6 +189,7 @@ impl Matrix {
     /// A `rows` x `cols` matrix of zeros.
     pub fn zeros(rows: usize, cols: usize) -> Result<Matrix, String> {
         check_size("the matrix", rows.saturating_mul(cols))?;
+        charge(rows * cols, bytes(rows * cols));
         Ok(Matrix {
             rows,
             cols,
@@ -203,6 +240,7 @@ impl Matrix {
         S: nalgebra::RawStorage<f64, R, C>,
     {
         let (rows, cols) = m.shape();
+        charge(rows * cols, bytes(rows * cols));
         let mut data = Vec::with_capacity(rows * cols);
         for i in 0..rows {
             for j in 0..cols {
@@ -230,6 +268,7 @@ impl Matrix {
     /// Row `i` as a vector.
     pub fn row(&self, i: i64) -> Result<Vector, String> {
         let k = index(i, self.rows, "matrix's rows")?;
+        charge(self.cols, bytes(self.cols));
         Ok(Vector(
             self.data[k * self.cols..(k + 1) * self.cols].to_vec(),
         ))
@@ -254,7 +293,10 @@ impl Matrix {
     /// An n x 1 matrix as a Vector (the lab's shape for a vector), or `None` for another
     /// shape.
     pub fn as_column(&self) -> Option<Vector> {
-        (self.cols == 1).then(|| Vector(self.data.clone()))
+        (self.cols == 1).then(|| {
+            charge(self.rows, bytes(self.rows));
+            Vector(self.data.to_vec())
+        })
     }
 
     /// Element (i, j) of a script's 0-based indices, or an error naming the shape.
@@ -292,6 +334,8 @@ impl Matrix {
 
     /// The diagonal as a vector.
     pub fn diagonal(&self) -> Vector {
+        let n = self.rows.min(self.cols);
+        charge(n, bytes(n));
         Vector(
             (0..self.rows.min(self.cols))
                 .map(|k| self.at(k, k))
@@ -323,6 +367,7 @@ impl Matrix {
     }
 
     fn zip(&self, other: &Matrix, f: impl Fn(f64, f64) -> f64) -> Matrix {
+        charge(self.data.len(), bytes(self.data.len()));
         Matrix {
             rows: self.rows,
             cols: self.cols,
@@ -337,6 +382,7 @@ impl Matrix {
 
     /// k A.
     pub fn scale(&self, k: f64) -> Matrix {
+        charge(self.data.len(), bytes(self.data.len()));
         Matrix {
             rows: self.rows,
             cols: self.cols,
@@ -354,6 +400,7 @@ impl Matrix {
                 v.len()
             ));
         }
+        charge(self.data.len(), bytes(self.rows));
         Ok(Vector(
             (0..self.rows)
                 .map(|i| {
@@ -373,6 +420,8 @@ impl Matrix {
             ));
         }
         let mut m = Matrix::zeros(self.rows, other.cols)?;
+        // A multiply-add counts one: n^3 for two n x n matrices.
+        charge(self.rows * self.cols * other.cols, 0);
         for i in 0..self.rows {
             for k in 0..self.cols {
                 let a = self.at(i, k);
@@ -386,6 +435,7 @@ impl Matrix {
 
     /// A^T.
     pub fn transpose(&self) -> Matrix {
+        charge(self.data.len(), bytes(self.data.len()));
         let mut data = Vec::with_capacity(self.data.len());
         for j in 0..self.cols {
             for i in 0..self.rows {
@@ -408,6 +458,8 @@ impl Matrix {
             ));
         }
         let n = self.rows;
+        // LU and the solve for n columns: about n^3 multiply-adds, and copies inside.
+        charge(n * n * n, bytes(2 * n * n));
         let a = nalgebra::DMatrix::from_row_slice(n, n, &self.data);
         match a.try_inverse() {
             Some(inv) if inv.iter().all(|x| x.is_finite()) => Ok(Matrix::from_nalgebra(&inv)),
@@ -415,6 +467,10 @@ impl Matrix {
         }
     }
 }
+
+/// What writing one number as text is charged, in flops (it takes about as long as 100 of
+/// them).
+const FORMAT_FLOPS: usize = 100;
 
 /// Significant digits a script's printed numbers keep.
 pub const PRINT_DIGITS: usize = 6;
@@ -464,6 +520,7 @@ impl Matrix {
         if self.rows == 0 {
             return String::from("[]");
         }
+        charge(FORMAT_FLOPS * self.data.len(), 16 * self.data.len());
         let cells: Vec<String> = self.data.iter().map(|x| format_number(*x)).collect();
         let widths: Vec<usize> = (0..self.cols)
             .map(|j| {
@@ -498,6 +555,7 @@ impl Matrix {
 /// `[1, 2.5, -0.333333]`: each element by [`format_number`].
 impl fmt::Display for Vector {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        charge(FORMAT_FLOPS * self.0.len(), 16 * self.0.len());
         write!(f, "[")?;
         for (i, x) in self.0.iter().enumerate() {
             if i > 0 {
