@@ -29,6 +29,7 @@
 //! ```
 
 mod api;
+pub mod budget;
 mod calls;
 pub mod check;
 mod error;
@@ -39,13 +40,16 @@ mod script;
 mod state;
 
 pub use api::watch::{watch_columns, Watch, WatchRow, WatchValue};
-pub use error::{Failure, ScriptError, ScriptWarning};
+pub use error::{Exceeded, Failure, ScriptError, ScriptWarning};
 pub use linalg::{Matrix, Vector};
 pub use runner::{is_vertical, RunError, ScriptRunner};
 pub use script::{Script, CONTROL_FN};
 pub use state::{StateInput, STATE_FIELDS};
 
-/// What one call of `control` may use. A call past a limit stops the run with a message.
+/// What a script may use: per call of `control` (Rhai's operations, call depth and sizes, and
+/// the budget's flops and bytes), per run (compute) and per submission (wall-clock time). A
+/// call past a limit stops the run with a message that names it; `docs/limits.md` lists them
+/// all with their defaults and hard maxima ([`Limits::MAX`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Limits {
     /// Operations per call (Rhai counts each expression, statement and loop turn).
@@ -60,12 +64,25 @@ pub struct Limits {
     pub array_size: usize,
     /// Entries in a map.
     pub map_size: usize,
+    /// Floating-point operations of Vector and Matrix arithmetic per call (an n x n product
+    /// counts n^3, a copy of n numbers n).
+    pub flops: u64,
+    /// Compute per run: every call's operations and flops added up.
+    pub work_per_run: u64,
+    /// Bytes of Vectors and Matrices made or copied in one call.
+    pub bytes_per_call: u64,
+    /// Bytes `s.memory` may hold, everything in it counted.
+    pub memory_bytes: u64,
+    /// Wall-clock time the calls of one compiled script may take in all (every run of it and
+    /// its clones: a submission), ms.
+    pub wall_ms: u64,
 }
 
 impl Default for Limits {
     /// 200 000 operations per call (the computed-torque script takes about 100), 16 nested
     /// calls, expressions 64 deep, 10 000 characters in a string or elements in an array,
-    /// 1 000 entries in a map.
+    /// 1 000 entries in a map; 10 million flops and 64 MiB of Vectors and Matrices per call,
+    /// 10^9 operations and flops per run, 16 MiB in `s.memory`, 60 s of calls per submission.
     fn default() -> Limits {
         Limits {
             operations: 200_000,
@@ -74,6 +91,28 @@ impl Default for Limits {
             string_size: 10_000,
             array_size: 10_000,
             map_size: 1_000,
+            flops: 10_000_000,
+            work_per_run: 1_000_000_000,
+            bytes_per_call: 64 << 20,
+            memory_bytes: 16 << 20,
+            wall_ms: 60_000,
         }
     }
+}
+
+impl Limits {
+    /// The hard maxima: what a guide file may raise the budget's limits to, no more.
+    pub const MAX: Limits = Limits {
+        operations: 10_000_000,
+        call_depth: 64,
+        expression_depth: 128,
+        string_size: 1_000_000,
+        array_size: 1_000_000,
+        map_size: 100_000,
+        flops: 1_000_000_000,
+        work_per_run: 100_000_000_000,
+        bytes_per_call: 1 << 30,
+        memory_bytes: 256 << 20,
+        wall_ms: 600_000,
+    };
 }

@@ -98,7 +98,8 @@ impl ScriptRunner {
     pub fn new(script: Script, session: &Session, wn: &[f64]) -> ScriptRunner {
         let model = session.model();
         script.ctx.borrow_mut().bind(model);
-        let memory = Memory::new(script.limits().map_size);
+        let memory = Memory::new(script.limits().map_size, script.limits().memory_bytes);
+        script.meter.reset_run();
         ScriptRunner {
             model_ws: Workspace::new(model),
             reference_ws: Workspace::new(model),
@@ -186,7 +187,11 @@ impl ScriptRunner {
     /// Starts over at the session's time: empty memory, the error cleared, a call at the next
     /// step.
     pub fn reset(&mut self, session: &Session) {
-        self.memory = Memory::new(self.script.limits().map_size);
+        self.memory = Memory::new(
+            self.script.limits().map_size,
+            self.script.limits().memory_bytes,
+        );
+        self.script.meter.reset_run();
         self.sample = ReferenceSample::new(session.model().dof());
         self.next_sample_s = session.t_s();
         self.last_t_s = session.t_s();
@@ -272,8 +277,9 @@ impl ScriptRunner {
             ctx.watches.begin_call();
             ctx.sheet.fill(model, &input);
         }
-        // The memory as it was, for a replay of a call that hits a limit.
-        let before = self.memory.deep_clone();
+        // What the call changes in the memory can be undone, for a replay of a call that
+        // fails (`before.rollback()` gives the memory as it was; nothing is copied).
+        let before = self.memory.begin();
         let s = state_map(&input, &self.memory);
         self.calls += 1;
         let fail = |position, failure| {
@@ -288,7 +294,7 @@ impl ScriptRunner {
         };
         let result = self
             .script
-            .call_control(s, || state_map(&input, &before));
+            .call_control(s, || state_map(&input, before.rollback()));
         self.watched = self.script.ctx.borrow_mut().watches.take();
         if let Some(log) = &mut self.watch_log {
             log.push(WatchRow {
@@ -301,7 +307,7 @@ impl ScriptRunner {
             // A NaN or infinity: the division that made it, if one did.
             if let Failure::NotFinite { joint, value } = failure {
                 if let Some((position, division)) =
-                    self.script.non_finite_division(state_map(&input, &before))
+                    self.script.non_finite_division(state_map(&input, before.rollback()))
                 {
                     let failure = Failure::NotFiniteFromDivision {
                         joint,
@@ -311,7 +317,7 @@ impl ScriptRunner {
                     return fail(position, failure);
                 }
             }
-            let position = self.script.result_position(state_map(&input, &before));
+            let position = self.script.result_position(state_map(&input, before.rollback()));
             fail(position, failure)
         })?;
         if let Some(records) = &mut self.records {

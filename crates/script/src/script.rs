@@ -10,8 +10,58 @@ use rhai::{
 };
 
 use crate::api::model::ModelContext;
-use crate::error::{Failure, ScriptError, ScriptWarning};
+use crate::budget::Meter;
+use crate::error::{Exceeded, Failure, ScriptError, ScriptWarning};
 use crate::Limits;
+
+/// Most functions a script may define: Rhai's parser takes time that grows as the square of
+/// their number (a megabyte of one-line functions took 24 s), and a control law needs a few.
+pub const MAX_FUNCTIONS: usize = 1_000;
+
+/// The engine of a script, its progress callback reading `meter`.
+fn metered_engine(limits: &Limits, ctx: &Rc<RefCell<ModelContext>>, meter: &Rc<Meter>) -> Engine {
+    let mut engine = crate::api::engine(limits, ctx);
+    let m = meter.clone();
+    engine.on_progress(move |ops| m.progress(ops));
+    engine
+}
+
+/// Functions the text defines, counted cheaply before parsing: each `fn` keyword (outside
+/// nothing: a `fn` inside a string or comment counts too, which errs on the safe side).
+fn functions_defined(source: &str) -> usize {
+    let b = source.as_bytes();
+    let ident = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+    b.windows(2)
+        .enumerate()
+        .filter(|&(i, w)| {
+            w == b"fn" && (i == 0 || !ident(b[i - 1])) && b.get(i + 2).is_none_or(|&c| !ident(c))
+        })
+        .count()
+}
+
+/// Refuses a text too large to compile in bounded time, before the parser sees it.
+fn check_size(file: &str, source: &str) -> Result<(), ScriptError> {
+    let max = idlab_core::bounds::MAX_SCRIPT_BYTES;
+    let refuse = |message: String| ScriptError::Syntax {
+        file: file.to_string(),
+        line: 1,
+        col: 1,
+        message,
+    };
+    if source.len() > max {
+        return Err(refuse(format!(
+            "the script is {} bytes, more than the {max} a script may have",
+            source.len()
+        )));
+    }
+    let fns = functions_defined(source);
+    if fns > MAX_FUNCTIONS {
+        return Err(refuse(format!(
+            "the script defines {fns} functions, more than the {MAX_FUNCTIONS} a script may have"
+        )));
+    }
+    Ok(())
+}
 
 /// The function every script defines.
 pub const CONTROL_FN: &str = "control";
@@ -24,6 +74,8 @@ pub struct Script {
     ast: AST,
     limits: Limits,
     pub(crate) ctx: Rc<RefCell<ModelContext>>,
+    /// What the calls have spent of the budget.
+    pub(crate) meter: Rc<Meter>,
     /// Where a bad result is reported: control's last statement.
     result_position: Position,
     /// What compiles but is most likely a mistake.
@@ -37,8 +89,11 @@ pub struct Script {
 impl Clone for Script {
     fn clone(&self) -> Script {
         let ctx = Rc::new(RefCell::new(ModelContext::default()));
-        let engine = crate::api::engine(&self.limits, &ctx);
+        // The clone's runs have their own budget; the submission's clock is shared.
+        let meter = Rc::new(Meter::with_wall(&self.limits, self.meter.wall()));
+        let engine = metered_engine(&self.limits, &ctx, &meter);
         Script {
+            meter,
             name: self.name.clone(),
             engine,
             ast: self.ast.clone(),
@@ -90,8 +145,10 @@ impl Script {
         source: &str,
         limits: Limits,
     ) -> Result<Script, ScriptError> {
+        check_size(name, source)?;
         let ctx = Rc::new(RefCell::new(ModelContext::default()));
-        let mut engine = crate::api::engine(&limits, &ctx);
+        let meter = Rc::new(Meter::new(&limits));
+        let mut engine = metered_engine(&limits, &ctx, &meter);
         let file = name.to_string();
         let ast = match engine.compile(source) {
             Ok(ast) => ast,
@@ -189,13 +246,20 @@ impl Script {
             ast,
             limits,
             ctx,
+            meter,
             result_position,
             warnings,
             source: Rc::from(source),
         };
         // The top-level statements run once, now, so that their errors come before the run.
         let mut scope = Scope::new();
-        if let Err(e) = script.engine.run_ast_with_scope(&mut scope, &script.ast) {
+        let loaded = {
+            let _call = script.meter.begin();
+            script.engine.run_ast_with_scope(&mut scope, &script.ast)
+        };
+        let loaded = script.over_budget(loaded);
+        script.meter.reset_run();
+        if let Err(e) = loaded {
             let (mut position, failure) = script.failure(*e);
             if position.is_none() {
                 position = script
@@ -268,7 +332,11 @@ impl Script {
         s: Map,
         replay: impl FnOnce() -> Map,
     ) -> Result<Dynamic, (Position, Failure)> {
-        call(&self.engine, &self.ast, s).map_err(|e| {
+        let result = {
+            let _call = self.meter.begin();
+            call(&self.engine, &self.ast, s)
+        };
+        self.over_budget(result).map_err(|e| {
             let (position, failure) = self.failure(*e);
             if position.is_none() {
                 let s = replay();
@@ -285,7 +353,9 @@ impl Script {
     /// Runs `run` again in an engine like this one, with a debugger that steps through every
     /// statement and expression.
     fn replay(&self, run: impl FnOnce(&Engine, &AST)) -> Trace {
-        let mut engine = crate::api::engine(&self.limits, &self.ctx);
+        let meter = self.meter.for_replay(&self.limits);
+        let mut engine = metered_engine(&self.limits, &self.ctx, &meter);
+        let _call = meter.begin();
         let trace = Rc::new(Cell::new(Trace::default()));
         let seen = trace.clone();
         let top_level = Rc::new(Cell::new(None));
@@ -311,6 +381,32 @@ impl Script {
         trace.get()
     }
 
+    /// A call that went over the budget in its last operation (no operation came after to
+    /// stop it) as the error it is.
+    fn over_budget<T>(
+        &self,
+        result: Result<T, Box<EvalAltResult>>,
+    ) -> Result<T, Box<EvalAltResult>> {
+        match (result, self.meter.exceeded()) {
+            (Ok(_), Some(_)) => Err(Box::new(EvalAltResult::ErrorTerminated(
+                Dynamic::UNIT,
+                Position::NONE,
+            ))),
+            (r, _) => r,
+        }
+    }
+
+    /// Sets (or clears) a deadline for every call of this script until it is changed: a call
+    /// still running then stops (the page gives each frame's calls its share of the frame).
+    pub fn set_deadline(&self, at: Option<web_time::Instant>) {
+        self.meter.set_deadline(at);
+    }
+
+    /// Wall-clock time spent in this script's calls so far, its clones' included.
+    pub fn wall_spent(&self) -> web_time::Duration {
+        self.meter.wall_spent()
+    }
+
     /// The innermost error of a chain of calls, its position and what it means.
     fn failure(&self, e: EvalAltResult) -> (Position, Failure) {
         let mut e = e;
@@ -324,6 +420,12 @@ impl Script {
                             limit: self.limits.operations,
                         },
                     )
+                }
+                EvalAltResult::ErrorTerminated(_, p) => {
+                    let what = self.meter.exceeded().unwrap_or(Exceeded::Wall {
+                        limit_ms: self.limits.wall_ms,
+                    });
+                    return (p, Failure::OverBudget(what));
                 }
                 EvalAltResult::ErrorStackOverflow(p) => {
                     return (
