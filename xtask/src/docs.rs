@@ -1,8 +1,9 @@
 //! `cargo xtask docs`: the book (`docs/`, mdBook) built into `target/book/`, then every
 //! relative link of the book and of the README checked: each must name a file that exists and,
 //! with a `#`, a heading of it (the anchor mdBook and GitHub give it); a chapter's link must
-//! stay inside `docs/` (the published book holds nothing else); and every chapter in `docs/`
-//! must be listed in `SUMMARY.md`.
+//! stay inside `docs/` (the published book holds nothing else); every chapter in `docs/`
+//! must be listed in `SUMMARY.md`; and a repository path written as code (`crates/...`,
+//! `xtask/...`, ...) must exist, so the book follows the files when they move.
 
 use std::collections::{BTreeMap, HashSet};
 use std::fmt;
@@ -14,6 +15,9 @@ use crate::{root, run, tools};
 
 /// The book's folder, under the workspace root.
 const BOOK: &str = "docs";
+/// The top folders of the repository whose paths, written as code in the text, are checked.
+/// (Not `.github/`: the instructors' chapter names paths in the students' repositories.)
+const REPO_FOLDERS: [&str; 6] = ["crates/", "xtask/", "assets/", "web/", "bench/", "docs/"];
 /// Where the book is built, under the workspace root (the Pages workflow copies it to
 /// `dist/book/`).
 const OUT: &str = "target/book";
@@ -101,16 +105,34 @@ fn anchor_of(text: &str) -> String {
         .collect()
 }
 
-/// What one markdown file holds for the check: its links (with their lines) and its anchors.
+/// What one markdown file holds for the check: its links and the repository paths it names
+/// as code (with their lines), and its anchors.
 struct Scanned {
     links: Vec<(usize, String)>,
+    paths: Vec<(usize, String)>,
     anchors: HashSet<String>,
+}
+
+/// The repository path a code span names, if it is one: it starts with one of
+/// [`REPO_FOLDERS`] and is a plain path (no space, wildcard or placeholder), with a
+/// `:LINE` suffix dropped.
+fn repo_path(code: &str) -> Option<&str> {
+    if !REPO_FOLDERS.iter().any(|f| code.starts_with(f))
+        || code.contains(|c: char| c.is_whitespace() || "*<>{}[]$".contains(c))
+    {
+        return None;
+    }
+    Some(match code.rsplit_once(':') {
+        Some((path, line)) if line.chars().all(|c| c.is_ascii_digit()) => path,
+        _ => code,
+    })
 }
 
 /// The links and heading anchors of a markdown text; code blocks and code spans hold none.
 fn scan(text: &str) -> Scanned {
     let line_of = |offset: usize| text[..offset].matches('\n').count() + 1;
     let mut links = Vec::new();
+    let mut paths = Vec::new();
     let mut anchors = HashSet::new();
     // The heading being read: its explicit id, if any, and its text so far.
     let mut heading: Option<(Option<String>, String)> = None;
@@ -122,7 +144,15 @@ fn scan(text: &str) -> Scanned {
             Event::Start(Tag::Heading { id, .. }) => {
                 heading = Some((id.map(|i| i.into_string()), String::new()));
             }
-            Event::Text(t) | Event::Code(t) => {
+            Event::Code(t) => {
+                if let Some(p) = repo_path(&t) {
+                    paths.push((line_of(range.start), p.to_string()));
+                }
+                if let Some((_, s)) = heading.as_mut() {
+                    s.push_str(&t);
+                }
+            }
+            Event::Text(t) => {
                 if let Some((_, s)) = heading.as_mut() {
                     s.push_str(&t);
                 }
@@ -143,7 +173,11 @@ fn scan(text: &str) -> Scanned {
         }
     }
     // A reference-style link (`[x][ref]` with `[ref]: target`) arrives above as its target.
-    Scanned { links, anchors }
+    Scanned {
+        links,
+        paths,
+        anchors,
+    }
 }
 
 /// Whether `link` leaves the repository's files: a URL with a scheme (`https:`, `mailto:`).
@@ -212,6 +246,16 @@ pub fn check_links(root: &Path) -> Vec<Broken> {
     // The chapters SUMMARY.md links to.
     let mut listed = HashSet::new();
     for (file, s) in &scanned {
+        for (line, path) in &s.paths {
+            if !root.join(path).exists() {
+                broken.push(Broken {
+                    file: file.clone(),
+                    line: *line,
+                    link: path.clone(),
+                    why: format!("names {path}, which does not exist"),
+                });
+            }
+        }
         let in_book = file.starts_with(book);
         let dir = file.parent().unwrap_or(Path::new(""));
         for (line, link) in &s.links {
@@ -413,6 +457,21 @@ mod tests {
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!(found[0].file, PathBuf::from("docs/orphan.md"));
         assert!(found[0].why.contains("SUMMARY.md"), "{}", found[0].why);
+    }
+
+    #[test]
+    fn a_repository_path_written_as_code_must_exist() {
+        let found = broken(
+            "paths",
+            &[(
+                "docs/testing.md",
+                "# Testing\n\n## The stages\n\n`docs/page.md:3` exists, `docs/gone.rs` does \
+                 not; `docs/*.md`, `web/js/<entry>.js` and `target/book` are not checked.\n",
+            )],
+        );
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].link, "docs/gone.rs");
+        assert_eq!(found[0].line, 5);
     }
 
     #[test]
