@@ -4,7 +4,9 @@ use idlab_core::{presets, Robot};
 
 use crate::InputError;
 
-/// A preset name or a path to a robot JSON file.
+/// A preset name or a path to a robot file: idlab's JSON, or a URDF (a `.urdf` file, or any
+/// file whose text starts with `<`), converted by `idlab-urdf` (gravity 9.81 m/s^2 along the
+/// URDF root's -z, ideal torque actuators) and checked against the URDF's kinematics.
 pub fn robot(spec: &str) -> Result<Robot, InputError> {
     if let Some(r) = presets::by_name(spec) {
         return Ok(r);
@@ -17,6 +19,18 @@ pub fn robot(spec: &str) -> Result<Robot, InputError> {
         )));
     }
     let text = read_file("--robot", spec)?;
+    let urdf = path
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("urdf"))
+        || text
+            .trim_start_matches('\u{feff}')
+            .trim_start()
+            .starts_with('<');
+    if urdf {
+        return idlab_urdf::robot_from_urdf(&text)
+            .map(|c| c.robot)
+            .map_err(|e| InputError(format!("--robot {spec}: {e}")));
+    }
     idlab_core::json::robot_from_json(&text).map_err(|e| InputError(format!("--robot {spec}: {e}")))
 }
 
