@@ -10,7 +10,7 @@ use std::fmt::Write;
 use idlab_script::check::CheckResult;
 use serde::{Deserialize, Serialize};
 
-use super::{measured_text, threshold_text, Graded};
+use super::{measured_text, threshold_text, warning_text, Graded};
 use crate::InputError;
 
 /// Every test and the whole submission are shown to the student at once.
@@ -177,6 +177,12 @@ pub(super) fn render(g: &Graded) -> Result<String, InputError> {
     );
     if g.gravity_script.is_none() {
         output.push_str("\nStep 4 (gravity only) not graded: no gravity-only script.");
+    }
+    if !g.warnings.is_empty() {
+        output.push_str("\nWarnings (the script runs, but these are most likely mistakes):");
+        for w in &g.warnings {
+            let _ = write!(output, "\n{}", warning_text(w));
+        }
     }
     let out = Results {
         score,

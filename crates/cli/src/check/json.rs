@@ -24,6 +24,15 @@ struct CheckJson<'a> {
     hint: Option<&'a str>,
 }
 
+/// A warning of a script's as JSON.
+#[derive(Serialize)]
+struct WarningJson<'a> {
+    file: &'a str,
+    line: usize,
+    col: usize,
+    message: &'a str,
+}
+
 /// The whole report as JSON.
 #[derive(Serialize)]
 struct Output<'a> {
@@ -33,6 +42,8 @@ struct Output<'a> {
     conditions: String,
     passed: bool,
     checks: Vec<CheckJson<'a>>,
+    /// What compiles but is most likely a mistake (`7/10` is 0), in each script's text order.
+    warnings: Vec<WarningJson<'a>>,
 }
 
 /// The report as one line of JSON.
@@ -59,6 +70,16 @@ pub(super) fn render(g: &Graded) -> Result<String, InputError> {
                 points: r.points,
                 cause: r.hint.as_ref().and_then(|h| h.cause).map(|c| c.id()),
                 hint: r.hint.as_ref().map(|h| h.text.as_str()),
+            })
+            .collect(),
+        warnings: g
+            .warnings
+            .iter()
+            .map(|(file, w)| WarningJson {
+                file,
+                line: w.line,
+                col: w.col,
+                message: &w.message,
             })
             .collect(),
     };

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use super::{measured_text, threshold_text, Graded};
+use super::{measured_text, threshold_text, warning_text, Graded};
 
 /// The table, the summary line and what became of step 4.
 pub(super) fn render(g: &Graded) -> String {
@@ -10,6 +10,16 @@ pub(super) fn render(g: &Graded) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# idlab check: {}\n", g.script);
     let _ = writeln!(out, "Conditions, {}.\n", g.grade.conditions.describe());
+    if !g.warnings.is_empty() {
+        let _ = writeln!(
+            out,
+            "Warnings (the script runs, but these are most likely mistakes):\n"
+        );
+        for w in &g.warnings {
+            let _ = writeln!(out, "- {}", warning_text(w).replace('|', "\\|"));
+        }
+        out.push('\n');
+    }
     let _ = writeln!(
         out,
         "| step | check | measured | threshold | result | note |\n|---|---|---:|---|---|---|"

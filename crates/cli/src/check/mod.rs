@@ -10,6 +10,7 @@ use idlab_script::check::{
     grade, CheckResult, GuideScripts, Report as Grade, Source, DEFAULT_SEED,
 };
 use idlab_script::guide::Guide;
+use idlab_script::{Script, ScriptWarning};
 
 use crate::{InputError, Report};
 
@@ -78,6 +79,9 @@ pub(crate) struct Graded<'a> {
     gravity_script: Option<&'a str>,
     /// The seed, the conditions and the results.
     grade: Grade,
+    /// What compiles but is most likely a mistake, per script file (`7/10` is 0), in the
+    /// order of the text.
+    warnings: Vec<(&'a str, ScriptWarning)>,
     /// How long reading, compiling and grading took.
     elapsed: Duration,
 }
@@ -95,6 +99,19 @@ impl Graded<'_> {
             .map(|r| r.id)
             .collect()
     }
+}
+
+/// A script's warnings ([`Script::warnings`]): none when it does not compile (the grade said
+/// why already).
+fn warnings_of<'a>(file: &'a str, text: &str) -> Vec<(&'a str, ScriptWarning)> {
+    Script::compile(file, text)
+        .map(|s| s.warnings().into_iter().map(|w| (file, w)).collect())
+        .unwrap_or_default()
+}
+
+/// `FILE:LINE:COL: warning: MESSAGE`, as a compiler writes it.
+fn warning_text((file, w): &(&str, ScriptWarning)) -> String {
+    format!("{file}:{w}")
 }
 
 /// The measured number with its unit, or "-" when there is none.
@@ -159,10 +176,15 @@ pub fn run(a: &CheckArgs) -> Result<Report, InputError> {
     };
     let guide = load_guide(a.guide.as_deref())?;
     let grade = grade(&guide, &scripts, a.seed).map_err(|e| InputError(e.to_string()))?;
+    let mut warnings = warnings_of(&a.script, &control);
+    if let Some((file, text)) = &gravity {
+        warnings.extend(warnings_of(file, text));
+    }
     let graded = Graded {
         script: &a.script,
         gravity_script: a.gravity_script.as_deref(),
         grade,
+        warnings,
         elapsed: start.elapsed(),
     };
     let format = if a.json { Format::Json } else { a.format };

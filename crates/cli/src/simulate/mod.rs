@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use crate::{InputError, Report};
 
+mod csv;
 mod input;
 mod script;
 
@@ -34,7 +35,11 @@ and every --control-period with the measured state; --wn is its s.wn. A script t
 compile, defines no fn control(s) or calls an unknown function exits 2 with FILE:LINE:COL: what; \
 one that fails at a call (a wrong-sized or non-finite command, a type error, its operation \
 limit) stops the run there: the JSON is printed with \"error\" (FILE:LINE:COL: at t = .. s, \
-what) and the exit status is 1. What the script prints goes to stderr.")]
+what) and the exit status is 1. What the script prints goes to stderr. With --csv, the values \
+the script watches (watch(name, value), MatrixToRangeF) follow the log's columns: name for a \
+number, name[0], name[1], ... for a Vector, name[0][0], name[0][1], ... (row by row) for a \
+Matrix, indexed from 0 as the script indexes; a cell is empty where that call did not watch \
+the name (docs/scripts.md).")]
 pub struct SimulateArgs {
     /// A scenario file (JSON) holding any of the settings; flags given with it override them.
     #[arg(long, value_name = "FILE")]
@@ -134,7 +139,7 @@ pub struct SimulateArgs {
     /// Prints the scenario the flags make (JSON, for --scenario) instead of running it.
     #[arg(long)]
     print_scenario: bool,
-    /// A control script (Rhai, `fn control(s)`; see the README's "Control scripts") as the
+    /// A control script (Rhai, `fn control(s)`; see docs/scripts.md) as the
     /// controller, every --control-period, with --wn as its s.wn; the other flags as without.
     #[arg(long, value_name = "FILE", conflicts_with = "print_scenario")]
     script: Option<String>,
@@ -175,11 +180,29 @@ pub(crate) fn run_session(
     script: Option<idlab_script::Script>,
     session: &mut idlab_core::Session,
 ) -> (f64, Option<String>) {
+    let (period, error, _) = run_watched(s, script, session, false);
+    (period, error)
+}
+
+/// [`run_session`], with the script's watched values of every call when `watch` is set.
+fn run_watched(
+    s: &idlab_core::lab::scenario::Scenario,
+    script: Option<idlab_script::Script>,
+    session: &mut idlab_core::Session,
+    watch: bool,
+) -> (f64, Option<String>, Vec<idlab_script::WatchRow>) {
     match script {
-        Some(script) => (s.control_period_s, script::run(script, s, session)),
+        Some(script) => {
+            let (error, watches) = script::run(script, s, session, watch);
+            (s.control_period_s, error, watches)
+        }
         None => {
             s.run_built(session);
-            (s.sample_period_s(), session.error().map(|e| e.to_string()))
+            (
+                s.sample_period_s(),
+                session.error().map(|e| e.to_string()),
+                Vec::new(),
+            )
         }
     }
 }
@@ -222,10 +245,10 @@ pub fn run(a: &SimulateArgs) -> Result<Report, InputError> {
         Some(_) => String::from("script"),
         None => s.controller.kind.name().to_string(),
     };
-    let (control_period_s, error) = run_session(&s, script, &mut session);
+    let (control_period_s, error, watches) = run_watched(&s, script, &mut session, csv.is_some());
     let m = metrics(&session);
     let written = csv.and_then(|(file, f)| {
-        f.commit(session.log().to_csv().as_bytes())
+        f.commit(csv::text(session.log(), &watches).as_bytes())
             .err()
             .map(|e| format!("cannot write --csv {file}: {e}"))
     });

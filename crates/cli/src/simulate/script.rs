@@ -3,7 +3,7 @@
 
 use idlab_core::lab::scenario::{Scenario, DEFAULT_WN};
 use idlab_core::Session;
-use idlab_script::{RunError, Script, ScriptRunner};
+use idlab_script::{RunError, Script, ScriptRunner, WatchRow};
 
 use crate::InputError;
 
@@ -102,17 +102,25 @@ pub(crate) fn load(file: &str) -> Result<Script, InputError> {
 }
 
 /// Runs the scenario's length with the script as the controller (wn from the scenario's
-/// controller, as the sheet's): the run's error, if it stopped.
-pub(crate) fn run(script: Script, s: &Scenario, session: &mut Session) -> Option<String> {
+/// controller, as the sheet's): the run's error, if it stopped, and each call's watched values
+/// when `watch` asks for them (for the CSV log).
+pub(crate) fn run(
+    script: Script,
+    s: &Scenario,
+    session: &mut Session,
+    watch: bool,
+) -> (Option<String>, Vec<WatchRow>) {
     let wn = s
         .controller
         .wn
         .clone()
         .unwrap_or_else(|| vec![DEFAULT_WN; session.model().dof()]);
     let mut runner = ScriptRunner::new(script, session, &wn);
-    match runner.run_for(session, s.duration_s) {
+    runner.record_watches(watch);
+    let error = match runner.run_for(session, s.duration_s) {
         Ok(()) => None,
         Err(RunError::Session(e)) => Some(e.to_string()),
         Err(e) => Some(e.to_string()),
-    }
+    };
+    (error, runner.watch_log().to_vec())
 }
