@@ -139,8 +139,18 @@ const errorField = StateField.define({
 });
 
 const theme = EditorView.theme({
-  "&": { height: "22em", fontSize: "13px", border: "1px solid #bbb", backgroundColor: "#fff" },
-  "&.cm-focused": { outline: "2px solid #4a7bd0" },
+  // Its own text colour: inherited, the page's pale text would be drawn on the editor's white.
+  "&": {
+    height: "22em",
+    fontSize: "13px",
+    border: "1px solid #6f7883",
+    backgroundColor: "#fff",
+    color: "#16191d",
+  },
+  "&.cm-focused": { outline: "3px solid #0b57d0", outlineOffset: "1px" },
+  ".cm-gutters": { backgroundColor: "#f2f3f5", color: "#4d5661", borderRight: "1px solid #c5cbd2" },
+  ".cm-activeLineGutter": { backgroundColor: "#dde3ea", color: "#16191d" },
+  ".cm-activeLine": { backgroundColor: "#eef4fb" },
   ".cm-scroller": { fontFamily: "ui-monospace, 'DejaVu Sans Mono', monospace", lineHeight: "1.4" },
   ".cm-error-line": { backgroundColor: "#fde2e2" },
   ".cm-error-message": {
@@ -185,7 +195,12 @@ export function createEditor(host, text) {
           ]),
         ),
         keymap.of([indentWithTab, ...defaultKeymap, ...historyKeymap]),
-        EditorView.contentAttributes.of({ "aria-label": "Control script" }),
+        // tabindex: the scroller's content is focusable (WCAG 2.1.1); Tab indents, so the
+        // label says how to leave, as the panel does (CodeMirror: Escape, then Tab).
+        EditorView.contentAttributes.of({
+          "aria-label": "Control script. Tab indents; press Escape then Tab to leave the editor",
+          tabindex: "0",
+        }),
         EditorView.updateListener.of((u) => {
           if (u.docChanged) host.dispatchEvent(new CustomEvent("editor-change"));
         }),

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    browser_tests, charts_check, csp, docs, editor_check, equations_check, ghost_check,
+    axe_check, browser_tests, charts_check, csp, docs, editor_check, equations_check, ghost_check,
     grade_check, guide_shots, layers, link_check, page, screenshot, tools,
 };
 
@@ -132,6 +132,10 @@ fn stages() -> Vec<Stage> {
         (
             "guide (the shipped guide walked, a screenshot per step)",
             Box::new(guide_shots::check),
+        ),
+        (
+            "axe (WCAG 2.1 AA in 9 states, dark and light)",
+            Box::new(axe_check::check),
         ),
     ]
 }

@@ -43,6 +43,9 @@
 //!   solution and gravity scripts and a mouse drag: after each of its 4 steps a screenshot of
 //!   the page to `artifacts/guide-step-N.png` and every check of the step passed, printed with
 //!   its value and threshold ([`guide_shots`]).
+//! - `axe`: axe-core's WCAG 2.1 AA rules on the served `dist/` in the states a student meets
+//!   (opening, each guide step, ID with a script, a script's error, the ghost run, everything
+//!   shown), dark and light colour scheme: no violation ([`axe_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 //! - `autograder [--out DIR]`: Gradescope's `autograder.zip` (a static Linux x86_64 `idlab`,
 //!   `setup.sh`, `run_autograder`, the guide) in `target/autograder/` ([`autograder`]).
@@ -51,6 +54,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 mod autograder;
+mod axe_check;
 mod bench;
 mod browser_tests;
 mod charts_check;
@@ -98,15 +102,16 @@ fn main() -> ExitCode {
         "ghost" => ghost_check::check(),
         "grade" => grade_check::check_page(),
         "guide-shots" => guide_shots::check(),
+        "axe" => axe_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|docs|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|docs|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots|axe>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             println!("  autograder [--out DIR]: Gradescope's autograder.zip (default target/autograder/)");
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, docs, fuzz, csp, charts, editor, equations, link, ghost, grade or guide-shots");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, docs, fuzz, csp, charts, editor, equations, link, ghost, grade, guide-shots or axe");
             Err(())
         }
     };

@@ -220,6 +220,14 @@ impl Browser {
         ok_or_say(&reply, "mouse actions")
     }
 
+    /// Sends a Chrome DevTools Protocol command through chromedriver (`goog/cdp/execute`),
+    /// e.g. `Emulation.setEmulatedMedia` for a colour scheme or reduced motion.
+    pub fn cdp(&self, cmd: &str, params: Value) -> Result<(), ()> {
+        let body = json!({ "cmd": cmd, "params": params });
+        let reply = self.command("POST", "/goog/cdp/execute", &body)?;
+        ok_or_say(&reply, cmd)
+    }
+
     /// Waits until the page has drawn its first frame or shows its error banner; after
     /// [`FIRST_FRAME_TIMEOUT`] without either, prints what the page was doing and loads it
     /// once more; Err if the second load does not start either.
