@@ -15,11 +15,12 @@ use crate::model::{box_inertia, JointKind, Limits, Link, Motor, Robot};
 #[serde(deny_unknown_fields)]
 struct RobotFile {
     name: String,
-    /// Where the numbers come from (a note for readers; the model does not keep it).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    source: Option<String>,
     gravity: [f64; 3],
     links: Vec<LinkFile>,
+    /// Where the numbers come from (a note for readers; the model does not keep it). Last, so
+    /// that a positional array of the three fields above still reaches the shape check.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    source: Option<String>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -284,7 +285,6 @@ fn json_steps(text: &str, line: usize, column: usize) -> Vec<Step> {
 pub fn robot_to_json(robot: &Robot) -> String {
     let file = RobotFile {
         name: robot.name().to_string(),
-        source: None,
         gravity: robot.gravity().into(),
         links: robot
             .links()
@@ -323,6 +323,7 @@ pub fn robot_to_json(robot: &Robot) -> String {
                 }),
             })
             .collect(),
+        source: None,
     };
     serde_json::to_string_pretty(&file).unwrap_or_default()
 }
