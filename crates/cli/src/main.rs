@@ -92,7 +92,13 @@ fn clap_error_line(e: &clap::Error) -> String {
     }
 }
 
+/// The system allocator, counted: a script's budget reads the bytes held
+/// (`idlab_script::budget::set_heap_probe`), so that no kind of value can exhaust memory.
+#[global_allocator]
+static ALLOCATOR: cap::Cap<std::alloc::System> = cap::Cap::new(std::alloc::System, usize::MAX);
+
 fn main() -> ExitCode {
+    idlab_script::budget::set_heap_probe(|| ALLOCATOR.allocated());
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -19,6 +19,7 @@
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
+use std::sync::OnceLock;
 
 use rhai::{Dynamic, FnPtr, Map};
 use web_time::{Duration, Instant};
@@ -34,6 +35,19 @@ const CLOCK_EVERY: u32 = 256;
 /// A replay (which finds the line of a call stopped by a limit) may take ten times the call
 /// it replays (it is stepped, so slower), within these bounds.
 const REPLAY_WALL: (Duration, Duration) = (Duration::from_millis(20), Duration::from_secs(2));
+
+/// The bytes the process holds, when the program counts its allocations
+/// ([`set_heap_probe`]).
+static HEAP: OnceLock<fn() -> usize> = OnceLock::new();
+
+/// Gives the budget the bytes the process holds (a counting global allocator's count): then a
+/// call whose values, of any kind (Rhai's arrays and strings as well as Vectors and Matrices),
+/// hold more than [`crate::Limits::bytes_per_call`] more than when it started is stopped at
+/// its next operation. The command line sets it; without it the budget counts what Vectors
+/// and Matrices make.
+pub fn set_heap_probe(probe: fn() -> usize) {
+    let _ = HEAP.set(probe);
+}
 
 thread_local! {
     static CURRENT: RefCell<Option<Rc<Meter>>> = const { RefCell::new(None) };
@@ -61,6 +75,8 @@ pub(crate) struct Meter {
     /// deadline if sooner).
     call_deadline: Cell<Option<Instant>>,
     call_started: Cell<Option<Instant>>,
+    /// The process's bytes when the call started (with a heap probe).
+    heap_base: Cell<usize>,
     /// How long the last call took.
     last_call: Cell<Duration>,
     /// A deadline set by the front end (the page's frame).
@@ -90,6 +106,7 @@ impl Meter {
             wall,
             call_deadline: Cell::new(None),
             call_started: Cell::new(None),
+            heap_base: Cell::new(0),
             last_call: Cell::new(Duration::ZERO),
             deadline: Cell::new(None),
             ticks: Cell::new(0),
@@ -143,7 +160,11 @@ impl Meter {
     /// Rhai's progress callback: `Some` stops the script.
     pub(crate) fn progress(&self, ops: u64) -> Option<Dynamic> {
         self.call_ops.set(ops);
-        if self.exceeded.get().is_some() || self.check_work() || self.check_clock() {
+        if self.exceeded.get().is_some()
+            || self.check_work()
+            || self.check_heap()
+            || self.check_clock()
+        {
             Some(Dynamic::UNIT)
         } else {
             None
@@ -159,6 +180,17 @@ impl Meter {
         work > self.work_limit
             && self.over(Exceeded::WorkPerRun {
                 limit: self.work_limit,
+            })
+    }
+
+    fn check_heap(&self) -> bool {
+        let Some(probe) = HEAP.get() else {
+            return false;
+        };
+        let grown = probe().saturating_sub(self.heap_base.get()) as u64;
+        grown > self.bytes_limit
+            && self.over(Exceeded::BytesPerCall {
+                limit: self.bytes_limit,
             })
     }
 
@@ -223,6 +255,9 @@ impl Meter {
         }
         self.call_deadline.set(deadline);
         self.call_started.set(Some(now));
+        if let Some(probe) = HEAP.get() {
+            self.heap_base.set(probe());
+        }
         let previous = CURRENT.with(|c| c.replace(Some(self.clone())));
         // The budget may be spent before the call starts (a frame's deadline passed, the
         // run's work used up): then the first operation stops it.

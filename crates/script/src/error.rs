@@ -226,7 +226,8 @@ pub enum Exceeded {
         /// The limit.
         limit: u64,
     },
-    /// Bytes of Vectors and Matrices made or copied in one call.
+    /// Bytes of values made or copied in one call (with the command line's heap count: held
+    /// beyond what the process held when the call started).
     BytesPerCall {
         /// The limit.
         limit: u64,
@@ -259,7 +260,7 @@ impl fmt::Display for Exceeded {
             ),
             Exceeded::BytesPerCall { limit } => write!(
                 f,
-                "more than {} of Vectors and Matrices made in one call, the memory limit per call",
+                "more than {} of values made in one call, the memory limit per call",
                 bytes(*limit)
             ),
             Exceeded::MemoryBytes { limit } => write!(

@@ -306,8 +306,9 @@ impl ScriptRunner {
         let (kind, values) = command(result, model.dof()).map_err(|failure| {
             // A NaN or infinity: the division that made it, if one did.
             if let Failure::NotFinite { joint, value } = failure {
-                if let Some((position, division)) =
-                    self.script.non_finite_division(state_map(&input, before.rollback()))
+                if let Some((position, division)) = self
+                    .script
+                    .non_finite_division(state_map(&input, before.rollback()))
                 {
                     let failure = Failure::NotFiniteFromDivision {
                         joint,
@@ -317,7 +318,9 @@ impl ScriptRunner {
                     return fail(position, failure);
                 }
             }
-            let position = self.script.result_position(state_map(&input, before.rollback()));
+            let position = self
+                .script
+                .result_position(state_map(&input, before.rollback()));
             fail(position, failure)
         })?;
         if let Some(records) = &mut self.records {

@@ -26,15 +26,21 @@ fn metered_engine(limits: &Limits, ctx: &Rc<RefCell<ModelContext>>, meter: &Rc<M
     engine
 }
 
-/// Functions the text defines, counted cheaply before parsing: each `fn` keyword (outside
-/// nothing: a `fn` inside a string or comment counts too, which errs on the safe side).
-fn functions_defined(source: &str) -> usize {
+/// Most variables a script may declare (`let` and `const`): the parser's time grows as the
+/// square of their number too (30 000 took 7 s).
+pub const MAX_VARIABLES: usize = 2_000;
+
+/// How many times the keyword `word` appears, counted cheaply before parsing: a whole word
+/// (`fnord` and `my_fn` are not `fn`), anywhere (in a string or a comment too, which errs on
+/// the safe side).
+fn keywords(source: &str, word: &str) -> usize {
     let b = source.as_bytes();
+    let w = word.as_bytes();
     let ident = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
-    b.windows(2)
+    b.windows(w.len())
         .enumerate()
-        .filter(|&(i, w)| {
-            w == b"fn" && (i == 0 || !ident(b[i - 1])) && b.get(i + 2).is_none_or(|&c| !ident(c))
+        .filter(|&(i, x)| {
+            x == w && (i == 0 || !ident(b[i - 1])) && b.get(i + w.len()).is_none_or(|&c| !ident(c))
         })
         .count()
 }
@@ -54,10 +60,17 @@ fn check_size(file: &str, source: &str) -> Result<(), ScriptError> {
             source.len()
         )));
     }
-    let fns = functions_defined(source);
+    let fns = keywords(source, "fn");
     if fns > MAX_FUNCTIONS {
         return Err(refuse(format!(
             "the script defines {fns} functions, more than the {MAX_FUNCTIONS} a script may have"
+        )));
+    }
+    let vars = keywords(source, "let") + keywords(source, "const");
+    if vars > MAX_VARIABLES {
+        return Err(refuse(format!(
+            "the script declares {vars} variables (let, const), more than the {MAX_VARIABLES} a \
+             script may have"
         )));
     }
     Ok(())

@@ -323,3 +323,34 @@ fn fn_in_names_and_strings_is_not_a_function() {
     text.push_str("    s.phi\n}\n");
     Script::compile("names.rhai", &text).unwrap();
 }
+
+#[test]
+fn a_script_of_too_many_variables_is_refused_before_parsing() {
+    // 30 000 `let`s took 7 s to parse (the parser searches the names declared so far).
+    let mut text = String::from("fn control(s) {\n");
+    for i in 0..30_000 {
+        text.push_str(&format!("let a{i} = 1;\n"));
+    }
+    text.push_str("s.phi\n}\n");
+    let start = Instant::now();
+    let e = Script::compile("lets.rhai", &text).unwrap_err();
+    assert!(start.elapsed() < Duration::from_secs(1));
+    assert!(
+        e.to_string()
+            .contains("declares 30000 variables (let, const), more than the 2000"),
+        "{e}"
+    );
+    // A script at the cap compiles within a second.
+    let mut text = String::from("fn control(s) {\n");
+    for i in 0..1999 {
+        text.push_str(&format!("let a{i} = 1;\n"));
+    }
+    text.push_str("s.phi\n}\n");
+    let start = Instant::now();
+    Script::compile("lets.rhai", &text).unwrap();
+    assert!(
+        start.elapsed() < Duration::from_secs(1),
+        "{:?}",
+        start.elapsed()
+    );
+}

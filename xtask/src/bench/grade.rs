@@ -32,9 +32,8 @@ enum Expect {
     Zero,
 }
 
-/// The hostile submissions: name, content, and their grade (the 10 MB file is a wrong law, u =
-/// phi, under its padding: graded as one, it keeps the two overshoot checks a law that never
-/// moves passes).
+/// The hostile submissions: name, content, and their grade (the 10 MB file, a wrong law under
+/// its padding, is over the 1 MiB a script may have: refused before parsing, it scores 0).
 fn hostile() -> Vec<(&'static str, Vec<u8>, Expect)> {
     let mut big = Vec::with_capacity(10 << 20);
     while big.len() < 10 << 20 {
@@ -49,7 +48,7 @@ fn hostile() -> Vec<(&'static str, Vec<u8>, Expect)> {
             b"fn control(s) { loop {} }\n".to_vec(),
             Expect::Zero,
         ),
-        ("big.rhai", big, Expect::Less),
+        ("big.rhai", big, Expect::Zero),
         ("empty.rhai", Vec::new(), Expect::Zero),
         (
             "garbage.rhai",

@@ -8,7 +8,7 @@ use idlab_core::lab::scenario::{ControllerKind, RobotPreset, Scenario};
 use idlab_core::presets;
 use idlab_core::sim::metrics::{metrics, Metrics};
 use idlab_core::sim::metrics_text;
-use idlab_core::JointKind;
+use idlab_core::{JointKind, Session};
 use serde::Serialize;
 
 use super::{num, CompareArgs};
@@ -82,33 +82,34 @@ pub(super) fn run(a: &CompareArgs) -> Result<Report, InputError> {
             .map_err(|e| InputError(format!("--controller {name}: {e}")))?;
         runners.push(Runner::BuiltIn(kind));
     }
-    // Every script is compiled and checked, and every scenario built, before any run.
-    let mut prepared = Vec::new();
+    // Every script is compiled and checked, and every scenario built, before any run; then
+    // each run is built again when it starts and dropped when it ends (its metrics kept), so
+    // that memory follows the run in flight, not the runs asked for.
+    let mut plans = Vec::new();
     for runner in runners {
         let (label, s, script) = match runner {
-            Runner::Script(file) => (file.clone(), base.clone(), Some(load_script(&file)?)),
+            Runner::Script(file) => (file.clone(), base.clone(), Some(file)),
             Runner::BuiltIn(kind) => {
                 let mut s = base.clone();
                 s.controller.kind = kind;
                 (kind.name().to_string(), s, None)
             }
         };
-        let session = s.build().map_err(|e| match &a.scenario {
-            Some(file) => InputError(format!("--scenario {file}: {label}: {e}")),
-            None if e.field() == Some("duration_s") => {
-                InputError(format!("--duration {}: {e}", s.duration_s))
-            }
-            None => InputError(format!("{label}: {e}")),
-        })?;
-        prepared.push((label, s, script, session));
+        if let Some(file) = &script {
+            drop(load_script(file)?);
+        }
+        drop(build(a, &label, &s)?);
+        plans.push((label, s, script));
     }
     let mut runs = Vec::new();
     let mut failures = Vec::new();
-    for (label, s, script, mut session) in prepared {
+    for (label, s, script) in plans {
         let controller = match script {
             Some(_) => String::from("script"),
             None => s.controller.kind.name().to_string(),
         };
+        let script = script.as_deref().map(load_script).transpose()?;
+        let mut session = build(a, &label, &s)?;
         let (control_period_s, error) = run_session(&s, script, &mut session);
         if let Some(e) = &error {
             failures.push(format!("{label}: {e}"));
@@ -134,6 +135,17 @@ pub(super) fn run(a: &CompareArgs) -> Result<Report, InputError> {
     Ok(Report {
         stdout,
         failure: (!failures.is_empty()).then(|| failures.join("; ")),
+    })
+}
+
+/// The session of one run, or the scenario's error as `idlab simulate` words it.
+fn build(a: &CompareArgs, label: &str, s: &Scenario) -> Result<Session, InputError> {
+    s.build().map_err(|e| match &a.scenario {
+        Some(file) => InputError(format!("--scenario {file}: {label}: {e}")),
+        None if e.field() == Some("duration_s") => {
+            InputError(format!("--duration {}: {e}", s.duration_s))
+        }
+        None => InputError(format!("{label}: {e}")),
     })
 }
 

@@ -60,10 +60,15 @@ impl Grading {
     /// Compiles the scripts (an error before any run) and plans the trials the guide's checks
     /// need, at the conditions of `seed`.
     pub fn new(guide: &Guide, scripts: &GuideScripts, seed: u64) -> Result<Grading, ScriptError> {
-        let control = Script::compile(scripts.control.name, scripts.control.text)?;
+        let limits = &guide.limits;
+        let control = Script::compile_with_limits(
+            scripts.control.name,
+            scripts.control.text,
+            limits.clone(),
+        )?;
         let gravity = scripts
             .gravity
-            .map(|g| Script::compile(g.name, g.text))
+            .map(|g| Script::compile_with_limits(g.name, g.text, limits.clone()))
             .transpose()?;
         let conditions = Conditions::draw(seed);
         let wanted: Vec<&Measure> = guide.checks().map(|(_, c)| c.measure()).collect();

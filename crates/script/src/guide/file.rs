@@ -8,6 +8,7 @@ use serde_json::Value;
 
 use super::{Guide, GuideCheck, Step};
 use crate::check::catalogue;
+use crate::Limits;
 
 /// Most steps a guide may have.
 pub const MAX_STEPS: usize = 50;
@@ -44,6 +45,74 @@ struct GuideFile {
     #[serde(default)]
     description: Option<String>,
     steps: Vec<StepFile>,
+    /// The scripts' budget, where the instructor changes it (each within [`Limits::MAX`]).
+    #[serde(default)]
+    limits: Option<LimitsFile>,
+}
+
+/// The limits a guide file may set; each left out keeps its default ([`Limits::default`]).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct LimitsFile {
+    operations: Option<u64>,
+    flops: Option<u64>,
+    work_per_run: Option<u64>,
+    bytes_per_call: Option<u64>,
+    memory_bytes: Option<u64>,
+    wall_ms: Option<u64>,
+    call_depth: Option<u64>,
+    string_size: Option<u64>,
+    array_size: Option<u64>,
+    map_size: Option<u64>,
+}
+
+/// The guide's limits over the defaults, each checked against its hard maximum.
+fn limits(file: Option<LimitsFile>) -> Result<Limits, GuideError> {
+    let file = file.unwrap_or_default();
+    let mut limits = Limits::default();
+    let max = Limits::MAX;
+    let field = |name: &str, value: Option<u64>, max: u64| -> Result<Option<u64>, GuideError> {
+        match value {
+            None => Ok(None),
+            Some(v) if (1..=max).contains(&v) => Ok(Some(v)),
+            Some(v) => Err(refuse(
+                format!("limits.{name}"),
+                format!("must be a whole number from 1 to {max} (the hard maximum), got {v}"),
+            )),
+        }
+    };
+    let size = |v: u64| usize::try_from(v).unwrap_or(usize::MAX);
+    if let Some(v) = field("operations", file.operations, max.operations)? {
+        limits.operations = v;
+    }
+    if let Some(v) = field("flops", file.flops, max.flops)? {
+        limits.flops = v;
+    }
+    if let Some(v) = field("work_per_run", file.work_per_run, max.work_per_run)? {
+        limits.work_per_run = v;
+    }
+    if let Some(v) = field("bytes_per_call", file.bytes_per_call, max.bytes_per_call)? {
+        limits.bytes_per_call = v;
+    }
+    if let Some(v) = field("memory_bytes", file.memory_bytes, max.memory_bytes)? {
+        limits.memory_bytes = v;
+    }
+    if let Some(v) = field("wall_ms", file.wall_ms, max.wall_ms)? {
+        limits.wall_ms = v;
+    }
+    if let Some(v) = field("call_depth", file.call_depth, max.call_depth as u64)? {
+        limits.call_depth = size(v);
+    }
+    if let Some(v) = field("string_size", file.string_size, max.string_size as u64)? {
+        limits.string_size = size(v);
+    }
+    if let Some(v) = field("array_size", file.array_size, max.array_size as u64)? {
+        limits.array_size = size(v);
+    }
+    if let Some(v) = field("map_size", file.map_size, max.map_size as u64)? {
+        limits.map_size = size(v);
+    }
+    Ok(limits)
 }
 
 #[derive(Deserialize)]
@@ -221,7 +290,9 @@ impl Guide {
                 checks,
             });
         }
+        let limits = limits(file.limits)?;
         Ok(Guide {
+            limits,
             title: file.title,
             description: file.description.unwrap_or_default(),
             steps,

@@ -23,6 +23,8 @@ pub struct Guide {
     pub description: String,
     /// The steps, in order.
     pub steps: Vec<Step>,
+    /// The budget its scripts are graded under (the file's `limits`, `docs/limits.md`).
+    pub limits: crate::Limits,
 }
 
 /// One step of a guide.
@@ -81,6 +83,7 @@ impl Guide {
             title: String::from("idlab"),
             description: e.to_string(),
             steps: Vec::new(),
+            limits: crate::Limits::default(),
         })
     }
 
