@@ -1,5 +1,6 @@
-//! `cargo xtask layers`: the core's layer folders depend only downwards, and the crates only
-//! along the allowed arrows.
+//! `cargo xtask layers`: the core's layer folders depend only downwards, every crate's modules
+//! (the core's, the script engine's, the page's) form no import circle and name nothing above
+//! their floor ([`modules`]), and the crates depend only along the allowed arrows.
 //!
 //! A file under layer L (`crates/core/src/L/..`, or the root file `L.rs`) may name `crate::X`
 //! (in `use` items and paths in code, and through `super::`s that leave its folder) only when
@@ -16,7 +17,9 @@
 
 use std::path::{Path, PathBuf};
 
+mod graph;
 mod lex;
+mod modules;
 
 /// The core's layers, lowest first: a file of one may name only its own layer and those
 /// above it in this table (ARCHITECTURE.md quotes it).
@@ -91,6 +94,7 @@ pub fn layers() -> Result<(), ()> {
 pub fn check(root: &Path) -> Report {
     let mut report = Report::default();
     check_sources(root, &mut report);
+    modules::check(root, &mut report);
     check_manifests(root, &mut report);
     report
 }

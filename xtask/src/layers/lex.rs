@@ -95,14 +95,14 @@ pub fn blank(src: &str) -> String {
 
 /// A token of blanked source: an identifier (or number), `::`, or one punctuation character.
 #[derive(Debug, Clone, PartialEq)]
-enum Tok {
+pub(super) enum Tok {
     Ident(String),
     PathSep,
     Punct(char),
 }
 
 /// The tokens of blanked source, each with its line.
-fn tokens(blanked: &str) -> Vec<(Tok, usize)> {
+pub(super) fn tokens(blanked: &str) -> Vec<(Tok, usize)> {
     let c: Vec<char> = blanked.chars().collect();
     let (mut out, mut line, mut i) = (Vec::new(), 1, 0);
     while i < c.len() {
@@ -128,15 +128,15 @@ fn tokens(blanked: &str) -> Vec<(Tok, usize)> {
     out
 }
 
-fn ident(t: Option<&(Tok, usize)>, word: &str) -> bool {
+pub(super) fn ident(t: Option<&(Tok, usize)>, word: &str) -> bool {
     matches!(t, Some((Tok::Ident(w), _)) if w == word)
 }
 
-fn punct(t: Option<&(Tok, usize)>, p: char) -> bool {
+pub(super) fn punct(t: Option<&(Tok, usize)>, p: char) -> bool {
     matches!(t, Some((Tok::Punct(q), _)) if *q == p)
 }
 
-fn path_sep(t: Option<&(Tok, usize)>) -> bool {
+pub(super) fn path_sep(t: Option<&(Tok, usize)>) -> bool {
     matches!(t, Some((Tok::PathSep, _)))
 }
 
@@ -163,7 +163,7 @@ fn past_close(t: &[(Tok, usize)], open: usize) -> usize {
 }
 
 /// If a `#[cfg(test)]` module with a body starts at `i`: the index past its closing brace.
-fn skip_test_module(t: &[(Tok, usize)], i: usize) -> Option<usize> {
+pub(super) fn skip_test_module(t: &[(Tok, usize)], i: usize) -> Option<usize> {
     let text: String = t
         .iter()
         .skip(i)

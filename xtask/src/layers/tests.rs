@@ -281,3 +281,182 @@ fn a_layer_may_be_a_root_file_too() {
         ["crates/core/src/reference.rs:2: reference names crate::sim (sim sits above)"]
     );
 }
+
+/// A small page crate in feature folders, cleanly floored: pure parts, a browser folder, a
+/// panel, a test module.
+fn web(tree: &Tree) {
+    let files = [
+        (
+            "lib.rs",
+            "pub mod ghost;\npub mod view;\n\nwasm32_only! {\n    pub mod browser;\n}\n\npub use view::scene::Scene;\n",
+        ),
+        ("view/mod.rs", "pub mod ghost_arm;\npub mod scene;\n"),
+        (
+            "view/scene.rs",
+            "use crate::view::ghost_arm::GhostArm;\npub struct Scene;\n\n#[cfg(test)]\n#[path = \"scene_tests.rs\"]\nmod tests;\n",
+        ),
+        ("view/scene_tests.rs", "use super::*;\nuse crate::ghost::panel;\n"),
+        ("view/ghost_arm.rs", "use crate::ghost::run::Ghost;\npub struct GhostArm;\n"),
+        (
+            "ghost/mod.rs",
+            "pub mod run;\n\nwasm32_only! {\n    pub mod panel;\n}\n",
+        ),
+        ("ghost/run.rs", "pub struct Ghost;\n"),
+        (
+            "ghost/panel.rs",
+            "use super::run::Ghost;\nuse crate::browser::dom;\nuse crate::Scene;\n",
+        ),
+        ("browser/mod.rs", "pub mod dom;\n"),
+        ("browser/dom.rs", "pub fn set() {}\n"),
+    ];
+    for (path, text) in files {
+        tree.file(&format!("crates/web/src/{path}"), text);
+    }
+}
+
+#[test]
+fn the_pages_feature_folders_pass_when_floored() {
+    let tree = Tree::clean("web");
+    web(&tree);
+    let r = tree.check();
+    assert_eq!(r.violations, Vec::<String>::new());
+    // 17 as before, and the page's 10 modules (lib.rs, mod.rs files and the test file too).
+    assert_eq!(r.checked, 17 + 10);
+}
+
+#[test]
+fn a_planted_circle_in_the_page_fails_as_the_old_scene_and_ghost_arm_did() {
+    let tree = Tree::clean("web-circle");
+    web(&tree);
+    tree.file(
+        "crates/web/src/view/ghost_arm.rs",
+        "use crate::ghost::run::Ghost;\nuse super::scene::Scene;\npub struct GhostArm;\n",
+    );
+    assert_eq!(
+        tree.check().violations,
+        [
+            "import circle in web between view::ghost_arm, view::scene: \
+          view::ghost_arm [pure] -> view::scene [pure] (crates/web/src/view/ghost_arm.rs:2), \
+          view::scene [pure] -> view::ghost_arm [pure] (crates/web/src/view/scene.rs:1)"
+        ]
+    );
+}
+
+#[test]
+fn a_circle_between_folders_fails_even_through_a_root_re_export() {
+    let tree = Tree::clean("web-folders");
+    web(&tree);
+    // ghost's pure part names the scene through `crate::Scene`; view's ghost arm names ghost.
+    tree.file(
+        "crates/web/src/ghost/run.rs",
+        "pub struct Ghost;\npub fn f() { let _ = crate::Scene; }\n",
+    );
+    assert_eq!(
+        tree.check().violations,
+        ["import circle in web between ghost, view: \
+          ghost [pure] -> view [pure] (crates/web/src/ghost/run.rs:2), \
+          view [pure] -> ghost [pure] (crates/web/src/view/ghost_arm.rs:1)"]
+    );
+}
+
+#[test]
+fn a_folders_pure_part_and_its_panel_are_two_units() {
+    // ghost's panel names the view, the view's ghost arm names ghost's pure part: no circle.
+    let tree = Tree::clean("web-units");
+    web(&tree);
+    tree.file(
+        "crates/web/src/ghost/panel.rs",
+        "use crate::view::scene::Scene;\nuse crate::browser::dom;\n",
+    );
+    assert_eq!(tree.check().violations, Vec::<String>::new());
+}
+
+#[test]
+fn arrows_up_the_pages_floors_fail() {
+    let tree = Tree::clean("web-floors");
+    web(&tree);
+    tree.file(
+        "crates/web/src/browser/dom.rs",
+        "use crate::ghost::panel;\npub fn set() {}\n",
+    );
+    // (The panel no longer names the browser, or the two would be a circle too.)
+    tree.file("crates/web/src/ghost/panel.rs", "use super::run::Ghost;\n");
+    tree.file(
+        "crates/web/src/ghost/run.rs",
+        "pub struct Ghost;\nuse crate::{browser::dom, ghost};\n",
+    );
+    assert_eq!(
+        tree.check().violations,
+        [
+            "crates/web/src/browser/dom.rs:1: browser::dom (browser) names ghost::panel (panels sits above)",
+            "crates/web/src/ghost/run.rs:2: ghost::run (pure) names browser::dom (browser sits above)",
+        ]
+    );
+}
+
+#[test]
+fn the_script_crates_floors_and_a_module_in_none() {
+    let tree = Tree::clean("script-floors");
+    let files = [
+        (
+            "lib.rs",
+            "mod api;\nmod runner;\npub mod check;\nmod extra;\n",
+        ),
+        ("api/mod.rs", "use crate::runner::Run;\n"),
+        ("runner.rs", "use crate::api;\npub struct Run;\n"),
+        ("check/mod.rs", "use crate::runner::Run;\n"),
+        ("extra.rs", "\n"),
+    ];
+    for (path, text) in files {
+        tree.file(&format!("crates/script/src/{path}"), text);
+    }
+    assert_eq!(
+        tree.check().violations,
+        [
+            "import circle in script between api, runner: \
+             api [engine] -> runner [runner] (crates/script/src/api/mod.rs:1), \
+             runner [runner] -> api [engine] (crates/script/src/runner.rs:1)",
+            "crates/script/src/extra.rs: extra is in no floor of the script crate",
+            "crates/script/src/api/mod.rs:1: api (engine) names runner (runner sits above)",
+        ]
+    );
+}
+
+#[test]
+fn a_known_circle_is_a_note_and_a_new_one_in_the_core_fails() {
+    let tree = Tree::clean("core-circles");
+    tree.file("crates/core/src/lib.rs", "pub mod model;\npub mod sim;\n");
+    tree.file(
+        "crates/core/src/model/mod.rs",
+        "mod joint_frame;\nmod robot;\n",
+    );
+    tree.file(
+        "crates/core/src/model/robot.rs",
+        "use super::joint_frame::constants;\npub struct Link;\n",
+    );
+    tree.file(
+        "crates/core/src/model/joint_frame.rs",
+        "use super::robot::Link;\n",
+    );
+    tree.file("crates/core/src/sim/mod.rs", "mod a;\nmod b;\nuse a::A;\n");
+    tree.file(
+        "crates/core/src/sim/a.rs",
+        "use crate::sim::b::B;\npub struct A;\n",
+    );
+    tree.file(
+        "crates/core/src/sim/b.rs",
+        "use super::a::A;\npub struct B;\n",
+    );
+    let r = tree.check();
+    assert_eq!(
+        r.violations,
+        ["import circle in core between sim::a, sim::b: \
+          sim::a -> sim::b (crates/core/src/sim/a.rs:1), sim::b -> sim::a (crates/core/src/sim/b.rs:1)"]
+    );
+    assert!(r.notes.contains(
+        &"layers: note: import circle in core between model::joint_frame, model::robot: \
+          model::joint_frame -> model::robot (crates/core/src/model/joint_frame.rs:1), \
+          model::robot -> model::joint_frame (crates/core/src/model/robot.rs:1) (known, to break)"
+            .to_string()
+    ));
+}
