@@ -15,6 +15,14 @@ pub enum UrdfError {
         /// The bound.
         max: u64,
     },
+    /// Elements nest deeper than a URDF ever needs.
+    #[error("elements nest deeper than {max} levels at line {line}: not a URDF")]
+    TooDeep {
+        /// Where the limit was passed.
+        line: usize,
+        /// [`crate::MAX_NESTING`].
+        max: usize,
+    },
     /// The XML does not parse as a URDF (the parser's message).
     #[error("not a readable URDF: {message}")]
     Parse {

@@ -85,10 +85,74 @@ pub fn robot_from_urdf_with_gravity(
             max,
         });
     }
+    if let Some(line) = too_deep(text) {
+        return Err(UrdfError::TooDeep {
+            line,
+            max: MAX_NESTING,
+        });
+    }
     let urdf = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Parse {
         message: one_line(&e.to_string()),
     })?;
     convert(&urdf, gravity)
+}
+
+/// The deepest nesting of XML elements a URDF may have (a URDF needs 4: robot, link,
+/// inertial, origin). The parser recurses per level, so a file of nested elements could
+/// otherwise overflow the stack.
+pub const MAX_NESTING: usize = 64;
+
+/// The line where the elements of `text` nest deeper than [`MAX_NESTING`], if they do: a scan
+/// of tags that skips comments, processing instructions, declarations and quoted attribute
+/// values.
+fn too_deep(text: &str) -> Option<usize> {
+    let b = text.as_bytes();
+    let (mut depth, mut line, mut i) = (0usize, 1usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        match b[i] {
+            b'\n' => {
+                line += 1;
+                i += 1;
+            }
+            b'<' if b[i..].starts_with(b"<!--") => i = skip_to(i, b"-->"),
+            b'<' if b[i..].starts_with(b"<![CDATA[") => i = skip_to(i, b"]]>"),
+            b'<' if b.get(i + 1).is_some_and(|c| matches!(c, b'?' | b'!')) => i = skip_to(i, b">"),
+            b'<' if b.get(i + 1) == Some(&b'/') => {
+                depth = depth.saturating_sub(1);
+                i = skip_to(i, b">");
+            }
+            b'<' => {
+                // An opening tag: to its '>' outside quotes; "/>" closes it at once.
+                let mut j = i + 1;
+                let mut quote = None;
+                while j < b.len() {
+                    match (quote, b[j]) {
+                        (None, b'"' | b'\'') => quote = Some(b[j]),
+                        (Some(q), c) if c == q => quote = None,
+                        (None, b'>') => break,
+                        (_, b'\n') => line += 1,
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                if b.get(j.wrapping_sub(1)) != Some(&b'/') {
+                    depth += 1;
+                    if depth > MAX_NESTING {
+                        return Some(line);
+                    }
+                }
+                i = j + 1;
+            }
+            _ => i += 1,
+        }
+    }
+    None
 }
 
 /// A message on one line (the parser's may span several).
