@@ -1,4 +1,10 @@
 // The lab's starting point: implement inverse dynamics in control(s) (guide steps 2 and 3).
+// The whole contract (every field of s, every function, what s.memory keeps across Change
+// Ref) is in the book's Control scripts chapter, docs/scripts.md; the lab's Pascal names
+// (Mzeros, MGetV, RangeToMatrix, MatrixToRangeF, ...) beside idlab's in docs/crib-sheet.md.
+// See your own values: print("aq = " + aq) writes to the console under the editor, and
+// watch("aq", aq) shows aq in "Your values" and in the sheet's aq row (and in --csv).
+// Beware: 7/10 is 0 (integer division): write 7.0/10.0; x ** 2 is a power, x ^ 2 is not.
 //
 // control(s) is called once per control period (s.dt, 40 ms by default, as SimTwo's script)
 // and returns the joint torques for that period: a Vector (or an array of numbers) of
