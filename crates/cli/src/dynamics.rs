@@ -10,7 +10,8 @@ use crate::{args, InputError};
 /// Arguments of `idlab dynamics`.
 #[derive(Args)]
 pub struct DynamicsArgs {
-    /// A preset (scara-horizontal, scara-vertical, planar-2r, puma560) or a robot JSON file.
+    /// A preset (scara-horizontal, scara-vertical, planar-2r, puma560, ur5, stanford), a robot
+    /// JSON file or a URDF file (.urdf, converted to DH and checked; ideal torque actuators).
     #[arg(long)]
     robot: String,
     /// Joint positions, comma-separated (rad or m).
