@@ -2,7 +2,7 @@
 //! revolute joints in degrees and prismatic ones in mm for positions, errors and speeds, read
 //! from the robot's [`JointKind`]), and the newest [`VISIBLE_SAMPLES`] rows of the log as
 //! columns laid end to end (time, then one column per series), the one buffer the page copies
-//! to the JavaScript chart per refresh. Pure; `charts.rs` only hands it over.
+//! to the JavaScript chart per refresh. Pure; `panel.rs` only hands it over.
 
 use idlab_core::sim::{Log, LogColumn};
 use idlab_core::JointKind;

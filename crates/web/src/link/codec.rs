@@ -3,7 +3,7 @@
 //! the Adler-32 of those compressed bytes (4 bytes, big-endian), base64url-encoded without
 //! padding. zlib's own checksum covers the JSON; the outer one covers every bit of the
 //! compressed stream, the unused bits of its last byte included, so that every changed
-//! character is refused. Pure and native: the page (`share.rs`) and the tests use the same
+//! character is refused. Pure and native: the page (`share.rs`, beside this file) and the tests use the same
 //! code.
 //!
 //! # Versions

@@ -76,7 +76,7 @@ pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, contro
             }
         }
         // Inputs, the view's button and checkbox (bound by the runner) and the script panel's controls
-        // (bound by script_panel).
+        // (bound by script::panel).
         Control::Speed
         | Control::PenColor
         | Control::ViewReset
