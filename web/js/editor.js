@@ -1,7 +1,8 @@
 // The page's code editor, the one module that knows it is CodeMirror 6 (bundled offline by
 // `cargo xtask js`; the page imports it from crates/web/src/bundle.rs). It exports
 // `createEditor(host, text)`, which returns a small handle the page drives: text(),
-// setText(text), markError(line, col, message), clearError(), focus(), destroy(). It tells the
+// setText(text), markError(line, col, message), clearError(), markWarnings([{ line, col,
+// message }]), focus(), destroy(). It tells the
 // page by events on `host`: "editor-change" after every edit, "editor-apply" on Ctrl-Enter
 // (Cmd-Enter too). Events rather than callbacks: the page's listeners are registered (and
 // removed) like every other listener of the page.
@@ -11,11 +12,13 @@
 // (style-src 'self', no inline <style>) allows; in the document itself they would need an
 // inline <style> element.
 
-import { EditorState, StateEffect, StateField, Prec } from "@codemirror/state";
+import { EditorState, StateEffect, StateField, Prec, RangeSet } from "@codemirror/state";
 import {
   Decoration,
   EditorView,
+  GutterMarker,
   WidgetType,
+  gutterLineClass,
   drawSelection,
   highlightActiveLine,
   highlightActiveLineGutter,
@@ -99,21 +102,66 @@ const rhai = StreamLanguage.define({
 const setError = StateEffect.define();
 
 class MessageWidget extends WidgetType {
-  constructor(message) {
+  constructor(message, kind = "error") {
     super();
     this.message = message;
+    this.kind = kind;
   }
   eq(other) {
-    return other.message === this.message;
+    return other.message === this.message && other.kind === this.kind;
   }
   toDOM() {
     const div = document.createElement("div");
-    div.className = "cm-error-message";
-    div.setAttribute("role", "alert");
+    div.className = `cm-${this.kind}-message`;
+    div.setAttribute("role", this.kind === "error" ? "alert" : "note");
     div.textContent = this.message;
     return div;
   }
 }
+
+// The warnings' marks (7/10, ^): each line's gutter marked, its messages in a block below it.
+const setWarnings = StateEffect.define();
+const warningGutter = new (class extends GutterMarker {
+  elementClass = "cm-warning-gutter";
+})();
+const NO_WARNINGS = { marks: Decoration.none, gutter: RangeSet.empty };
+
+function warningMarks(doc, warnings) {
+  const byLine = new Map();
+  for (const w of warnings) {
+    const line = Math.min(Math.max(1, Number(w.line) || 1), doc.lines);
+    byLine.set(line, [...(byLine.get(line) || []), `${line}:${w.col}: ${w.message}`]);
+  }
+  const lines = [...byLine.keys()].sort((a, b) => a - b).map((n) => doc.line(n));
+  return {
+    marks: Decoration.set(
+      lines.flatMap((at) => [
+        Decoration.line({ class: "cm-warning-line" }).range(at.from),
+        Decoration.widget({
+          widget: new MessageWidget(byLine.get(at.number).join("\n"), "warning"),
+          block: true,
+          side: 1,
+        }).range(at.to),
+      ]),
+    ),
+    gutter: RangeSet.of(lines.map((at) => warningGutter.range(at.from))),
+  };
+}
+
+const warningField = StateField.define({
+  create: () => NO_WARNINGS,
+  update(value, tr) {
+    for (const e of tr.effects) {
+      if (e.is(setWarnings)) return warningMarks(tr.state.doc, e.value);
+    }
+    // Editing clears them: they were about the text that was applied.
+    return tr.docChanged ? NO_WARNINGS : value;
+  },
+  provide: (f) => [
+    EditorView.decorations.from(f, (v) => v.marks),
+    gutterLineClass.from(f, (v) => v.gutter),
+  ],
+});
 
 const errorField = StateField.define({
   create: () => Decoration.none,
@@ -153,6 +201,16 @@ const theme = EditorView.theme({
   ".cm-activeLine": { backgroundColor: "#eef4fb" },
   ".cm-scroller": { fontFamily: "ui-monospace, 'DejaVu Sans Mono', monospace", lineHeight: "1.4" },
   ".cm-error-line": { backgroundColor: "#fde2e2" },
+  ".cm-warning-line": { backgroundColor: "#fff4d6" },
+  ".cm-warning-gutter": { backgroundColor: "#f5c542", color: "#16191d" },
+  ".cm-warning-message": {
+    backgroundColor: "#fff4d6",
+    color: "#5c4300",
+    padding: "2px 6px",
+    borderLeft: "3px solid #b07d00",
+    fontFamily: "system-ui, sans-serif",
+    whiteSpace: "pre-wrap",
+  },
   ".cm-error-message": {
     backgroundColor: "#fde2e2",
     color: "#8a1010",
@@ -187,6 +245,7 @@ export function createEditor(host, text) {
         syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
         indentUnit.of("    "),
         errorField,
+        warningField,
         theme,
         Prec.highest(
           keymap.of([
@@ -217,6 +276,9 @@ export function createEditor(host, text) {
     },
     clearError() {
       view.dispatch({ effects: setError.of(null) });
+    },
+    markWarnings(list) {
+      view.dispatch({ effects: setWarnings.of(Array.from(list || [])) });
     },
     focus: () => view.focus(),
     destroy: () => view.destroy(),

@@ -189,6 +189,35 @@ pub fn mark(host: &Element, error: Option<(usize, usize, &str)>) {
     }
 }
 
+/// Marks each warning's line with its message (`script.rhai:LINE:COL: warning: ...`), or
+/// clears them (an empty list). The plain textarea has no marks: its warnings are in the
+/// console.
+pub fn warnings(host: &Element, warnings: &[idlab_script::ScriptWarning]) {
+    let Some(h) = handle(host) else {
+        return;
+    };
+    let list: js_sys::Array = warnings
+        .iter()
+        .map(|w| {
+            let o = js_sys::Object::new();
+            for (key, value) in [
+                ("line", JsValue::from_f64(w.line as f64)),
+                ("col", JsValue::from_f64(w.col as f64)),
+                (
+                    "message",
+                    JsValue::from_str(&format!("warning: {}", w.message)),
+                ),
+            ] {
+                let _ = js_sys::Reflect::set(&o, &key.into(), &value);
+            }
+            JsValue::from(o)
+        })
+        .collect();
+    if let Err(e) = call(&h, "markWarnings", &[list.into()]) {
+        dom::warn("cannot mark the script's warnings", &e.into());
+    }
+}
+
 /// The plain textarea's own keys: Tab indents (4 spaces), Ctrl-Enter applies (true).
 pub fn plain_key(area: &HtmlTextAreaElement, key: &str, ctrl: bool) -> bool {
     if key == "Enter" && ctrl {

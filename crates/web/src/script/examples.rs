@@ -16,7 +16,7 @@ pub struct Example {
 }
 
 /// The shipped scripts, the starting point first.
-pub const EXAMPLES: [Example; 5] = [
+pub const EXAMPLES: [Example; 6] = [
     Example {
         id: "starting_point",
         label: "Starting point (ID left for you)",
@@ -27,6 +27,12 @@ pub const EXAMPLES: [Example; 5] = [
         id: "computed_torque",
         label: "Computed torque (the solution)",
         text: include_str!("../../../../assets/scripts/computed_torque.rhai"),
+        solution: true,
+    },
+    Example {
+        id: "simtwo_control",
+        label: "The lab's SimTwo Control procedure (a solution, in Pascal names)",
+        text: include_str!("../../../../assets/scripts/simtwo_control.rhai"),
         solution: true,
     },
     Example {
@@ -94,14 +100,20 @@ mod tests {
     }
 
     #[test]
-    fn exactly_one_script_is_the_solution_and_the_flag_hides_only_it() {
-        let solutions: Vec<_> = EXAMPLES.iter().filter(|e| e.solution).collect();
-        assert_eq!(solutions.len(), 1);
+    fn the_two_solutions_are_marked_and_the_flag_hides_only_them() {
+        let solutions: Vec<_> = EXAMPLES
+            .iter()
+            .filter(|e| e.solution)
+            .map(|e| e.id)
+            .collect();
+        // The solution, and the lab's SimTwo Control procedure (the same law in Pascal names).
+        assert_eq!(solutions, ["computed_torque", "simtwo_control"]);
         assert_eq!(offered(false).count(), EXAMPLES.len());
-        assert_eq!(offered(true).count(), EXAMPLES.len() - 1);
+        assert_eq!(offered(true).count(), EXAMPLES.len() - 2);
         assert!(offered(true).all(|e| !e.solution));
         assert!(find("computed_torque", false).is_some());
         assert!(find("computed_torque", true).is_none());
+        assert!(find("simtwo_control", true).is_none());
         assert!(find("gravity", true).is_some());
         assert!(find("no-such-script", false).is_none());
     }

@@ -2,6 +2,7 @@
 //! ([`scripted`]) and the editor's text edits ([`text`]); in the browser, the editor
 //! ([`editor`]) and the "Control script" panel ([`panel`]).
 
+pub mod console;
 pub mod examples;
 pub mod scripted;
 pub mod text;
@@ -12,6 +13,7 @@ mod scripted_tests;
 wasm32_only! {
     pub mod editor;
     pub mod panel;
+    pub mod watch_chart;
     #[cfg(test)]
     mod panel_tests;
 }

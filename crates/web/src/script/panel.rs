@@ -1,8 +1,11 @@
 //! The "Control script" panel: the editor ([`crate::script::editor`]) in `#script-editor`, Apply
 //! (`#script-apply`, Ctrl-Enter), Stop (`#script-stop`), the shipped scripts
 //! (`#script-examples`), download and upload of a `.rhai` file, and the status line
-//! (`#script-status`) with the error's line marked in the editor. What the buttons do to the
-//! lab is [`crate::script::scripted`]'s; here is only the DOM.
+//! (`#script-status`) with the error's line marked in the editor (and each warning's); under it
+//! the console (`#script-console`: what the script prints, with Clear and Copy) and the table
+//! of the values it watches (`#script-values`, "Your values"), and while it drives, the sheet's
+//! `#vec-r-*` and `#vec-aq-*` show its own r and aq when it watches them (marked `yours`).
+//! What the buttons do to the lab is [`crate::script::scripted`]'s; here is only the DOM.
 //!
 //! Nothing the student typed is lost: every edit is saved in `localStorage` ([`STORAGE_KEY`])
 //! and comes back on reload; loading an example keeps the text it replaces under
@@ -16,11 +19,14 @@ use web_sys::{Document, Element, HtmlInputElement, HtmlSelectElement, KeyboardEv
 
 use crate::browser::dom::{self, Listeners};
 use crate::browser::files;
+use crate::format::fixed;
 use crate::script::editor;
 use crate::script::examples;
 use crate::script::scripted::{Status, SCRIPT_NAME};
-use crate::shell::ids::{Control, Output, Region};
+use crate::shell::ids::{Control, Output, Region, JOINTS};
 use crate::shell::page::Page;
+use idlab_script::linalg::format_number;
+use idlab_script::WatchValue;
 
 /// Where the editor's text is saved.
 pub const STORAGE_KEY: &str = "idlab.script";
@@ -28,6 +34,23 @@ pub const STORAGE_KEY: &str = "idlab.script";
 pub const BACKUP_KEY: &str = "idlab.script.before-example";
 /// `#script-status`'s attribute holding the status version it shows.
 const VERSION_ATTR: &str = "data-version";
+/// What the script prints.
+pub const CONSOLE_ID: &str = "script-console";
+/// Empties the console.
+pub const CONSOLE_CLEAR_ID: &str = "script-console-clear";
+/// Copies the console's text.
+pub const CONSOLE_COPY_ID: &str = "script-console-copy";
+/// The watched values' table ("Your values").
+pub const VALUES_ID: &str = "script-values";
+/// Decimals of the script's own r and aq in the sheet (the sheet's own for r, aq, u).
+const VECTOR_DECIMALS: usize = 3;
+/// The class of a sheet cell that shows the script's own value.
+pub const YOURS_CLASS: &str = "yours";
+/// The console and the values table are drawn at most this often, ms, however often the
+/// script prints.
+pub const REDRAW_MS: f64 = 100.0;
+/// The attribute holding when an element was last drawn, ms.
+const DRAWN_ATTR: &str = "data-drawn-ms";
 
 fn storage() -> Option<web_sys::Storage> {
     dom::window()?.local_storage().ok().flatten()
@@ -75,11 +98,159 @@ pub fn apply(document: &Document, page: &mut Page) {
     // A refusal shows in the status line and at its line in the editor.
     page.apply_script(&text).ok();
     show(document, page);
+    if let Ok(host) = host(document) {
+        editor::warnings(&host, page.script.warnings());
+    }
+}
+
+/// True when `el` was drawn less than [`REDRAW_MS`] ago (else it is stamped as drawn now).
+fn drawn_lately(el: &Element, now_ms: f64) -> bool {
+    let last = el
+        .get_attribute(DRAWN_ATTR)
+        .and_then(|t| t.parse::<f64>().ok());
+    if last.is_some_and(|t| (0.0..REDRAW_MS).contains(&(now_ms - t))) {
+        return true;
+    }
+    dom::set_attribute(el, DRAWN_ATTR, Some(&format!("{now_ms:.0}")));
+    false
+}
+
+/// The console: redrawn when something new was printed, at most every [`REDRAW_MS`], scrolled
+/// to its last line.
+fn show_console(document: &Document, page: &Page, now_ms: f64) {
+    let Some(el) = document.get_element_by_id(CONSOLE_ID) else {
+        return;
+    };
+    let console = page.script.console();
+    let version = console.version().to_string();
+    if el.get_attribute(VERSION_ATTR).as_deref() == Some(version.as_str())
+        || drawn_lately(&el, now_ms)
+    {
+        return;
+    }
+    dom::set_attribute(&el, VERSION_ATTR, Some(&version));
+    el.set_text_content(Some(&console.text()));
+    el.set_scroll_top(el.scroll_height());
+}
+
+/// A watched value as the table shows it: a number, `[a, b, c]`, or a Matrix's rows.
+fn value_text(value: &WatchValue) -> String {
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format_number(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match value {
+        WatchValue::Number(x) => format_number(*x),
+        WatchValue::Vector(v) => format!("[{}]", list(v)),
+        WatchValue::Matrix { cols, values, .. } => format!(
+            "[{}]",
+            values
+                .chunks((*cols).max(1))
+                .map(|r| format!("[{}]", list(r)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// "Your values": one row per watched name, at most every [`REDRAW_MS`].
+fn show_values(document: &Document, page: &Page, now_ms: f64) {
+    let Some(table) = document.get_element_by_id(VALUES_ID) else {
+        return;
+    };
+    if drawn_lately(&table, now_ms) {
+        return;
+    }
+    let watched = page.script.watched();
+    dom::set_attribute(&table, "data-count", Some(&watched.len().to_string()));
+    table.set_text_content(None);
+    for w in watched {
+        let (Ok(tr), Ok(th), Ok(td)) = (
+            document.create_element("tr"),
+            document.create_element("th"),
+            document.create_element("td"),
+        ) else {
+            return;
+        };
+        th.set_text_content(Some(&w.name));
+        td.set_text_content(Some(&value_text(&w.value)));
+        dom::set_attribute(&td, "data-watch", Some(&w.name));
+        if tr.append_child(&th).is_err()
+            || tr.append_child(&td).is_err()
+            || table.append_child(&tr).is_err()
+        {
+            return;
+        }
+    }
+}
+
+/// The sheet's r and aq: the script's own while it drives and watches them, marked as yours.
+fn show_own_vectors(document: &Document, page: &Page) {
+    for (name, cell) in [("r", Output::R as fn(_) -> Output), ("aq", Output::Aq)] {
+        let own = page.script.watched_vector(name, JOINTS.len());
+        for (k, j) in JOINTS.into_iter().enumerate() {
+            let Ok(el) = dom::element(document, cell(j)) else {
+                continue;
+            };
+            match own {
+                Some(v) => {
+                    el.set_text_content(Some(&fixed(v[k], VECTOR_DECIMALS)));
+                    dom::set_attribute(
+                        &el,
+                        "title",
+                        Some(&format!("your script's {name} (watch(\"{name}\", ...))")),
+                    );
+                }
+                None if el.class_list().contains(YOURS_CLASS) => {
+                    dom::set_attribute(&el, "title", None);
+                }
+                None => continue,
+            }
+            dom::set_class(&el, YOURS_CLASS, own.is_some());
+        }
+    }
+}
+
+/// The console, the values table and the sheet's own r and aq (every frame; each draws only
+/// when it has to).
+pub fn show_output(document: &Document, page: &Page) {
+    let now = dom::now_ms();
+    show_console(document, page, now);
+    show_values(document, page, now);
+    show_own_vectors(document, page);
+    crate::script::watch_chart::show(document, page);
+}
+
+/// Copies `text` to the clipboard (`navigator.clipboard.writeText`), if the browser lets the
+/// page.
+fn copy_text(text: &str) {
+    let Some(window) = dom::window() else {
+        return;
+    };
+    let clipboard = js_sys::Reflect::get(&window.navigator(), &"clipboard".into())
+        .ok()
+        .filter(|c| c.is_object());
+    let write = clipboard.as_ref().and_then(|c| {
+        js_sys::Reflect::get(c, &"writeText".into())
+            .ok()
+            .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+    });
+    match (clipboard, write) {
+        (Some(c), Some(f)) => {
+            if let Err(e) = f.call1(&c, &text.into()) {
+                dom::warn("cannot copy the console", &e);
+            }
+        }
+        _ => dom::warn("cannot copy the console", &"no clipboard".into()),
+    }
 }
 
 /// Writes the script's status into `#script-status` and marks (or clears) the error's line in
 /// the editor, when the status changed since it was last shown.
 pub fn show(document: &Document, page: &Page) {
+    show_output(document, page);
     let Ok(line) = dom::element(document, Output::ScriptStatus) else {
         return;
     };
@@ -245,6 +416,22 @@ pub fn bind(
             }
         })?;
     }
+    for (id, copy) in [(CONSOLE_CLEAR_ID, false), (CONSOLE_COPY_ID, true)] {
+        let Some(button) = document.get_element_by_id(id) else {
+            continue;
+        };
+        let (page, doc) = (page.clone(), document.clone());
+        listeners.add(button.as_ref(), "click", move |_| {
+            let page = page.borrow();
+            if copy {
+                copy_text(&page.script.console().text());
+            } else {
+                page.script.clear_console();
+                show_output(&doc, &page);
+            }
+        })?;
+    }
+    crate::script::watch_chart::bind(document, page, listeners)?;
     show(document, &page.borrow());
     wasm_bindgen_futures::spawn_local(editor::upgrade(document.clone(), host));
     Ok(())

@@ -8,9 +8,15 @@
 //! and message go to the status ([`ScriptStatus`]), the joint PIDs hold the arm where it is
 //! ([`Lab::hold_here`]) and the clock runs on. The text is the editor's and is never touched.
 
+use std::cell::{Cell, RefCell};
+use std::collections::VecDeque;
+use std::rc::Rc;
+
 use idlab_core::lab::{Lab, Mode};
 use idlab_core::SessionError;
-use idlab_script::{RunError, Script, ScriptError, ScriptRunner};
+use idlab_script::{RunError, Script, ScriptError, ScriptRunner, ScriptWarning, Watch};
+
+use crate::script::console::Console;
 
 /// The name the page's script goes by in its messages (`script.rhai:LINE:COL: ...`).
 pub const SCRIPT_NAME: &str = "script.rhai";
@@ -90,7 +96,20 @@ pub struct Scripted {
     driving: bool,
     status: ScriptStatus,
     version: u64,
+    /// The applied script's warnings (`7/10`, `^`), for the editor's marks.
+    warnings: Vec<ScriptWarning>,
+    /// What the script printed, stamped with the simulated time of its call.
+    console: Rc<RefCell<Console>>,
+    /// The simulated time of the step about to run (the prints' stamp).
+    now_s: Rc<Cell<f64>>,
+    /// The watched name plotted (a number or a Vector), and its last [`PLOT_SAMPLES`] calls.
+    plot: Option<String>,
+    plot_history: VecDeque<(f64, Vec<f64>)>,
+    plot_version: u64,
 }
+
+/// Calls of `control` a plotted watched value keeps (the charts' window at 40 ms: 16 s).
+pub const PLOT_SAMPLES: usize = 400;
 
 impl Default for Scripted {
     fn default() -> Scripted {
@@ -100,6 +119,12 @@ impl Default for Scripted {
             driving: false,
             status: ScriptStatus::note(Status::Off, NONE_APPLIED),
             version: 0,
+            warnings: Vec::new(),
+            console: Rc::default(),
+            now_s: Rc::default(),
+            plot: None,
+            plot_history: VecDeque::new(),
+            plot_version: 0,
         }
     }
 }
@@ -131,6 +156,63 @@ impl Scripted {
         self.applied_text.as_deref()
     }
 
+    /// The applied script's warnings (none when none is applied).
+    pub fn warnings(&self) -> &[ScriptWarning] {
+        &self.warnings
+    }
+
+    /// What the script printed (`print`, `debug`).
+    pub fn console(&self) -> std::cell::Ref<'_, Console> {
+        self.console.borrow()
+    }
+
+    /// Forgets what the script printed (the console's Clear).
+    pub fn clear_console(&self) {
+        self.console.borrow_mut().clear();
+    }
+
+    /// What the last call watched (`watch`, `MatrixToRangeF`), while the script drives.
+    pub fn watched(&self) -> &[Watch] {
+        match &self.runner {
+            Some(r) if self.driving => r.watched(),
+            _ => &[],
+        }
+    }
+
+    /// The watched Vector `name` of the last call, when the script drives and watched one of
+    /// `n` values under that name (`watch("aq", aq)`: the sheet's aq shows it).
+    pub fn watched_vector(&self, name: &str, n: usize) -> Option<&[f64]> {
+        self.watched()
+            .iter()
+            .find(|w| w.name == name)
+            .and_then(|w| match &w.value {
+                idlab_script::WatchValue::Vector(v) if v.len() == n => Some(v.as_slice()),
+                _ => None,
+            })
+    }
+
+    /// Plots the watched number or Vector `name` from the next call on (None: nothing).
+    pub fn set_plot(&mut self, name: Option<&str>) {
+        self.plot = name.map(String::from);
+        self.plot_history.clear();
+        self.plot_version += 1;
+    }
+
+    /// The watched name plotted.
+    pub fn plot(&self) -> Option<&str> {
+        self.plot.as_deref()
+    }
+
+    /// The plotted value's calls, oldest first: (t, its numbers).
+    pub fn plot_history(&self) -> impl Iterator<Item = &(f64, Vec<f64>)> {
+        self.plot_history.iter()
+    }
+
+    /// Counts changes of the plot, so that the chart redraws only when there is something new.
+    pub fn plot_version(&self) -> u64 {
+        self.plot_version
+    }
+
     fn set_status(&mut self, status: ScriptStatus) {
         if status != self.status {
             self.status = status;
@@ -153,7 +235,16 @@ impl Scripted {
     /// message in the status, and the PIDs hold the arm if a script was driving.
     pub fn apply(&mut self, lab: &mut Lab, text: &str) -> Result<(), ScriptError> {
         match Script::compile(SCRIPT_NAME, text) {
-            Ok(script) => {
+            Ok(mut script) => {
+                self.warnings = script.warnings();
+                {
+                    let mut console = self.console.borrow_mut();
+                    for w in &self.warnings {
+                        console.note(&format!("{SCRIPT_NAME}:{w}"));
+                    }
+                }
+                let (console, now) = (self.console.clone(), self.now_s.clone());
+                script.on_print(move |text| console.borrow_mut().print(now.get(), text));
                 self.runner = Some(ScriptRunner::new(script, lab.session(), &lab.active().wn));
                 self.applied_text = Some(text.to_string());
                 self.driving = false;
@@ -164,6 +255,7 @@ impl Scripted {
             Err(e) => {
                 self.runner = None;
                 self.applied_text = None;
+                self.warnings.clear();
                 self.fail(lab, ScriptStatus::error(&e));
                 Err(e)
             }
@@ -178,6 +270,7 @@ impl Scripted {
         }
         self.runner = None;
         self.applied_text = None;
+        self.warnings.clear();
         self.driving = false;
         self.set_status(ScriptStatus::note(Status::Off, STOPPED));
     }
@@ -215,8 +308,32 @@ impl Scripted {
         let dt = lab.session().config().dt_s;
         let steps = (duration_s / dt).round().max(0.0) as u64;
         for done in 0..steps {
+            let t = lab.session().t_s();
+            self.now_s.set(t);
+            let calls = runner.calls();
             let failure = match runner.step(lab.session_mut()) {
-                Ok(()) => continue,
+                Ok(()) if runner.calls() == calls => continue,
+                Ok(()) => {
+                    // A call: the plotted value's numbers at its time.
+                    let plotted = self
+                        .plot
+                        .as_deref()
+                        .and_then(|name| runner.watched().iter().find(|w| w.name == name));
+                    if let Some(w) = plotted {
+                        if matches!(
+                            w.value,
+                            idlab_script::WatchValue::Number(_)
+                                | idlab_script::WatchValue::Vector(_)
+                        ) {
+                            if self.plot_history.len() == PLOT_SAMPLES {
+                                self.plot_history.pop_front();
+                            }
+                            self.plot_history.push_back((t, w.value.values().to_vec()));
+                            self.plot_version += 1;
+                        }
+                    }
+                    continue;
+                }
                 Err(RunError::Session(e)) => return Err(e),
                 Err(RunError::Script(e)) => ScriptStatus::error(&e),
                 Err(other) => ScriptStatus::note(Status::Error, &other.to_string()),

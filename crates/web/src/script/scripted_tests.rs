@@ -36,7 +36,13 @@ fn driven(text: &str) -> Page {
 
 #[test]
 fn the_shipped_solution_through_id_gives_the_built_in_run() {
-    for vertical in [false, true] {
+    // The solution, and the lab's SimTwo Control procedure in Rhai (its Pascal names).
+    for (vertical, id) in [
+        (false, "computed_torque"),
+        (true, "computed_torque"),
+        (false, "simtwo_control"),
+        (true, "simtwo_control"),
+    ] {
         // The robot upright (RotUp 90 deg) with the Vertical phi, or flat with the flat one;
         // without the plant's Coulomb friction (which the model lacks and a PD outer loop
         // leaves as a steady error of about a degree).
@@ -54,7 +60,9 @@ fn the_shipped_solution_through_id_gives_the_built_in_run() {
         };
         let mut scripted = Page::new();
         scripted.lab = lab();
-        scripted.apply_script(solution()).unwrap();
+        scripted
+            .apply_script(find(id, false).unwrap().text)
+            .unwrap();
         scripted.lab.press(Button::IdToggle).unwrap();
         scripted.sheet_changed();
         assert_eq!(scripted.script.status().status, Status::Running);
@@ -62,14 +70,23 @@ fn the_shipped_solution_through_id_gives_the_built_in_run() {
         let mut built_in = Page::new();
         built_in.lab = lab();
         built_in.lab.press(Button::IdToggle).unwrap();
-        scripted.advance(10.0, clock);
-        built_in.advance(10.0, clock);
+        // In a frame's steps, as the page advances (a frame's calls share a time budget).
+        for _ in 0..100 {
+            scripted.advance(0.1, clock);
+            built_in.advance(0.1, clock);
+        }
         assert!(scripted.stopped.is_none());
+        assert_eq!(
+            scripted.script.status().status,
+            Status::Running,
+            "{id}: {:?}",
+            scripted.script.status()
+        );
         let (a, b) = (scripted.lab.readouts(), built_in.lab.readouts());
         for k in 0..3 {
             assert!(
                 (a.q[k] - b.q[k]).abs() < 1e-9,
-                "vertical {vertical}: {a:?} {b:?}"
+                "{id}, vertical {vertical}: {a:?} {b:?}"
             );
         }
         // The joints' errors (deg, deg, m) are below 0.1 deg.
@@ -215,4 +232,97 @@ fn reset_leaves_the_script_applied_but_not_driving() {
     assert!(page.script.applied());
     assert!(!page.script.driving());
     assert_eq!(page.script.status().message, APPLIED);
+}
+
+#[test]
+fn prints_every_millisecond_for_a_minute_keep_the_last_lines_and_the_pace() {
+    use crate::script::console::{KEPT_LINES, LINES_PER_CALL};
+    let config = SessionConfig {
+        control_period_s: 0.001,
+        ..SessionConfig::default()
+    };
+    let mut page = Page::new();
+    page.lab = Lab::configured(Orientation::Vertical, PlantOptions::default(), config).unwrap();
+    // Seven lines a call, every call (1 ms), as a student's debugging print might.
+    let script = "fn control(s) {\n\
+                  for i in 0..7 { print(`q1 = ${s.q[0]} line ${i}`); }\n\
+                  s.phi\n\
+                  }\n";
+    page.apply_script(script).unwrap();
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    let start = Instant::now();
+    for _ in 0..600 {
+        page.advance(0.1, clock);
+    }
+    let wall = start.elapsed();
+    assert!(page.stopped.is_none());
+    assert!((page.lab.session().t_s() - 60.0).abs() < 1e-6);
+    // Well under real time natively (the page needs 1x).
+    assert!(
+        wall < Duration::from_secs(30),
+        "{wall:?} for 60 simulated s"
+    );
+    let console = page.script.console();
+    let lines: Vec<&str> = console.lines().collect();
+    assert_eq!(lines.len(), KEPT_LINES);
+    // The last call's lines: the first LINES_PER_CALL, then the note that the rest are left out.
+    let last = &lines[KEPT_LINES - LINES_PER_CALL - 1..];
+    for (i, line) in last[..LINES_PER_CALL].iter().enumerate() {
+        assert!(
+            line.starts_with("t = 59.999 s  q1 = ") && line.ends_with(&format!(" line {i}")),
+            "{line}"
+        );
+    }
+    assert_eq!(
+        last[LINES_PER_CALL],
+        "t = 59.999 s  (the rest of this call's lines are left out: at most 5 a call)"
+    );
+}
+
+#[test]
+fn watched_values_are_the_scripts_own_and_warnings_are_kept() {
+    let script = "fn control(s) {\n\
+                  let zeta = 7/10;\n\
+                  let K0 = diag(s.wn) * diag(s.wn);\n\
+                  let K1 = 2.0 * diag(s.wn);\n\
+                  let aq = s.qdd_d + K0 * (s.q_d - s.q) + K1 * (s.qd_d - s.qd);\n\
+                  watch(\"aq\", aq);\n\
+                  watch(\"zeta\", zeta);\n\
+                  s.M * aq + s.C * s.qd + s.B * s.qd + s.phi\n\
+                  }\n";
+    let mut page = driven(script);
+    let warnings = page.script.warnings().to_vec();
+    assert_eq!(warnings.len(), 1);
+    assert_eq!((warnings[0].line, warnings[0].col), (2, 12));
+    assert_eq!(
+        warnings[0].message,
+        "7/10 is 0 in integer arithmetic; write 7.0/10.0"
+    );
+    assert_eq!(
+        page.script.console().lines().next(),
+        Some("script.rhai:2:12: warning: 7/10 is 0 in integer arithmetic; write 7.0/10.0")
+    );
+    for _ in 0..25 {
+        page.advance(0.04, clock);
+        // The call's state is the log's last row (t, q, q_d, qd at the sample).
+        let log = page.lab.session().log();
+        let row = log.rows().last().unwrap().to_vec();
+        let wn = page.lab.active().wn;
+        let aq = page.script.watched_vector("aq", 3).unwrap();
+        for k in 0..3 {
+            let (q, q_d, qd) = (row[1 + k], row[4 + k], row[7 + k]);
+            let want = wn[k] * wn[k] * (q_d - q) - 2.0 * wn[k] * qd;
+            assert!(
+                (aq[k] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "aq[{k}] {} against {want}",
+                aq[k]
+            );
+        }
+        assert!(page.script.watched_vector("r", 3).is_none());
+    }
+    // Not driving: nothing watched to show.
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
+    assert!(page.script.watched().is_empty());
 }
