@@ -1,16 +1,18 @@
 //! `cargo xtask fuzz [--minutes N]`: the property tests of hostile input with many more cases
 //! than `cargo xtask test` runs, round after round with fresh seeds until the time is up: robot
 //! files, scenarios and sheet edits (`crates/core/tests/properties.rs`), students' scripts
-//! (`crates/script/tests/fuzz.rs`) and the command line's argument vectors
+//! (`crates/script/tests/fuzz.rs`), scripts that grow memory and compute under a small budget
+//! (`crates/script/tests/hostile_fuzz.rs`) and the command line's argument vectors
 //! (`crates/cli/tests/argument_vectors.rs`). A failing case is shrunk and kept by proptest in
 //! the test's `proptest-regressions/` file, which `cargo xtask test` replays from then on.
 
 use std::time::{Duration, Instant};
 
 /// Each target: package, test, and cases per property per round (a CLI case is a process).
-const TARGETS: [(&str, &str, &str); 3] = [
+const TARGETS: [(&str, &str, &str); 4] = [
     ("idlab-core", "properties", "20000"),
     ("idlab-script", "fuzz", "4000"),
+    ("idlab-script", "hostile_fuzz", "1000"),
     ("idlab-cli", "argument_vectors", "400"),
 ];
 

@@ -10,7 +10,7 @@
 //!   which outlives the call, is measured whole ([`held_bytes`], [`crate::Limits::memory_bytes`]);
 //! - time: the calls of one compiled script (a submission: every run of its clones) may take
 //!   [`crate::Limits::wall_ms`] of wall-clock time in all, the last line of defence; the page
-//!   adds a deadline per frame ([`crate::Script::set_deadline`]).
+//!   adds a time budget per frame ([`crate::Script::set_frame_budget`]).
 //!
 //! The meter of the call under way is reached through a thread-local, so that the linear
 //! algebra (and `Clone` of its values, which Rhai calls to pass arguments) charges it without
@@ -22,7 +22,9 @@ use std::rc::Rc;
 use std::sync::OnceLock;
 
 use rhai::{Dynamic, FnPtr, Map};
-use web_time::{Duration, Instant};
+/// The budget's clock: std::time natively, the browser's clock in wasm (for
+/// [`crate::Script::set_frame_budget`]).
+pub use web_time::{Duration, Instant};
 
 use crate::error::Exceeded;
 use crate::linalg::{Matrix, Vector};
@@ -79,10 +81,17 @@ pub(crate) struct Meter {
     heap_base: Cell<usize>,
     /// How long the last call took.
     last_call: Cell<Duration>,
-    /// A deadline set by the front end (the page's frame).
-    deadline: Cell<Option<Instant>>,
+    /// The time the calls may take until the front end sets it again (the page's frame).
+    frame_budget: Cell<Option<Duration>>,
+    /// What the calls took since.
+    frame_spent: Cell<Duration>,
     ticks: Cell<u32>,
     exceeded: Cell<Option<Exceeded>>,
+    /// The call's operation count when a limit went over.
+    stopped_at: Cell<u64>,
+    /// A replay stops at this operation, where the call it replays was stopped (a stop by
+    /// the clock is found at the same line, however fast the replay runs).
+    stop_at: Cell<Option<u64>>,
 }
 
 impl Meter {
@@ -108,9 +117,12 @@ impl Meter {
             call_started: Cell::new(None),
             heap_base: Cell::new(0),
             last_call: Cell::new(Duration::ZERO),
-            deadline: Cell::new(None),
+            frame_budget: Cell::new(None),
+            frame_spent: Cell::new(Duration::ZERO),
             ticks: Cell::new(0),
             exceeded: Cell::new(None),
+            stopped_at: Cell::new(0),
+            stop_at: Cell::new(None),
         }
     }
 
@@ -126,6 +138,9 @@ impl Meter {
         m.run_work.set(self.run_work_at_call.get());
         let allowance = (self.last_call.get() * 10).clamp(REPLAY_WALL.0, REPLAY_WALL.1);
         m.wall.set(m.wall_limit.saturating_sub(allowance));
+        if self.exceeded.get().is_some() {
+            m.stop_at.set(Some(self.stopped_at.get()));
+        }
         Rc::new(m)
     }
 
@@ -135,9 +150,10 @@ impl Meter {
         self.run_work_at_call.set(0);
     }
 
-    /// Sets (or clears) a deadline for every call until it is changed.
-    pub(crate) fn set_deadline(&self, at: Option<Instant>) {
-        self.deadline.set(at);
+    /// Sets (or clears) the time the calls may take together from now on.
+    pub(crate) fn set_frame_budget(&self, budget: Option<Duration>) {
+        self.frame_budget.set(budget);
+        self.frame_spent.set(Duration::ZERO);
     }
 
     /// What went over in the last call, if anything did.
@@ -153,6 +169,7 @@ impl Meter {
     fn over(&self, what: Exceeded) -> bool {
         if self.exceeded.get().is_none() {
             self.exceeded.set(Some(what));
+            self.stopped_at.set(self.call_ops.get());
         }
         true
     }
@@ -160,6 +177,9 @@ impl Meter {
     /// Rhai's progress callback: `Some` stops the script.
     pub(crate) fn progress(&self, ops: u64) -> Option<Dynamic> {
         self.call_ops.set(ops);
+        if self.stop_at.get().is_some_and(|n| ops >= n) {
+            return Some(Dynamic::UNIT);
+        }
         if self.exceeded.get().is_some()
             || self.check_work()
             || self.check_heap()
@@ -210,7 +230,10 @@ impl Meter {
         if Instant::now() < deadline {
             return false;
         }
-        let frame = self.deadline.get().is_some_and(|d| d <= deadline);
+        let frame = self.frame_budget.get().is_some_and(|b| {
+            b.saturating_sub(self.frame_spent.get())
+                < self.wall_limit.saturating_sub(self.wall.get())
+        });
         self.over(if frame {
             Exceeded::Frame
         } else {
@@ -249,24 +272,21 @@ impl Meter {
         self.exceeded.set(None);
         let now = Instant::now();
         let left = self.wall_limit.saturating_sub(self.wall.get());
-        let mut deadline = now.checked_add(left);
-        if let (Some(d), Some(frame)) = (deadline, self.deadline.get()) {
-            deadline = Some(d.min(frame));
-        }
-        self.call_deadline.set(deadline);
+        let frame_left = self
+            .frame_budget
+            .get()
+            .map(|b| b.saturating_sub(self.frame_spent.get()));
+        let allowed = frame_left.map_or(left, |f| f.min(left));
+        self.call_deadline.set(now.checked_add(allowed));
         self.call_started.set(Some(now));
         if let Some(probe) = HEAP.get() {
             self.heap_base.set(probe());
         }
         let previous = CURRENT.with(|c| c.replace(Some(self.clone())));
-        // The budget may be spent before the call starts (a frame's deadline passed, the
-        // run's work used up): then the first operation stops it.
-        if left.is_zero() {
-            self.over(Exceeded::Wall {
-                limit_ms: self.wall_limit.as_millis() as u64,
-            });
+        // The clock may be spent before the call starts: then its first operation stops it.
+        if allowed.is_zero() {
+            self.check_clock_now();
         }
-        self.check_clock_now();
         CallGuard {
             meter: self.clone(),
             previous,
@@ -294,6 +314,7 @@ impl Drop for CallGuard {
             let took = start.elapsed();
             m.last_call.set(took);
             m.wall.set(m.wall.get().saturating_add(took));
+            m.frame_spent.set(m.frame_spent.get().saturating_add(took));
         }
         m.call_deadline.set(None);
         let previous = self.previous.take();

@@ -242,7 +242,7 @@ pub enum Exceeded {
         /// The limit, ms.
         limit_ms: u64,
     },
-    /// The front end's deadline (the page's frame) passed during a call.
+    /// The front end's time budget (the page's frame) ran out during a call.
     Frame,
 }
 

@@ -409,10 +409,11 @@ impl Script {
         }
     }
 
-    /// Sets (or clears) a deadline for every call of this script until it is changed: a call
-    /// still running then stops (the page gives each frame's calls its share of the frame).
-    pub fn set_deadline(&self, at: Option<web_time::Instant>) {
-        self.meter.set_deadline(at);
+    /// Sets (or clears) the time this script's calls may take together from now on, until it
+    /// is set again: a call still running when it is spent stops ([`Exceeded::Frame`]). The
+    /// page gives each frame's advance such a budget, so that a slow script cannot hang it.
+    pub fn set_frame_budget(&self, budget: Option<web_time::Duration>) {
+        self.meter.set_frame_budget(budget);
     }
 
     /// Wall-clock time spent in this script's calls so far, its clones' included.

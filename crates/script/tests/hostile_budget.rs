@@ -193,18 +193,23 @@ fn the_clock_is_shared_by_every_clone_of_a_submission() {
 }
 
 #[test]
-fn a_frame_deadline_stops_a_long_call() {
+fn a_frame_budget_stops_the_calls_that_spend_it() {
     let source = "fn control(s) {\n    let x = 0;\n    for i in 0..60000 {\n        x += 1;\n    }\n    s.phi\n}\n";
     let script = Script::compile("student.rhai", source).unwrap();
-    script.set_deadline(Some(Instant::now() + Duration::from_millis(1)));
+    script.set_frame_budget(Some(Duration::from_millis(30)));
     let mut session = Scenario::default().build().unwrap();
     let mut runner = ScriptRunner::new(script, &session, &[5.0; 3]);
-    std::thread::sleep(Duration::from_millis(2));
+    // Time outside the calls (here a sleep, in the page the physics) does not count.
+    std::thread::sleep(Duration::from_millis(50));
+    let start = Instant::now();
     let e = runner.run_for(&mut session, 1.0).unwrap_err();
+    assert!(start.elapsed() < Duration::from_millis(30 + 300 + 500));
     let RunError::Script(e) = e else {
         panic!("{e}")
     };
     assert_eq!(exceeded(&e), Exceeded::Frame);
+    assert!(matches!(line(&e), 3 | 4), "{e}");
+    assert!(e.to_string().contains("frame"), "{e}");
 }
 
 /// Copies of Vectors and Matrices made by `calls` calls of a script that keeps one Vector
