@@ -14,7 +14,13 @@ use std::rc::Rc;
 
 use idlab_core::lab::{Lab, Mode};
 use idlab_core::SessionError;
+use idlab_script::budget::Duration;
 use idlab_script::{RunError, Script, ScriptError, ScriptRunner, ScriptWarning, Watch};
+
+/// The script's calls in one frame's advance may take this long together: past it the call
+/// under way stops (its line in the status) and the PIDs take the arm, so that the page stays
+/// responsive whatever the script (the budget's other limits apply as in the command line).
+pub const FRAME_SCRIPT_BUDGET: Duration = Duration::from_millis(250);
 
 use crate::script::console::Console;
 
@@ -307,6 +313,9 @@ impl Scripted {
         };
         let dt = lab.session().config().dt_s;
         let steps = (duration_s / dt).round().max(0.0) as u64;
+        // The calls of one frame's advance share a time budget: a script that would hang the
+        // page is stopped with its line, and the PIDs take over.
+        runner.script().set_frame_budget(Some(FRAME_SCRIPT_BUDGET));
         for done in 0..steps {
             let t = lab.session().t_s();
             self.now_s.set(t);

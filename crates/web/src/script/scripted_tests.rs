@@ -235,6 +235,54 @@ fn reset_leaves_the_script_applied_but_not_driving() {
 }
 
 #[test]
+fn a_script_that_would_hang_a_frame_is_stopped_and_the_pids_take_over() {
+    // Within every count of the budget (about 180 000 operations a call), but far too slow
+    // for a frame at this speed: ten simulated seconds asked for in one advance.
+    let slow = "fn control(s) {\n    let x = 0;\n    for i in 0..60000 {\n        x += 1;\n    }\n    s.phi\n}\n";
+    let mut page = driven(slow);
+    let start = Instant::now();
+    page.advance(10.0, clock);
+    let took = start.elapsed();
+    let status = page.script.status();
+    assert_eq!(status.status, Status::Error, "{status:?}");
+    assert!(status.message.contains("frame"), "{status:?}");
+    assert!(matches!(status.line, Some(3 | 4)), "{status:?}");
+    assert!(!page.script.driving());
+    assert_eq!(page.lab.mode(), Mode::Pid, "the PIDs took over");
+    // The frame's budget, the replay that finds the line, and the PIDs' rest of the run.
+    assert!(
+        took < crate::script::scripted::FRAME_SCRIPT_BUDGET * 4 + Duration::from_secs(2),
+        "{took:?}"
+    );
+    // The run went on to its end under the PIDs.
+    assert!((page.lab.session().t_s() - 10.0).abs() < 1e-6);
+}
+
+#[test]
+fn the_memory_bomb_and_the_product_loop_stop_with_their_lines() {
+    for (text, line, what) in [
+        (
+            "fn control(s) {\n    let a = [];\n    for i in 0..10000 {\n        a.push(zeros(10000));\n    }\n    s.phi\n}\n",
+            [3, 4],
+            "memory limit per call",
+        ),
+        (
+            "fn control(s) {\n    let m = identity(100);\n    for i in 0..20000 {\n        m = m * m;\n    }\n    s.phi\n}\n",
+            [3, 4],
+            "flops",
+        ),
+    ] {
+        let mut page = driven(text);
+        page.advance(1.0, clock);
+        let status = page.script.status();
+        assert_eq!(status.status, Status::Error, "{status:?}");
+        assert!(status.message.contains(what), "{status:?}");
+        assert!(line.contains(&status.line.unwrap_or(0)), "{status:?}");
+        assert_eq!(page.lab.mode(), Mode::Pid, "the PIDs took over");
+    }
+}
+
+#[test]
 fn prints_every_millisecond_for_a_minute_keep_the_last_lines_and_the_pace() {
     use crate::script::console::{KEPT_LINES, LINES_PER_CALL};
     let config = SessionConfig {
