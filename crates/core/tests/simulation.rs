@@ -275,9 +275,10 @@ fn friction_leaves_computed_torque_inside_its_dead_band_and_a_larger_wn_shrinks_
         e
     };
     // wn 8, not 15 (as before the motor's braking current in torque mode went through the
-    // current slew, as in SimTwo): at wn 15 and a 1 ms period joint 2 accelerates faster than
-    // the 0.5 A/ms slew lets the braking current follow, the plant brakes less than the
-    // model's B qd assumes, and the run feeds itself.
+    // current slew and the +-Imax clamp, as in SimTwo): at wn 10 and more with a 1 ms period
+    // joint 2 accelerates faster than the 0.5 A/ms slew lets the braking current follow and
+    // turns faster than the 20 A clamp's 4.29 rad/s, the plant brakes less than the model's
+    // B qd assumes, and the run feeds itself.
     let small = final_state(WN);
     let large = final_state(1.6 * WN);
     let norm = |e: &[f64]| e.iter().map(|x| x * x).sum::<f64>().sqrt();

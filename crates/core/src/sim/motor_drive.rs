@@ -15,14 +15,11 @@ pub struct MotorOutput {
     pub saturated: bool,
 }
 
-/// Below this terminal voltage, V, SimTwo's `AxisTorqueModel` does not clamp the current to
-/// +-Imax (`if abs(Motor.voltage) > 1e-3 then Motor.Im := max(-Imax, min(Imax, Motor.Im))`): a
-/// motor at 0 V brakes with its full back-EMF current, only slewed.
-pub const CURRENT_CLAMP_MIN_V: f64 = 1e-3;
-
 /// V = clamp(V_ref, +-Vmax); I = (V - Kb r w) / R, at most `current_rate_max * dt_s` away
-/// from `i_prev_a` and, while |V| > [`CURRENT_CLAMP_MIN_V`], within +-Imax; joint torque
-/// r Km I - r^2 Bm w, with w the joint speed (rad/s or m/s).
+/// from `i_prev_a`, then within +-Imax whatever the voltage (SimTwo's `AxisTorqueModel` as the
+/// lab's 2021 build ran it: its `if abs(Motor.voltage) > 1e-3` guard around the clamp has been
+/// commented out since 2012, `docs/simtwo-engine.md`); joint torque r Km I - r^2 Bm w, with w
+/// the joint speed (rad/s or m/s).
 #[inline]
 pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64) -> MotorOutput {
     HeldDrive::new(motor, v_ref, 0.0, i_prev_a, dt_s).output(w)
@@ -35,11 +32,10 @@ pub fn voltage_drive(motor: &Motor, v_ref: f64, w: f64, i_prev_a: f64, dt_s: f64
 pub(crate) struct HeldDrive {
     /// The terminal voltage after the supply clamp.
     voltage: f64,
-    /// Kb r, 1 / R, Imax and whether the current is clamped to +-Imax (|V| > 1e-3 V).
+    /// Kb r, 1 / R and Imax.
     kb_r: f64,
     conductance: f64,
     i_max: f64,
-    clamped: bool,
     /// The slew's bounds around the last current.
     low: f64,
     high: f64,
@@ -75,7 +71,6 @@ impl HeldDrive {
             // each would sit on the stages' chain).
             conductance: 1.0 / motor.resistance,
             i_max: motor.i_max,
-            clamped: voltage.abs() > CURRENT_CLAMP_MIN_V,
             low: i_prev_a - step,
             high: i_prev_a + step,
             r_km: r * motor.km,
@@ -99,18 +94,15 @@ impl HeldDrive {
     }
 
     /// The current at joint speed `w`, and the free current (V - Kb r w) / R before the
-    /// clamps.
+    /// slew and the clamp.
     #[inline(always)]
     fn current(&self, w: f64) -> (f64, f64) {
         let free = (self.voltage - self.kb_r * w) * self.conductance;
-        let current = if self.clamped {
-            at_most(at_least(free, -self.i_max), self.i_max)
-        } else {
-            free
-        };
-        // An unknown (NaN) previous current leaves the slew out; the current is NaN here only
-        // when the speed is, and the torque then is NaN anyway.
-        (within_bound(current, self.low, self.high), free)
+        // SimTwo's order: the slew from the last current, then the clamp. An unknown (NaN)
+        // previous current leaves the slew out; the current is NaN here only when the speed
+        // is, and the torque then is NaN anyway.
+        let slewed = within_bound(free, self.low, self.high);
+        (at_most(at_least(slewed, -self.i_max), self.i_max), free)
     }
 
     /// r Km I - r^2 Bm w.
@@ -172,11 +164,12 @@ fn within_bound(x: f64, lo: f64, hi: f64) -> f64 {
 /// A torque reference (SimTwo's SetAxisTorqueRef) is an extra torque added on top of the
 /// motor's own, and the motor model keeps running under the voltage it has: 0 V when its PID is
 /// off (SimTwo zeroes the voltage reference before every script cycle), so it brakes by its
-/// back-EMF, I = -Kb r w / R, through the same slew as any current ([`voltage_drive`]; at 0 V
-/// SimTwo does not clamp it to +-Imax), and by its viscous friction. While the slew does not
-/// bind this is the B = r^2 (Bm + Kb Km / R) of the controller's model (seed eq. 23); when the
-/// speed changes faster than 0.5 A/ms allows (|qdd| > 107 rad/s^2 on the SCARA) the plant brakes
-/// less than that for a while.
+/// back-EMF, I = -Kb r w / R, through the same slew and +-Imax clamp as any current
+/// ([`voltage_drive`]), and by its viscous friction. While neither binds this is the
+/// B = r^2 (Bm + Kb Km / R) of the controller's model (seed eq. 23); when the speed changes
+/// faster than 0.5 A/ms allows (|qdd| > 107 rad/s^2 on the SCARA) the plant brakes less than
+/// that for a while, and past |w| = Imax R / (Kb r) (4.29 rad/s on the SCARA) for as long as the
+/// joint is that fast.
 ///
 /// SimTwo's `AxisTorqueModel` and the physics loop that calls it (`Viewer.pas`): the motor
 /// current is computed, slewed and clamped from `ref.volts`, the axis gets that motor's torque,
@@ -212,14 +205,18 @@ mod tests {
         assert_eq!(out.current, free);
         let b = m.gear_ratio * m.gear_ratio * (m.bm + m.kb * m.km / m.resistance);
         assert!((out.torque - (1.5 - b * w)).abs() < 1e-12);
-        // At 0 V SimTwo does not clamp to Imax: past Imax R / (Kb r) the braking current is
-        // still the full back-EMF one once the slew has caught up ...
+        // At 0 V too the current stays within +-Imax: past Imax R / (Kb r) the braking current
+        // is -Imax, even from a last current beyond it (the slew's window then lies beyond
+        // Imax too) ...
         let w = 2.0 * m.i_max * m.resistance / (m.kb * m.gear_ratio);
         let free = -m.kb * m.gear_ratio * w * (1.0 / m.resistance);
-        let out = torque_drive(&m, 0.0, 0.0, w, free, dt);
-        assert_eq!(out.current, free);
         assert!(free < -m.i_max);
-        // ... while under a voltage (the PIDs on) the clamp holds.
+        let out = torque_drive(&m, 0.0, 0.0, w, free, dt);
+        assert_eq!(out.current, -m.i_max);
+        let braking = torque_drive(&m, 0.0, 0.0, w, -m.i_max, dt);
+        assert_eq!(braking.current, -m.i_max);
+        assert!(braking.saturated);
+        // ... as under a voltage (the PIDs on).
         let out = voltage_drive(&m, 1.0, w, -m.i_max, dt);
         assert_eq!(out.current, -m.i_max);
         // From rest, a sudden speed moves the current by one slew step only.
