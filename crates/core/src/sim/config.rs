@@ -42,6 +42,11 @@ impl Default for SessionConfig {
 pub const DIVERGED_SPEED: f64 = 1e3;
 /// A joint position beyond which the state is taken as diverged, rad or m.
 pub const DIVERGED_POSITION: f64 = 1e6;
+/// How early a periodic event (a controller's or a PID's sample) may fall due, s: one is due at
+/// `t + SAMPLE_TOLERANCE_S >= next_s`, and a pulse lasts while `t + SAMPLE_TOLERANCE_S <
+/// until_s`, so that an event falls on the step whose time is its due time even when the
+/// clock's sum of steps rounds a little below it. Far below any physics step.
+pub const SAMPLE_TOLERANCE_S: f64 = 1e-9;
 
 /// Why a session stopped or could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -12,7 +12,9 @@ mod motor_drive;
 mod pen;
 mod session;
 
-pub use config::{SessionConfig, SessionError, DIVERGED_POSITION, DIVERGED_SPEED};
+pub use config::{
+    SessionConfig, SessionError, DIVERGED_POSITION, DIVERGED_SPEED, SAMPLE_TOLERANCE_S,
+};
 pub use external_force::{ForceKind, PointForce};
 pub use log::{Log, LogColumn};
 pub use motor_drive::{torque_drive, voltage_drive, MotorOutput};

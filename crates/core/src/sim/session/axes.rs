@@ -13,6 +13,7 @@ use alloc::vec::Vec;
 
 use super::Session;
 use crate::control::Pid;
+use crate::sim::SAMPLE_TOLERANCE_S;
 
 /// The axes' PIDs, their references and their held voltages.
 #[derive(Debug, Clone)]
@@ -108,7 +109,7 @@ impl Session {
     pub(super) fn axis_sample(&mut self) {
         let t = self.t_s;
         if let Some(a) = &mut self.axes {
-            if a.active && t + 1e-9 >= a.next_s {
+            if a.active && t + SAMPLE_TOLERANCE_S >= a.next_s {
                 a.pid
                     .voltages(&self.plant, &a.reference, &self.q, &mut a.volts);
                 a.next_s += a.pid.period_s;
@@ -126,7 +127,7 @@ impl Session {
         let a = axes.as_ref()?;
         if a.active {
             Some(&a.volts)
-        } else if t_s + 1e-9 < a.pulse_until_s {
+        } else if t_s + SAMPLE_TOLERANCE_S < a.pulse_until_s {
             Some(&a.pulse)
         } else {
             None
@@ -139,7 +140,7 @@ impl Session {
         let a = self.axes.as_ref()?;
         if a.active {
             Some(a.volts[k])
-        } else if self.t_s + 1e-9 < a.pulse_until_s {
+        } else if self.t_s + SAMPLE_TOLERANCE_S < a.pulse_until_s {
             Some(a.pulse[k])
         } else {
             None

@@ -21,7 +21,7 @@ use crate::algorithm::{
 use crate::control::Pid;
 use crate::math::sin_cos;
 use crate::model::{Limits, Link, ModelError, Robot, Workspace};
-use crate::sim::{voltage_drive, MotorOutput};
+use crate::sim::{voltage_drive, MotorOutput, SAMPLE_TOLERANCE_S};
 
 /// What the hinge is: its link (the table as its body; DH, motor, limits), how the arm sits on
 /// it, and its PID.
@@ -158,7 +158,7 @@ impl TurningBase {
 
     /// The PID sample when due.
     pub(super) fn sample(&mut self, t_s: f64) {
-        if t_s + 1e-9 >= self.next_s {
+        if t_s + SAMPLE_TOLERANCE_S >= self.next_s {
             let v_max = self.hinge.link.motor.v_max;
             self.volts = self
                 .hinge

@@ -21,7 +21,7 @@ use super::friction::CoulombFriction;
 use super::log::{Log, LogColumn};
 use super::motor_drive::{torque_drive, voltage_drive, MotorOutput};
 use super::pen::PenTrace;
-use super::{PointForce, SessionConfig, SessionError};
+use super::{PointForce, SessionConfig, SessionError, SAMPLE_TOLERANCE_S};
 use crate::algorithm::frames;
 use crate::control::{Command, CommandKind, ControlInput, Controller};
 use crate::model::bounds;
@@ -136,7 +136,7 @@ impl Session {
         if let Some(b) = &mut self.base {
             b.sample(self.t_s);
         }
-        let sampled = if self.t_s + 1e-9 >= self.next_sample_s {
+        let sampled = if self.t_s + SAMPLE_TOLERANCE_S >= self.next_sample_s {
             self.control_sample()
         } else {
             Ok(())
