@@ -21,6 +21,21 @@ pub enum MotorDamping {
     Excluded,
 }
 
+/// Which factor of M a solve leaves in `ws.chol` (nalgebra keeps that in its `Cholesky` type;
+/// here the workspace records it, and [`solve_last_mass_matrix`] reads it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum MassFactor {
+    /// L D L^T, from the first joint, with M itself kept in `ws.m`: for a factor that is read
+    /// again after the solve (the friction solve, [`solve_last_mass_matrix`]), since its leading
+    /// blocks are the factors of M's leading blocks ([`solve_last_leading_block`]).
+    #[default]
+    Ldlt,
+    /// U D U^T, from the last joint, read by this solve alone (the later RK4 stages): the
+    /// composite rigid body algorithm finds M's columns from the tip, so each pivot starts as
+    /// its column arrives and qdd comes sooner. `ws.m` is left as it was.
+    Udut,
+}
+
 /// Solves M(q) qdd = u - C(q, qd) qd - B qd - phi(q) for qdd by Cholesky factorisation, with
 /// M = D + J, D by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0,
 /// both in joint frames (the same D and tau as [`super::crba`] and [`super::rnea`] up to
@@ -75,29 +90,18 @@ fn solve(
         robot.dof()
     );
     joint_trig(robot, q, &mut ws.joint_trig);
-    solve_in_joint_frames(robot, ws, qd, u, damping)
+    solve_after_kinematics(robot, ws, qd, u, damping)
 }
 
 /// The solve of [`forward_dynamics`] ([`MotorDamping::Included`]) or
 /// [`forward_dynamics_undamped`] ([`MotorDamping::Excluded`]) with the kinematics of q already in
-/// `ws` (the simulation's RK4 stages have them). Lands in `ws.qdd`.
-pub fn solve_after_kinematics(
-    robot: &Robot,
-    ws: &mut Workspace,
-    qd: &[f64],
-    u: &[f64],
-    damping: MotorDamping,
-) -> Result<(), DynamicsError> {
-    solve_in_joint_frames(robot, ws, qd, u, damping)
-}
-
-/// [`solve_after_kinematics`] needing only `ws.joint_trig` at q ([`super::joint_trig`] or the
-/// kinematics).
+/// `ws` (the simulation's RK4 stages have them): it needs only the joints' sines and cosines
+/// at q ([`super::joint_trig`] or the kinematics).
 ///
 /// D(q) by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0, both
 /// in joint frames (`chain.rs`), M = D + J, then Cholesky. Lands in `ws.qdd` (and leaves
 /// `ws.d`, `ws.m`, `ws.b`, `ws.chol` and, in `ws.tau`, C qd + phi).
-pub(crate) fn solve_in_joint_frames(
+pub fn solve_after_kinematics(
     robot: &Robot,
     ws: &mut Workspace,
     qd: &[f64],
@@ -138,13 +142,13 @@ fn solve_len<L: Len>(
     }
     let chol = &mut ws.chol.as_mut_slice()[..n * n];
     chol.copy_from_slice(d);
-    factor_and_solve(len, robot, ws, qd, u, damping, true)
+    factor_and_solve(len, robot, ws, qd, u, damping, MassFactor::Ldlt)
 }
 
-/// The integrator's solve: [`solve_in_joint_frames`] with [`MotorDamping::Excluded`] for a
-/// chain of `len` joints, leaving only `ws.qdd` and, if `keep_mass`, M in `ws.m` and its
-/// L D L^T factor in `ws.chol` (what the step and its friction solve read; without it the
-/// factor is a U D U^T one, for this solve alone; `ws.d`, `ws.b` and `ws.tau` are scratch).
+/// The integrator's solve: [`solve_after_kinematics`] with [`MotorDamping::Excluded`] for a
+/// chain of `len` joints, leaving `ws.qdd` and the `factor` asked for in `ws.chol` (with
+/// [`MassFactor::Ldlt`] also M in `ws.m`: what the step and its friction solve read; `ws.d`,
+/// `ws.b` and `ws.tau` are scratch).
 /// One copy per chain length, called by the integrator's copy for that length, so the call
 /// has no dispatch on the length.
 ///
@@ -157,9 +161,9 @@ pub(crate) fn solve_for_step<L: Len>(
     ws: &mut Workspace,
     qd: &[f64],
     tau: &[f64],
-    keep_mass: bool,
+    factor: MassFactor,
 ) -> Result<(), DynamicsError> {
-    solve_for_step_in_gravity(len, robot, &robot.gravity(), ws, qd, tau, keep_mass)
+    solve_for_step_in_gravity(len, robot, &robot.gravity(), ws, qd, tau, factor)
 }
 
 /// [`solve_for_step`] with gravity `g` in the robot's base frame instead of its own (the one
@@ -172,17 +176,17 @@ pub(crate) fn solve_for_step_in_gravity<L: Len>(
     ws: &mut Workspace,
     qd: &[f64],
     tau: &[f64],
-    keep_mass: bool,
+    factor: MassFactor,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
     let (g, mass) = (*g, Some(MassInto::Factor));
     with_axes!(robot, n, axes => inverse_dynamics_and_mass(len, axes, robot, ws, qd, None, &g, mass));
-    factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, keep_mass)
+    factor_and_solve(len, robot, ws, qd, tau, MotorDamping::Excluded, factor)
 }
 
-/// With D in `ws.chol` and C qd + phi in `ws.tau`: M = D + J (also into `ws.m` if
-/// `keep_mass`), its factor into `ws.chol` (L D L^T if `keep_mass`, U D U^T otherwise), qdd
-/// into `ws.qdd`.
+/// With D in `ws.chol` and C qd + phi in `ws.tau`: M = D + J (also into `ws.m` for
+/// [`MassFactor::Ldlt`]), its `factor` into `ws.chol` (recorded in `ws.chol_factor`), qdd into
+/// `ws.qdd`.
 #[inline(always)]
 fn factor_and_solve<L: Len>(
     len: L,
@@ -191,7 +195,7 @@ fn factor_and_solve<L: Len>(
     qd: &[f64],
     u: &[f64],
     damping: MotorDamping,
-    keep_mass: bool,
+    factor: MassFactor,
 ) -> Result<(), DynamicsError> {
     let n = len.get();
     let terms = &robot.motor_terms()[..n];
@@ -199,7 +203,7 @@ fn factor_and_solve<L: Len>(
     for (k, t) in terms.iter().enumerate() {
         chol[k + k * n] += t[0];
     }
-    if keep_mass {
+    if factor == MassFactor::Ldlt {
         ws.m.as_mut_slice()[..n * n].copy_from_slice(chol);
     }
     let (qdd, tau) = (&mut ws.qdd.as_mut_slice()[..n], &ws.tau.as_slice()[..n]);
@@ -212,24 +216,29 @@ fn factor_and_solve<L: Len>(
         qdd[k] = u[k] - tau[k] - b_qd;
     }
     let chol = &mut ws.chol.as_mut_slice()[..n * n];
-    // M kept means its factor is read again (the friction solve, `solve_last_mass_matrix`):
-    // L D L^T, whose leading blocks are their own factors. Otherwise (the later RK4 stages)
-    // nothing reads it but this solve, and U D U^T, from the last joint, has qdd sooner.
-    if keep_mass {
-        cholesky_in_place_len(len, chol)?;
-        cholesky_solve_len(len, chol, qdd);
-    } else {
-        udu_in_place_len(len, chol)?;
-        udu_solve_len(len, chol, qdd);
+    ws.chol_factor = factor;
+    match factor {
+        MassFactor::Ldlt => {
+            cholesky_in_place_len(len, chol)?;
+            cholesky_solve_len(len, chol, qdd);
+        }
+        MassFactor::Udut => {
+            udu_in_place_len(len, chol)?;
+            udu_solve_len(len, chol, qdd);
+        }
     }
     Ok(())
 }
 
-/// Solves M x = b in place with the factor of the last forward dynamics call (b becomes x).
+/// Solves M x = b in place with the factor of the last forward dynamics call (b becomes x),
+/// whichever factor that call left.
 ///
 /// Needs a successful [`solve_after_kinematics`] (or forward dynamics) call on `ws`.
 pub fn solve_last_mass_matrix(ws: &Workspace, b: &mut [f64]) {
-    cholesky_solve(&ws.chol, b);
+    match ws.chol_factor {
+        MassFactor::Ldlt => cholesky_solve(&ws.chol, b),
+        MassFactor::Udut => with_len!(b.len(), len => udu_solve_len(len, ws.chol.as_slice(), b)),
+    }
 }
 
 /// Solves M_AA x = b in place for the leading block of the last factored M, A the first m =
@@ -237,5 +246,10 @@ pub fn solve_last_mass_matrix(ws: &Workspace, b: &mut [f64]) {
 /// ones are the last), with that factor (see [`solve_last_mass_matrix`]): no factor of its own.
 #[inline(always)]
 pub(crate) fn solve_last_leading_block<L: Len>(len: L, ws: &Workspace, b: &mut [f64]) {
+    debug_assert_eq!(
+        ws.chol_factor,
+        MassFactor::Ldlt,
+        "a U D U^T factor has no leading blocks"
+    );
     cholesky_solve_leading_len(len, ws.chol.as_slice(), b);
 }

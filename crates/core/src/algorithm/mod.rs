@@ -54,7 +54,9 @@ pub use forward::{
     forward_dynamics, forward_dynamics_undamped, solve_after_kinematics, solve_last_mass_matrix,
     MotorDamping,
 };
-pub(crate) use forward::{solve_for_step, solve_for_step_in_gravity, solve_last_leading_block};
+pub(crate) use forward::{
+    solve_for_step, solve_for_step_in_gravity, solve_last_leading_block, MassFactor,
+};
 pub use gravity_torque::gravity_torque;
 pub use inertia_sum::inertia_sum;
 pub use jacobian::jacobians;

@@ -121,6 +121,14 @@ pub enum ModelError {
         /// The bound.
         max: u64,
     },
+    /// A turning base ([`crate::sim::TurningBase`]) under an arm it has no solve for.
+    #[error("a turning base carries an arm of {want} joints (the lab's SCARA), got {got}")]
+    TurningBaseArm {
+        /// The arm's joints.
+        got: usize,
+        /// The joints a turning base's arm has.
+        want: usize,
+    },
     /// The robot file is not valid JSON or does not match the schema (unknown key, wrong type).
     #[error("robot file: {message}")]
     Json {

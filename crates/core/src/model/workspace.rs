@@ -54,6 +54,8 @@ pub struct Workspace {
     pub(crate) force: Vec<Vector3<f64>>,
     pub(crate) moment: Vec<Vector3<f64>>,
     pub(crate) chol: DMatrix<f64>,
+    /// Which factor `chol` holds.
+    pub(crate) chol_factor: crate::algorithm::MassFactor,
     pub(crate) axis_w: Vec<Vector3<f64>>,
     pub(crate) axis_v: Vec<Vector3<f64>>,
     pub(crate) scratch_a: Vec<Vector3<f64>>,
@@ -101,6 +103,7 @@ impl Workspace {
             force: vec![zero3; n + 1],
             moment: vec![zero3; n + 1],
             chol: DMatrix::zeros(n, n),
+            chol_factor: crate::algorithm::MassFactor::Ldlt,
             axis_w: vec![zero3; n],
             axis_v: vec![zero3; n],
             scratch_a: vec![zero3; n],

@@ -19,4 +19,4 @@ pub use external_force::{ForceKind, PointForce};
 pub use log::{Log, LogColumn};
 pub use motor_drive::{torque_drive, voltage_drive, MotorOutput};
 pub use pen::TracePoint;
-pub use session::{AxisControllers, BaseHinge, Session, TurningBase};
+pub use session::{AxisControllers, BaseHinge, Session, TurningBase, TURNING_BASE_ARM_JOINTS};

@@ -13,15 +13,35 @@ use alloc::vec::Vec;
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::integrator::factor_at;
 use crate::algorithm::small::Fixed;
 use crate::algorithm::{
     held_first_joint_force, inverse_dynamics_and_mass, joint_trig, joint_trig_near, solve_for_step,
-    solve_for_step_in_gravity, with_axes, with_len,
+    solve_for_step_in_gravity, with_axes, with_len, MassFactor,
 };
 use crate::control::Pid;
 use crate::math::sin_cos;
 use crate::model::{Limits, Link, ModelError, Robot, Workspace};
 use crate::sim::{voltage_drive, MotorOutput, SAMPLE_TOLERANCE_S};
+
+/// The joints of the arm a turning base carries: the lab's SCARA. The solves on a resting hinge
+/// are written for it ([`TurningBase::new`] refuses any other arm).
+pub const TURNING_BASE_ARM_JOINTS: usize = 3;
+
+/// How close to a stop's angle the hinge counts as on it, rad.
+const ON_STOP_RAD: f64 = 1e-12;
+
+/// What the hinge's stop does at an RK4 stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stop {
+    /// The hinge is not resting on a stop (moving, or away from both): the chain's solve.
+    NotResting,
+    /// It rests on a stop that holds it (the free solve would push it further in): the arm's
+    /// solve on a fixed base stands for the chain's.
+    Holds,
+    /// It rests on a stop that lets it go (the free solve pulls it away): the chain's solve.
+    LetsGo,
+}
 
 /// What the hinge is: its link (the table as its body; DH, motor, limits), how the arm sits on
 /// it, and its PID.
@@ -75,7 +95,8 @@ pub struct TurningBase {
 }
 
 impl TurningBase {
-    /// The hinge at rest at `angle` (rad, also its PID's reference) under `arm`.
+    /// The hinge at rest at `angle` (rad, also its PID's reference) under `arm`, which must
+    /// have [`TURNING_BASE_ARM_JOINTS`] joints ([`ModelError::TurningBaseArm`] otherwise).
     pub fn new(hinge: BaseHinge, arm: &Robot, angle: f64) -> Result<TurningBase, ModelError> {
         let chain = chain(&hinge, arm)?;
         let n = chain.dof();
@@ -210,11 +231,11 @@ impl TurningBase {
             self.hinge_torque(rate, dt)
         };
         // The arm's own solve keeps M for the friction solve at the first stage.
-        let locked = self.locked_arm(stage, arm, arm_ws, (arm_v, arm_tau), hinge_torque)?;
+        let stop = self.locked_arm(stage, arm, arm_ws, (arm_v, arm_tau), hinge_torque)?;
         if stage == 0 {
-            self.held_this_step = locked == Some(true);
+            self.held_this_step = stop == Stop::Holds;
         }
-        if locked == Some(true) {
+        if stop == Stop::Holds {
             self.k_v[stage] = rate;
             self.k_a[stage] = 0.0;
             arm_qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..arm_qdd.len()]);
@@ -245,7 +266,7 @@ impl TurningBase {
         // (D + J) qdd = tau - C qd - phi, as `forward_dynamics_undamped` solves it, M left for
         // the locked hinge.
         let (chain, ws, v, tau) = (&self.chain, &mut self.ws, &self.v, &self.tau);
-        with_len!(chain.dof(), len => solve_for_step(len, chain, ws, v, tau, true))?;
+        with_len!(chain.dof(), len => solve_for_step(len, chain, ws, v, tau, MassFactor::Ldlt))?;
         self.k_v[stage] = rate;
         self.k_a[stage] = self.ws.qdd[0];
         arm_qdd.copy_from_slice(&self.ws.qdd.as_slice()[1..]);
@@ -255,20 +276,21 @@ impl TurningBase {
             self.k_a[stage] = 0.0;
             self.solve_arm_on_locked_hinge(arm_tau, arm_qdd);
         }
-        Ok(locked.is_some())
+        // The arm's own solve ran when the hinge rests on a stop, holding or not.
+        Ok(stop != Stop::NotResting)
     }
 
-    /// When the hinge rests on a stop (at this stage: its speed exactly 0) under a three-joint
-    /// arm, the arm's accelerations on the locked hinge without the chain's solve: the arm on a
-    /// fixed base (its own solve, in the joint frames' short form when its axes are parallel)
-    /// with gravity turned into its base frame, the chain's arm rows at a resting hinge. They
-    /// land in `arm_ws.qdd` (with M in `arm_ws.m` if `keep_mass`) and Some(true) is returned
-    /// when the stop holds, that is when the free
+    /// When the hinge rests on a stop (at this stage: its speed exactly 0), the arm's
+    /// accelerations on the locked hinge without the chain's solve: the arm on a fixed base
+    /// (its own solve, in the joint frames' short form when its axes are parallel) with gravity
+    /// turned into its base frame, the chain's arm rows at a resting hinge. They land in
+    /// `arm_ws.qdd` (with M in `arm_ws.m` at the first stage). [`Stop::Holds`] when the free
     /// solve would push the hinge further in: the sign of its acceleration is that of tau_h -
     /// ID_h, the hinge's torque less what the arm at those accelerations needs of it (the
     /// chain's Newton-Euler at qdd = (0, qdd_arm)), since qdd_h = (tau_h - ID_h) / S with the
-    /// Schur complement S > 0; Some(false) when it lets go, None when the hinge is not resting
-    /// on a stop (the arm not solved). The chain's solve follows unless Some(true).
+    /// Schur complement S > 0; [`Stop::LetsGo`] otherwise; [`Stop::NotResting`] when the hinge
+    /// is not on a stop at rest (the arm not solved). The chain's solve follows unless it
+    /// holds.
     ///
     /// That push is weighed at the step's first stage (`stage` 0, where M is kept in `arm_ws`
     /// for the friction solve); when the stop held then, it holds through the step's later
@@ -283,36 +305,40 @@ impl TurningBase {
         arm_ws: &mut Workspace,
         (arm_v, arm_tau): (&[f64], &[f64]),
         hinge_torque: f64,
-    ) -> Result<Option<bool>, crate::algorithm::DynamicsError> {
-        let keep_mass = stage == 0;
-        let len = Fixed::<3>;
+    ) -> Result<Stop, crate::algorithm::DynamicsError> {
+        // The first stage's M and factor are kept for the friction solve.
+        let factor = factor_at(stage);
+        let len = Fixed::<TURNING_BASE_ARM_JOINTS>;
         if stage > 0 && self.held_this_step {
             // Still resting where the first stage left it (speed and acceleration 0).
             let g = self.arm_gravity.1;
-            solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, false)?;
-            return Ok(Some(true));
+            solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, MassFactor::Udut)?;
+            return Ok(Stop::Holds);
         }
         let (angle, rate) = self.stage;
         let Some(l) = self.hinge.link.limits else {
-            return Ok(None);
+            return Ok(Stop::NotResting);
         };
-        let eps = 1e-12;
-        let (at_max, at_min) = (angle >= l.max - eps, angle <= l.min + eps);
-        if arm.dof() != 3 || rate != 0.0 || !(at_max || at_min) {
-            return Ok(None);
+        let (at_max, at_min) = (angle >= l.max - ON_STOP_RAD, angle <= l.min + ON_STOP_RAD);
+        if rate != 0.0 || !(at_max || at_min) {
+            return Ok(Stop::NotResting);
         }
         let g = self.arm_gravity(angle);
-        solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, keep_mass)?;
-        let mut qdd = [0.0; 3];
-        qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..3]);
+        solve_for_step_in_gravity(len, arm, &g, arm_ws, arm_v, arm_tau, factor)?;
+        let mut qdd = [0.0; TURNING_BASE_ARM_JOINTS];
+        qdd.copy_from_slice(&arm_ws.qdd.as_slice()[..TURNING_BASE_ARM_JOINTS]);
         // The table's wrench on the arm at those accelerations, then what the hinge must hold.
-        let (n, f) = with_axes!(arm, 3, axes => {
+        let (n, f) = with_axes!(arm, TURNING_BASE_ARM_JOINTS, axes => {
             inverse_dynamics_and_mass(len, axes, arm, arm_ws, arm_v, Some(&qdd), &g, None)
         });
         let (offset, trig0) = (self.arm_offset, self.hinge_trig);
         let held_torque = held_first_joint_force(&self.chain, &trig0, offset, &n, &f);
         let push = hinge_torque - held_torque;
-        Ok(Some((at_max && push > 0.0) || (at_min && push < 0.0)))
+        Ok(if (at_max && push > 0.0) || (at_min && push < 0.0) {
+            Stop::Holds
+        } else {
+            Stop::LetsGo
+        })
     }
 
     /// The hinge motor's torque at speed `rate` under the held voltage, in a step of `dt`.
@@ -346,17 +372,13 @@ impl TurningBase {
             return false;
         };
         let qdd = self.ws.qdd[0];
-        let eps = 1e-12;
-        (angle >= l.max - eps && rate >= 0.0 && qdd > 0.0)
-            || (angle <= l.min + eps && rate <= 0.0 && qdd < 0.0)
+        (angle >= l.max - ON_STOP_RAD && rate >= 0.0 && qdd > 0.0)
+            || (angle <= l.min + ON_STOP_RAD && rate <= 0.0 && qdd < 0.0)
     }
 
     /// M_aa qdd_a = tau_a - (C qd + phi)_a from the chain's last solve (`ws.m`, and C qd + phi
-    /// in `ws.tau`), for a three-joint arm (a longer arm keeps the free solve).
+    /// in `ws.tau`), for the arm's [`TURNING_BASE_ARM_JOINTS`] joints.
     fn solve_arm_on_locked_hinge(&self, arm_tau: &[f64], arm_qdd: &mut [f64]) {
-        if arm_tau.len() != 3 {
-            return;
-        }
         let m = &self.ws.m;
         let h = &self.ws.tau;
         let m_aa = nalgebra::Matrix3::from_fn(|i, j| m[(i + 1, j + 1)]);
@@ -388,6 +410,12 @@ impl TurningBase {
 
 /// The chain: the hinge's link, then the arm's links with the first one set on the hinge.
 fn chain(hinge: &BaseHinge, arm: &Robot) -> Result<Robot, ModelError> {
+    if arm.dof() != TURNING_BASE_ARM_JOINTS {
+        return Err(ModelError::TurningBaseArm {
+            got: arm.dof(),
+            want: TURNING_BASE_ARM_JOINTS,
+        });
+    }
     let mut links = Vec::with_capacity(arm.dof() + 1);
     links.push(hinge.link.clone());
     for (i, link) in arm.links().iter().enumerate() {

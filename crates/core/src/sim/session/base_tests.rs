@@ -48,7 +48,7 @@ fn rot_up_hinge(g: f64) -> BaseHinge {
 fn by_the_chain(base: &mut TurningBase) -> (bool, [f64; 3]) {
     joint_trig(&base.chain, &base.q, &mut base.ws.joint_trig);
     let (chain, ws, v, tau) = (&base.chain, &mut base.ws, &base.v, &base.tau);
-    solve_for_step(Fixed::<4>, chain, ws, v, tau, true).expect("the chain's solve");
+    solve_for_step(Fixed::<4>, chain, ws, v, tau, MassFactor::Ldlt).expect("the chain's solve");
     let mut qdd = [0.0; 3];
     qdd.copy_from_slice(&base.ws.qdd.as_slice()[1..]);
     let (angle, rate) = base.stage;
@@ -90,9 +90,9 @@ fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
             let locked = base
                 .locked_arm(0, &arm, &mut arm_ws, (&v, &tau), hinge_tau)
                 .expect("solve");
+            let stop = if held { Stop::Holds } else { Stop::LetsGo };
             assert_eq!(
-                locked,
-                Some(held),
+                locked, stop,
                 "{orientation:?} at {q:?}, hinge torque {hinge_tau}"
             );
             if held {
@@ -114,6 +114,27 @@ fn the_arm_on_a_locked_hinge_moves_as_the_chain_has_it() {
     }
     // Both outcomes were seen.
     assert!(holds > 50 && frees > 50, "{holds} held, {frees} let go");
+}
+
+#[test]
+fn a_turning_base_refuses_an_arm_it_has_no_solve_for() {
+    use alloc::string::ToString;
+    let three = scara_plant(Orientation::Horizontal, PlantOptions::default()).expect("plant");
+    let base = TurningBase::new(rot_up_hinge(9.81), &three, 0.0).expect("the SCARA");
+    for arm in [
+        crate::model::presets::planar_2r(),
+        crate::model::presets::puma560(),
+    ] {
+        let n = arm.dof();
+        let want = ModelError::TurningBaseArm {
+            got: n,
+            want: TURNING_BASE_ARM_JOINTS,
+        };
+        let e = TurningBase::new(rot_up_hinge(9.81), &arm, 0.0).expect_err("refused");
+        assert_eq!(e, want);
+        assert!(e.to_string().contains(&alloc::format!("got {n}")), "{e}");
+        assert_eq!(base.with_arm(&arm).expect_err("refused"), want);
+    }
 }
 
 #[test]

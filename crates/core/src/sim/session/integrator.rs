@@ -6,12 +6,23 @@ use crate::algorithm::{
     forward_kinematics, joint_trig_anchored_len, joint_trig_len, solve_for_step,
     tool_position_at_trig_len, DynamicsError,
 };
-use crate::algorithm::{with_len, Len};
+use crate::algorithm::{with_len, Len, MassFactor};
 use crate::control::{Command, CommandKind};
 use crate::model::Robot;
 use crate::sim::external_force::add_point_force;
 use crate::sim::motor_drive::{HeldDrive, MotorOutput};
 use crate::sim::SessionError;
+
+/// The factor RK4 stage `stage`'s solve leaves: the first stage's, with M, is read again by the
+/// friction solve; the later stages' only by their own solve.
+#[inline(always)]
+pub(super) fn factor_at(stage: usize) -> MassFactor {
+    if stage == 0 {
+        MassFactor::Ldlt
+    } else {
+        MassFactor::Udut
+    }
+}
 
 /// The integrator's stage buffers, reserved once.
 #[derive(Debug, Clone)]
@@ -95,8 +106,15 @@ impl Session {
             arm_solved = base.accelerate(stage, arm, q, v, tau, &mut b.k_a[stage][..n], dt)?;
         }
         if self.base.is_none() || (stage == 0 && !arm_solved) {
-            // M itself only for the friction solve of the first stage.
-            solve_for_step(len, &self.plant, &mut self.plant_ws, v, tau, stage == 0)?;
+            // M itself (and its L D L^T factor) only for the friction solve of the first stage.
+            solve_for_step(
+                len,
+                &self.plant,
+                &mut self.plant_ws,
+                v,
+                tau,
+                factor_at(stage),
+            )?;
             if self.base.is_none() {
                 b.k_a[stage][..n].copy_from_slice(&self.plant_ws.qdd.as_slice()[..n]);
             }

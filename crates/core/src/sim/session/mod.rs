@@ -28,7 +28,7 @@ use crate::model::bounds;
 use crate::model::{Robot, Workspace};
 use crate::reference::{Reference, ReferenceSample};
 pub use axes::AxisControllers;
-pub use base::{BaseHinge, TurningBase};
+pub use base::{BaseHinge, TurningBase, TURNING_BASE_ARM_JOINTS};
 use integrator::Rk4;
 
 /// A running simulation of one robot under one controller.
