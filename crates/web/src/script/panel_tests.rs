@@ -172,3 +172,59 @@ fn the_saved_text_comes_back_on_the_next_mount() {
     let _second = mounted();
     assert_eq!(area().value(), "fn control(s) { s.phi }\n// kept\n");
 }
+
+/// Applies `text` through `idlab.setScript`, turns ID on and runs `seconds`: the wall time the
+/// run took, ms (the page's own clock).
+fn apply_and_run(
+    page: &std::rc::Rc<std::cell::RefCell<crate::shell::page::Page>>,
+    text: &str,
+    seconds: f64,
+) -> f64 {
+    api("setScript", &[JsValue::from_str(text)]).expect("setScript");
+    click(Control::ScriptApply);
+    click(Button::IdToggle);
+    let start = js_sys::Date::now();
+    run(page, seconds);
+    js_sys::Date::now() - start
+}
+
+#[wasm_bindgen_test]
+fn the_memory_bomb_and_the_product_loop_are_stopped_in_the_browser_and_the_pids_take_over() {
+    // The same budget as the command line's (the engine is shared): 10 000 zeros(10000) held
+    // at once would exhaust the tab's memory, 20 000 products of 100 x 100 matrices hang it.
+    for (text, lines, what) in [
+        (
+            "fn control(s) {\n    let a = [];\n    for i in 0..10000 {\n        a.push(zeros(10000));\n    }\n    s.phi\n}\n",
+            ["3", "4"],
+            // Whichever comes first in the browser: the memory it holds or the frame's time.
+            "memory limit per call|frame",
+        ),
+        (
+            "fn control(s) {\n    let m = identity(100);\n    for i in 0..20000 {\n        m = m * m;\n    }\n    s.phi\n}\n",
+            ["3", "4"],
+            "flops",
+        ),
+        (
+            // Within every count, but too slow for a frame: stopped by the frame's budget.
+            "fn control(s) {\n    let x = 0;\n    for i in 0..60000 {\n        x += 1;\n    }\n    s.phi\n}\n",
+            ["3", "4"],
+            "frame",
+        ),
+    ] {
+        let m = mounted();
+        let took_ms = apply_and_run(&m.page, text, 5.0);
+        assert_eq!(script_field("status"), "error", "{text}");
+        assert!(lines.contains(&script_field("line").as_str()), "{}", script_field("line"));
+        let message = script_field("message");
+        assert!(what.split('|').any(|w| message.contains(w)), "{message}");
+        assert_eq!(m.page.borrow().lab.mode(), Mode::Pid, "the PIDs took over");
+        // Responsive: the stop, its replay and the PIDs' rest of the 5 s within a few frames'
+        // budgets.
+        assert!(took_ms < 5000.0, "{took_ms} ms");
+        // The page goes on: the next second runs under the PIDs.
+        let start = js_sys::Date::now();
+        run(&m.page, 1.0);
+        assert!(js_sys::Date::now() - start < 2000.0);
+        assert!(m.page.borrow().stopped.is_none());
+    }
+}
