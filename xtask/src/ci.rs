@@ -4,8 +4,9 @@ use std::time::Instant;
 
 use crate::run;
 use crate::{
-    axe_check, browser_tests, charts_check, csp, docs, editor_check, equations_check, ghost_check,
-    grade_check, guide_shots, layers, link_check, page, screenshot, tools,
+    axe_check, browser_tests, charts_check, csp, docs, editor_check, equations_check,
+    firefox_check, ghost_check, grade_check, guide_shots, keyboard_check, layers, layout_check,
+    link_check, page, screenshot, tools,
 };
 
 /// One stage of `cargo xtask test`: its name and what it runs.
@@ -136,6 +137,18 @@ fn stages() -> Vec<Stage> {
         (
             "axe (WCAG 2.1 AA in 9 states, dark and light)",
             Box::new(axe_check::check),
+        ),
+        (
+            "keyboard (Tab reaches every control, the editor lets go)",
+            Box::new(keyboard_check::check),
+        ),
+        (
+            "layout (phones, tablets, 200 % zoom: no sideways scrolling)",
+            Box::new(layout_check::check),
+        ),
+        (
+            "Firefox (start-up, ID, a script, the guide, links)",
+            Box::new(firefox_check::check),
         ),
     ]
 }

@@ -46,6 +46,14 @@
 //! - `axe`: axe-core's WCAG 2.1 AA rules on the served `dist/` in the states a student meets
 //!   (opening, each guide step, ID with a script, a script's error, the ghost run, everything
 //!   shown), dark and light colour scheme: no violation ([`axe_check`]).
+//! - `keyboard`: the served `dist/` by the keyboard alone: Tab reaches every visible control
+//!   with an id in the page's order with a focus ring, Escape then Tab leaves the editor, the
+//!   documented shortcuts work ([`keyboard_check`]).
+//! - `layout`: the served `dist/` at 360 to 1024 px and at 200 % zoom without sideways
+//!   scrolling, tap targets of 44 px on touch, screenshots at 390x844, 768x1024 and 1400x900
+//!   on both backends in `artifacts/` ([`layout_check`]).
+//! - `firefox`: start-up, ID, a script, the guide and links in Firefox ESR through
+//!   geckodriver under Xvfb, installed when missing ([`firefox_check`]).
 //! - `fuzz [--minutes N]`: the property tests of hostile input, many cases, for N minutes ([`fuzz`]).
 //! - `autograder [--out DIR]`: Gradescope's `autograder.zip` (a static Linux x86_64 `idlab`,
 //!   `setup.sh`, `run_autograder`, the guide) in `target/autograder/` ([`autograder`]).
@@ -63,12 +71,15 @@ mod csp;
 mod docs;
 mod editor_check;
 mod equations_check;
+mod firefox_check;
 mod fuzz;
 mod ghost_check;
 mod grade_check;
 mod guide_shots;
 mod js;
+mod keyboard_check;
 mod layers;
+mod layout_check;
 mod link_check;
 mod math_prerender;
 mod page;
@@ -103,15 +114,18 @@ fn main() -> ExitCode {
         "grade" => grade_check::check_page(),
         "guide-shots" => guide_shots::check(),
         "axe" => axe_check::check(),
+        "keyboard" => keyboard_check::check(),
+        "layout" => layout_check::check(),
+        "firefox" => firefox_check::check(),
         "help" | "--help" | "-h" => {
             println!(
-                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|docs|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots|axe>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
+                "usage: cargo xtask <setup|setup-web|test|test-web|bench|build|js|serve|screenshot|layers|docs|fuzz|csp|charts|editor|equations|link|ghost|grade|guide-shots|axe|keyboard|layout|firefox>\n  bench [--native|--page] [--json] [--cpu-native] [--peer BIN [--rounds N]] [--no-build] [filter]\n  serve [--port N] [--no-build]\n  screenshot [--backend webgl2|webgpu] [--out FILE] [--no-build]\n  fuzz [--minutes N]"
             );
             println!("  autograder [--out DIR]: Gradescope's autograder.zip (default target/autograder/)");
             Ok(())
         }
         other => {
-            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, docs, fuzz, csp, charts, editor, equations, link, ghost, grade, guide-shots or axe");
+            eprintln!("xtask: unknown task `{other}`; try setup, setup-web, test, test-web, bench, build, js, serve, screenshot, layers, docs, fuzz, csp, charts, editor, equations, link, ghost, grade, guide-shots, axe, keyboard, layout or firefox");
             Err(())
         }
     };

@@ -236,6 +236,32 @@ pub fn ensure_chromium() -> Result<(), ()> {
     apt_install(&["chromium", "chromium-driver"], true)
 }
 
+/// Debian's Firefox ESR (for the Firefox stage, [`crate::firefox_check`]).
+pub const FIREFOX: &str = "/usr/bin/firefox-esr";
+/// geckodriver (Firefox's WebDriver) from crates.io; Debian has none.
+const GECKODRIVER_VERSION: &str = "0.37.1";
+
+/// Firefox ESR and Xvfb (Debian's; Firefox's own headless mode finds no GL driver on a
+/// machine without a display, so it runs in a virtual X server), and geckodriver at
+/// [`GECKODRIVER_VERSION`] from crates.io (`cargo install`, about 4 min once); each only
+/// when missing. Returns geckodriver's path.
+pub fn ensure_firefox() -> Result<PathBuf, ()> {
+    if !(Path::new(FIREFOX).exists() && Path::new("/usr/bin/xvfb-run").exists()) {
+        apt_install(&["firefox-esr", "xvfb", "xauth"], false)?;
+    }
+    let cargo_bin = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
+        .unwrap_or_else(|| PathBuf::from(".cargo"))
+        .join("bin")
+        .join("geckodriver");
+    let have = output(&cargo_bin.to_string_lossy(), &["--version"]).unwrap_or_default();
+    if !have.starts_with(&format!("geckodriver {GECKODRIVER_VERSION}")) {
+        cargo_install("geckodriver", Some(GECKODRIVER_VERSION))?;
+    }
+    Ok(cargo_bin)
+}
+
 /// Everything the page's build needs (wasm target, wasm-bindgen CLI at the locked version,
 /// Trunk, wasm-opt, the page's npm packages); with `browser`, also wasm-pack and Chromium for
 /// the browser tests, and mdBook for the book.

@@ -3,6 +3,7 @@
 //! `dist/` on another port.
 
 use std::net::TcpListener;
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -12,11 +13,12 @@ use serde_json::{json, Value};
 
 use crate::page::built_dist;
 use crate::serve::serve_dir;
-use crate::tools::{ensure_chromium, CHROMEDRIVER};
+use crate::tools::{ensure_chromium, ensure_firefox, CHROMEDRIVER};
 
 mod wire;
 use wire::{
-    agent, capabilities, element_id, http, screenshot_png, script_body, script_value, session_id,
+    agent, capabilities, element_id, firefox_capabilities, http, screenshot_png, script_body,
+    script_value, session_id,
 };
 
 /// How long the page may take to its first frame (or its error banner).
@@ -64,6 +66,14 @@ pub struct Browser {
     profile: PathBuf,
     /// The query of the last [`Browser::open`], for the one reload of [`Browser::wait_for_start`].
     last_query: std::cell::RefCell<String>,
+    /// The driver leads a process group of its own (Firefox's), ended whole.
+    group: bool,
+}
+
+/// Which browser: Debian's Chromium, or Firefox ESR through this geckodriver.
+enum Engine {
+    Chromium,
+    Firefox(PathBuf),
 }
 
 impl Browser {
@@ -75,6 +85,18 @@ impl Browser {
     /// Serves the folder `dist`, starts chromedriver and a session.
     pub fn serving(dist: PathBuf) -> Result<Browser, ()> {
         ensure_chromium()?;
+        Browser::launch(Engine::Chromium, dist)
+    }
+
+    /// Serves `dist/` (built), starts geckodriver in a virtual X server and a session of
+    /// Firefox ESR with a fresh profile (installing them first if missing).
+    pub fn start_firefox() -> Result<Browser, ()> {
+        let dist = built_dist()?;
+        let geckodriver = ensure_firefox()?;
+        Browser::launch(Engine::Firefox(geckodriver), dist)
+    }
+
+    fn launch(engine: Engine, dist: PathBuf) -> Result<Browser, ()> {
         let Ok(listener) = TcpListener::bind(("127.0.0.1", 0)) else {
             eprintln!("xtask: cannot listen on 127.0.0.1");
             return Err(());
@@ -84,15 +106,31 @@ impl Browser {
         };
         std::thread::spawn(move || serve_dir(listener, dist));
         let Some(driver_port) = free_port() else {
-            eprintln!("xtask: no free port for chromedriver");
+            eprintln!("xtask: no free port for the WebDriver");
             return Err(());
         };
-        let driver = Command::new(CHROMEDRIVER)
-            .arg(format!("--port={driver_port}"))
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .map_err(|e| eprintln!("xtask: cannot start {CHROMEDRIVER}: {e}"))?;
+        let driver = match &engine {
+            Engine::Chromium => Command::new(CHROMEDRIVER)
+                .arg(format!("--port={driver_port}"))
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .map_err(|e| eprintln!("xtask: cannot start {CHROMEDRIVER}: {e}"))?,
+            // In a virtual X server with Mesa's software GL: Firefox's -headless finds no GL
+            // driver here (the page would show its no-WebGL2 banner). Its own process group,
+            // so that Drop ends xvfb-run, Xvfb, geckodriver and Firefox together.
+            Engine::Firefox(geckodriver) => Command::new("xvfb-run")
+                .args(["-a", "-s", "-screen 0 1280x1024x24"])
+                .arg(geckodriver)
+                .arg(format!("--port={driver_port}"))
+                .env("LIBGL_ALWAYS_SOFTWARE", "1")
+                .env_remove("MOZ_HEADLESS")
+                .process_group(0)
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .map_err(|e| eprintln!("xtask: cannot start xvfb-run geckodriver: {e}"))?,
+        };
         static SESSIONS: AtomicU32 = AtomicU32::new(0);
         let n = SESSIONS.fetch_add(1, Ordering::Relaxed);
         let profile =
@@ -105,11 +143,15 @@ impl Browser {
             session: String::new(),
             profile,
             last_query: std::cell::RefCell::new(String::new()),
+            group: matches!(engine, Engine::Firefox(_)),
         };
-        let caps = capabilities(&browser.profile);
+        let caps = match engine {
+            Engine::Chromium => capabilities(&browser.profile),
+            Engine::Firefox(_) => firefox_capabilities(),
+        };
         let url = format!("http://127.0.0.1:{driver_port}/session");
-        // chromedriver takes a moment to listen.
-        for _ in 0..100 {
+        // The driver takes a moment to listen (xvfb-run and geckodriver a few seconds).
+        for _ in 0..300 {
             if let Ok(body) = http(&browser.agent, "POST", &url, &caps) {
                 let reply: Value = serde_json::from_str(&body).unwrap_or(Value::Null);
                 match session_id(&reply) {
@@ -118,14 +160,14 @@ impl Browser {
                         return Ok(browser);
                     }
                     None => {
-                        eprintln!("xtask: chromedriver gave no session: {body}");
+                        eprintln!("xtask: the WebDriver gave no session: {body}");
                         return Err(());
                     }
                 }
             }
             std::thread::sleep(Duration::from_millis(100));
         }
-        eprintln!("xtask: chromedriver did not answer on port {driver_port}");
+        eprintln!("xtask: the WebDriver did not answer on port {driver_port}");
         Err(())
     }
 
@@ -218,6 +260,25 @@ impl Browser {
         }]});
         let reply = self.command("POST", "/actions", &body)?;
         ok_or_say(&reply, "mouse actions")
+    }
+
+    /// Presses a chord of keys on whatever has the focus, as a user does: each key down in
+    /// order, then up in reverse (WebDriver's key codes: `\u{E004}` Tab, `\u{E008}` Shift,
+    /// `\u{E00A}` Alt, `\u{E00C}` Escape, or a character).
+    pub fn press_keys(&self, chord: &[&str]) -> Result<(), ()> {
+        let mut actions: Vec<Value> = chord
+            .iter()
+            .map(|k| json!({"type": "keyDown", "value": k}))
+            .collect();
+        actions.extend(
+            chord
+                .iter()
+                .rev()
+                .map(|k| json!({"type": "keyUp", "value": k})),
+        );
+        let body = json!({"actions": [{"type": "key", "id": "keyboard", "actions": actions}]});
+        let reply = self.command("POST", "/actions", &body)?;
+        ok_or_say(&reply, "key presses")
     }
 
     /// Sends a Chrome DevTools Protocol command through chromedriver (`goog/cdp/execute`),
@@ -336,6 +397,12 @@ impl Drop for Browser {
     fn drop(&mut self) {
         if !self.session.is_empty() {
             let _ = self.command("DELETE", "", &Value::Null);
+        }
+        if self.group {
+            // The group this Browser started (xvfb-run, Xvfb, geckodriver), by its id.
+            let _ = Command::new("kill")
+                .args(["-s", "TERM", "--", &format!("-{}", self.driver.id())])
+                .status();
         }
         let _ = self.driver.kill();
         let _ = self.driver.wait();

@@ -46,6 +46,31 @@ pub fn capabilities(profile: &Path) -> Value {
     }}})
 }
 
+/// The new-session request for Firefox ESR (geckodriver makes a fresh profile): no calls
+/// home, no first-run pages.
+pub fn firefox_capabilities() -> Value {
+    json!({"capabilities": {"alwaysMatch": {
+        "browserName": "firefox",
+        "timeouts": {"script": 120000},
+        "moz:firefoxOptions": {
+            "binary": crate::tools::FIREFOX,
+            "args": ["-width", "1280", "-height", "800"],
+            "prefs": {
+                "app.update.auto": false,
+                "browser.shell.checkDefaultBrowser": false,
+                "browser.startup.homepage_override.mstone": "ignore",
+                "datareporting.policy.dataSubmissionEnabled": false,
+                "toolkit.telemetry.enabled": false,
+                "network.captive-portal-service.enabled": false,
+                "network.connectivity-service.enabled": false,
+                "extensions.update.enabled": false,
+                "browser.safebrowsing.malware.enabled": false,
+                "browser.safebrowsing.phishing.enabled": false,
+            },
+        },
+    }}})
+}
+
 /// The body of an execute command: `script` (a function body) without arguments.
 pub fn script_body(script: &str) -> Value {
     json!({"script": script, "args": []})

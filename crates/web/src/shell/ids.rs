@@ -216,6 +216,10 @@ pub enum Output {
     ShareLinkUrl,
     /// What became of the link the page was opened with (opened, values refused, or why not).
     LinkStatus,
+    /// The arm in one sentence (joints, pen, who drives it): the 3D view's text.
+    ArmSummary,
+    /// The live region a screen reader speaks from (ID on/off, a script's error, a check).
+    Announce,
 }
 
 /// A structural element of the page.
@@ -306,7 +310,7 @@ page_ids!(
 page_ids!(
     Output,
     "output",
-    47,
+    49,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -355,6 +359,8 @@ page_ids!(
         (Output::CompareMetrics, "compare-metrics"),
         (Output::ShareLinkUrl, "share-link-url"),
         (Output::LinkStatus, "link-status"),
+        (Output::ArmSummary, "arm-summary"),
+        (Output::Announce, "announce"),
     ]
 );
 

@@ -6,6 +6,7 @@ use web_sys::Document;
 
 use crate::browser::dom;
 use crate::format::fixed;
+use crate::shell::announce;
 use crate::shell::ids::{Control, Output, PageId, AXES, JOINTS};
 use crate::shell::page::Page;
 
@@ -152,6 +153,8 @@ pub fn refresh(document: &Document, page: &mut Page) {
     if page.take_refresh() {
         let readouts = page.lab.readouts();
         show_readouts(document, &readouts);
+        let summary = announce::arm_summary(&readouts, page.script.driving());
+        dom::set_text(document, Output::ArmSummary, &summary);
         show_status(document, page);
     }
 }

@@ -16,6 +16,8 @@ use crate::charts::panel::SharedCharts;
 use crate::charts::throttle::Throttle;
 use crate::ghost;
 use crate::script;
+use crate::shell::announce;
+use crate::shell::ids::Output;
 use crate::shell::outputs;
 use crate::shell::page::Page;
 use crate::view::drag::Grab;
@@ -38,6 +40,8 @@ pub struct Runner {
     last_ms: Option<f64>,
     charts: SharedCharts,
     chart_throttle: Throttle,
+    /// The page as the announcer last saw it (None before the first look).
+    observed: Option<announce::Observed>,
 }
 
 impl Runner {
@@ -56,6 +60,7 @@ impl Runner {
             last_ms: None,
             charts,
             chart_throttle: Throttle::new(CHART_INTERVAL_MS),
+            observed: None,
         }
     }
 
@@ -95,6 +100,15 @@ impl Runner {
         script::panel::show(&self.document, &page);
         crate::guide::panel::show(&self.document, &page);
         if self.chart_throttle.due(now_ms) {
+            // What changed since the last look, for the screen reader's live region.
+            let now = announce::observe(&page);
+            if let Some(before) = &self.observed {
+                let said = announce::announcements(before, &now);
+                if !said.is_empty() {
+                    dom::set_text(&self.document, Output::Announce, &said.join(" "));
+                }
+            }
+            self.observed = Some(now);
             ghost::panel::show(&self.document, &page);
             if !page.charts_frozen {
                 self.charts.borrow_mut().update(&page.lab, &page.ghost);
