@@ -16,4 +16,6 @@ wasm32_only! {
     pub mod watch_chart;
     #[cfg(test)]
     mod panel_tests;
+    #[cfg(test)]
+    mod output_tests;
 }
