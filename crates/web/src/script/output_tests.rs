@@ -141,3 +141,38 @@ async fn an_integer_division_is_warned_at_its_line() {
         console_text()
     );
 }
+
+#[wasm_bindgen_test]
+fn the_labs_control_procedure_gives_the_built_in_run_in_the_page() {
+    use idlab_core::lab::Switch;
+    // The page's lab driven through its panel: the script applied, ID clicked.
+    let m = mounted();
+    toggle(Switch::Friction, false);
+    apply(
+        crate::script::examples::find("simtwo_control", false)
+            .unwrap()
+            .text,
+    );
+    click(Button::IdToggle);
+    assert!(m.page.borrow().script.driving());
+    // The same lab under the built-in computed torque, beside it.
+    let mut built_in = crate::shell::page::Page::new();
+    built_in.lab.set_switch(Switch::Friction, false).unwrap();
+    built_in.lab.press(Button::IdToggle).unwrap();
+    built_in.sheet_changed();
+    for _ in 0..50 {
+        run(&m.page, 0.1);
+        built_in.advance(0.1, || 0.0);
+    }
+    let scripted = m.page.borrow_mut().lab.readouts();
+    let built_in = built_in.lab.readouts();
+    assert!((scripted.t_s - built_in.t_s).abs() < 1e-9);
+    for k in 0..3 {
+        assert!(
+            (scripted.q[k] - built_in.q[k]).abs() < 1e-9,
+            "q[{k}]: script {} built-in {}",
+            scripted.q[k],
+            built_in.q[k]
+        );
+    }
+}
