@@ -187,10 +187,12 @@ fn guide(browser: &Browser) -> Result<(), ()> {
         }
         std::thread::sleep(Duration::from_millis(100));
     }
+    // Paused, at the default period: a 1 ms period run live by a script in software GL can
+    // keep a loaded machine's Firefox too busy to answer.
     act(
         browser,
-        "ID off, running",
-        "if (idlab.state().id_on) idlab.press('id-toggle'); idlab.setRunning(true);",
+        "ID off, 40 ms, paused",
+        "if (idlab.state().id_on) idlab.press('id-toggle'); idlab.setCell('control-period', '40');",
     )
 }
 
