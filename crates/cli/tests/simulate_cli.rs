@@ -154,12 +154,15 @@ fn vectors_may_start_with_a_minus_sign() {
     assert!(equals.status.success(), "{equals:?}");
     assert!(!spaced.stdout.is_empty());
     assert_eq!(spaced.stdout, equals.stdout);
-    // And a circle whose centre has a negative x.
+    // And a circle whose centre has a negative x. It starts far from q = 0: at wn 5 the swing
+    // passes 4.29 rad/s, past which the lab's motor (current clamped to 20 A) cannot brake what
+    // computed torque feeds forward, and the run runs away; wn 2 swings slower.
     let v = ok_json(&[
         "simulate",
         "--trajectory=circle:-0.5,0.3,0.1,4",
         "--duration",
         "0.5",
+        "--wn=2,2,2",
     ]);
     assert!(path_rms(&v).is_finite());
     let v = ok_json(&[
@@ -168,6 +171,8 @@ fn vectors_may_start_with_a_minus_sign() {
         "circle:-0.5,0.3,0.1,4",
         "--duration",
         "0.5",
+        "--wn",
+        "2,2,2",
     ]);
     assert!(path_rms(&v).is_finite());
 }
