@@ -40,6 +40,14 @@ const FAST_CHANGE_S: (f64, f64) = (1.5, 2.0);
 /// When the 40 ms runs change the reference, s (a multiple of 40 ms drawn from this range).
 const SLOW_CHANGE_S: (f64, f64) = (4.0, 6.0);
 
+/// The most a drawn condition may ask of a joint's speed, as a share of the speed past which
+/// the lab's motor cannot brake it. SimTwo clamps the current to +-Imax on every step, so
+/// once |qd| > Imax R / (Kb r) even full reverse voltage gives only Imax of braking, and the
+/// exact law's own run (the built-in computed torque's) runs away (seed 123456's second
+/// condition did: wn 7.5 on a 2 rad step of joint 2). The ideal critically damped step of
+/// size e0 peaks at e0 wn / e; a draw whose peak passes this share is drawn again.
+const MOTOR_SPEED_SHARE: f64 = 0.5;
+
 /// One condition: wn per joint and the pen's set point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Condition {
@@ -139,18 +147,89 @@ impl Draw {
     }
 }
 
+/// The lab's SCARA as the experiments run it: its planar geometry, the IK's elbow, the
+/// joints' start, and each joint's braking speed Imax R / (Kb r) (rad/s, m/s for the pen).
+struct Reach {
+    scara: idlab_core::scara_ik::Scara,
+    elbow: idlab_core::scara_ik::Elbow,
+    q0: [f64; 3],
+    braking: [f64; 3],
+}
+
+impl Reach {
+    fn lab() -> Option<Reach> {
+        let robot = idlab_core::presets::scara(idlab_core::Orientation::Horizontal);
+        let scara = idlab_core::scara_ik::Scara::from_robot(&robot)?;
+        let defaults = idlab_core::lab::scenario::Scenario::default();
+        let mut q0 = [0.0; 3];
+        for (q, d) in q0.iter_mut().zip(&defaults.q0) {
+            *q = *d;
+        }
+        let mut braking = [f64::INFINITY; 3];
+        for (b, link) in braking.iter_mut().zip(robot.links()) {
+            let m = &link.motor;
+            *b = m.i_max * m.resistance / (m.kb * m.gear_ratio);
+        }
+        Some(Reach {
+            scara,
+            elbow: defaults.elbow,
+            q0,
+            braking,
+        })
+    }
+
+    fn joints(&self, target: [f64; 3]) -> Option<[f64; 3]> {
+        let [x, y, z] = target;
+        self.scara.inverse(x, y, z, self.elbow).ok()
+    }
+
+    /// Whether the step from `from` to `to`, critically damped at `wn`, keeps every joint
+    /// within [`MOTOR_SPEED_SHARE`] of its braking speed.
+    fn within(&self, from: [f64; 3], to: [f64; 3], wn: [f64; 3]) -> bool {
+        (0..3).all(|k| {
+            let peak = (to[k] - from[k]).abs() * wn[k] / core::f64::consts::E;
+            peak <= MOTOR_SPEED_SHARE * self.braking[k]
+        })
+    }
+
+    /// Whether the lab's motors can follow `c` from `from` (joint values), at its own wn
+    /// (the 1 ms transients) and at the sheet's (the 40 ms set points).
+    fn follows(&self, from: [f64; 3], c: &Condition) -> bool {
+        self.joints(c.target)
+            .is_some_and(|to| self.within(from, to, c.wn) && self.within(from, to, [SHEET_WN; 3]))
+    }
+}
+
 impl Conditions {
-    /// The conditions of `seed`.
+    /// The conditions of `seed`. A drawn condition the lab's motors could not follow even
+    /// under the exact law ([`MOTOR_SPEED_SHARE`]) is drawn again: the second from the
+    /// joints' start, the third from the sheet's set point, where Change Ref finds the arm.
     pub fn draw(seed: u64) -> Conditions {
         let mut d = Draw(seed);
-        let second = Condition {
-            wn: d.wn(),
-            target: d.target(&[SHEET_TARGET]),
+        let reach = Reach::lab();
+        let from_start = reach.as_ref().map(|r| r.q0);
+        let from_sheet = reach.as_ref().and_then(|r| r.joints(SHEET_TARGET));
+        let follows = |from: Option<[f64; 3]>, c: &Condition| match (&reach, from) {
+            (Some(r), Some(from)) => r.follows(from, c),
+            _ => true,
         };
-        let changed_wn = d.wn();
-        let changed = Condition {
-            wn: changed_wn,
-            target: d.target(&[SHEET_TARGET, second.target]),
+        let second = loop {
+            let c = Condition {
+                wn: d.wn(),
+                target: d.target(&[SHEET_TARGET]),
+            };
+            if follows(from_start, &c) {
+                break c;
+            }
+        };
+        let changed = loop {
+            let c = Condition {
+                wn: d.wn(),
+                target: d.target(&[SHEET_TARGET, second.target]),
+            };
+            if follows(from_sheet, &c) {
+                break c;
+            }
         };
         let ms = |x: f64| (x * 1e3).round() / 1e3;
         let fast_change_s = ms(d.between(FAST_CHANGE_S));
@@ -189,6 +268,22 @@ impl Default for Conditions {
 mod tests {
     use super::*;
 
+    /// The bound refuses what ran away under the lab's motor: seed 123456's old second
+    /// condition (wn 3.5, 7.5, 6 to (0.408, 0.498, -0.045) m from q = 0), and keeps the
+    /// sheet's own step.
+    #[test]
+    fn the_motor_bound_refuses_a_step_the_motor_cannot_brake() {
+        let reach = Reach::lab().expect("the lab's SCARA");
+        let runaway = Condition {
+            wn: [3.5, 7.5, 6.0],
+            target: [0.408, 0.498, -0.045],
+        };
+        assert!(!reach.follows(reach.q0, &runaway));
+        assert!(reach.follows(reach.q0, &Condition::SHEET));
+        // Braking speed Imax R / Kb of the lab's motors: 20 A x 0.12 ohm / 0.56 V s.
+        assert!((reach.braking[0] - 20.0 * 0.12 / 0.56).abs() < 1e-12);
+    }
+
     /// Each seed draws the same conditions every time; different seeds draw different ones;
     /// every drawn wn keeps its distance from 5 and from the others, every set point lies in
     /// the reach with the pen lowered.
@@ -211,6 +306,10 @@ mod tests {
                 assert!((0.44..=0.91).contains(&r), "{seed}: {cond:?}");
                 assert!((-0.05..=-0.02).contains(&z), "{seed}: {cond:?}");
             }
+            let reach = Reach::lab().expect("the lab's SCARA");
+            assert!(reach.follows(reach.q0, &c.second), "{seed}: {c:?}");
+            let sheet = reach.joints(SHEET_TARGET).expect("the sheet's set point");
+            assert!(reach.follows(sheet, &c.changed), "{seed}: {c:?}");
             assert!((1.5..=2.0).contains(&c.fast_change_s));
             let slow = c.slow_change_s / 0.04;
             assert!((slow - slow.round()).abs() < 1e-9 && (4.0..=6.0).contains(&c.slow_change_s));

@@ -599,6 +599,7 @@ fn pattern(
     let mut trials: Vec<usize> = rows.iter().map(|r| r.trial).collect();
     trials.dedup();
     let mut switch: Option<(f64, f64)> = None;
+    let mut switched = 0;
     for &i in &trials {
         let these: Vec<&Row> = rows.iter().filter(|r| r.trial == i).collect();
         let (Some(fw), Some(fr)) = (
@@ -620,9 +621,12 @@ fn pattern(
         let t = these[at].t_s;
         let (lo, hi) = switch.unwrap_or((t, t));
         switch = Some((lo.min(t), hi.max(t)));
+        switched += 1;
     }
+    // One trial alone is no pattern: a wrong gain is right too once its run has settled (its
+    // error, and so its du, all but gone), which can happen in a single long run.
     match switch {
-        Some((lo, hi)) if hi - lo <= 0.041 => Some(Diagnosis {
+        Some((lo, hi)) if hi - lo <= 0.041 && switched >= 2 => Some(Diagnosis {
             cause: Cause::TimeSpecialCased,
             detail: format!("its torque changes at t = {lo:.3} s in every run"),
             residual: 0.0,
