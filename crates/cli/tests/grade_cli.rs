@@ -381,9 +381,9 @@ fn a_class_is_graded_into_a_gradebook_and_nothing_twice() {
         );
     }
     assert!(book["gravity_missing"]["first_error"].contains("gravity is not compensated"));
-    // The loop and the 10 MB body are stopped by the script's own limits on each call:
-    // graded, every check failed.
-    for slow in ["looping", "huge"] {
+    // The loop is stopped by the script's own limits on each call: graded, every check
+    // failed.
+    for slow in ["looping"] {
         assert_eq!(status(slow), "graded", "{slow}");
         assert_eq!(num(slow, "score"), 0.0, "{slow}");
         assert_eq!(book[slow]["2c-set-point"], "fail", "{slow}");
@@ -400,6 +400,15 @@ fn a_class_is_graded_into_a_gradebook_and_nothing_twice() {
         assert_eq!(book[bad]["2c-set-point"], "", "{bad}");
     }
     assert!(book["garbage"]["first_error"].contains("UTF-8"));
+    // The 10 MB body is refused before it is parsed (the size bound, 1 MiB), with the limit.
+    assert_eq!(status("huge"), "compile-error");
+    assert_eq!(num("huge", "score"), 0.0);
+    assert!(
+        book["huge"]["first_error"].contains("MiB")
+            || book["huge"]["first_error"].contains("bytes"),
+        "{}",
+        book["huge"]["first_error"]
+    );
     // Every student's results.json is Gradescope's, its score the gradebook's.
     for n in names {
         let text = std::fs::read_to_string(dir.join(n).join("results.json")).unwrap();

@@ -21,20 +21,7 @@ pub enum MotorDamping {
     Excluded,
 }
 
-/// Which factor of M a solve leaves in `ws.chol` (nalgebra keeps that in its `Cholesky` type;
-/// here the workspace records it, and [`solve_last_mass_matrix`] reads it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(crate) enum MassFactor {
-    /// L D L^T, from the first joint, with M itself kept in `ws.m`: for a factor that is read
-    /// again after the solve (the friction solve, [`solve_last_mass_matrix`]), since its leading
-    /// blocks are the factors of M's leading blocks ([`solve_last_leading_block`]).
-    #[default]
-    Ldlt,
-    /// U D U^T, from the last joint, read by this solve alone (the later RK4 stages): the
-    /// composite rigid body algorithm finds M's columns from the tip, so each pivot starts as
-    /// its column arrives and qdd comes sooner. `ws.m` is left as it was.
-    Udut,
-}
+pub(crate) use crate::model::MassFactor;
 
 /// Solves M(q) qdd = u - C(q, qd) qd - B qd - phi(q) for qdd by Cholesky factorisation, with
 /// M = D + J, D by the composite rigid body algorithm and C qd + phi by Newton-Euler at qdd = 0,

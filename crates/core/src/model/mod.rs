@@ -15,4 +15,5 @@ mod workspace;
 pub use error::ModelError;
 pub use presets::Orientation;
 pub use robot::{box_inertia, JointKind, Limits, Link, Motor, Robot};
+pub(crate) use workspace::MassFactor;
 pub use workspace::Workspace;

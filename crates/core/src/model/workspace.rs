@@ -55,7 +55,7 @@ pub struct Workspace {
     pub(crate) moment: Vec<Vector3<f64>>,
     pub(crate) chol: DMatrix<f64>,
     /// Which factor `chol` holds.
-    pub(crate) chol_factor: crate::algorithm::MassFactor,
+    pub(crate) chol_factor: MassFactor,
     pub(crate) axis_w: Vec<Vector3<f64>>,
     pub(crate) axis_v: Vec<Vector3<f64>>,
     pub(crate) scratch_a: Vec<Vector3<f64>>,
@@ -103,7 +103,7 @@ impl Workspace {
             force: vec![zero3; n + 1],
             moment: vec![zero3; n + 1],
             chol: DMatrix::zeros(n, n),
-            chol_factor: crate::algorithm::MassFactor::Ldlt,
+            chol_factor: MassFactor::Ldlt,
             axis_w: vec![zero3; n],
             axis_v: vec![zero3; n],
             scratch_a: vec![zero3; n],
@@ -132,4 +132,19 @@ impl Workspace {
     pub fn tool_position(&self) -> Vector3<f64> {
         self.pos[self.n]
     }
+}
+
+/// Which factor of M a solve leaves in `ws.chol` (nalgebra keeps that in its `Cholesky` type;
+/// here the workspace records it, and the forward-dynamics solve `solve_last_mass_matrix` reads it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum MassFactor {
+    /// L D L^T, from the first joint, with M itself kept in `ws.m`: for a factor that is read
+    /// again after the solve (the friction solve, `solve_last_mass_matrix`), since its leading
+    /// blocks are the factors of M's leading blocks (`solve_last_leading_block`).
+    #[default]
+    Ldlt,
+    /// U D U^T, from the last joint, read by this solve alone (the later RK4 stages): the
+    /// composite rigid body algorithm finds M's columns from the tip, so each pivot starts as
+    /// its column arrives and qdd comes sooner. `ws.m` is left as it was.
+    Udut,
 }

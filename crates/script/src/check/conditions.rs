@@ -269,8 +269,8 @@ mod tests {
     use super::*;
 
     /// The bound refuses what ran away under the lab's motor: seed 123456's old second
-    /// condition (wn 3.5, 7.5, 6 to (0.408, 0.498, -0.045) m from q = 0), and keeps the
-    /// sheet's own step.
+    /// condition (wn 3.5, 7.5, 6 to (0.408, 0.498, -0.045) m from q = 0), and keeps the same
+    /// step taken at wn = 1.
     #[test]
     fn the_motor_bound_refuses_a_step_the_motor_cannot_brake() {
         let reach = Reach::lab().expect("the lab's SCARA");
@@ -279,7 +279,12 @@ mod tests {
             target: [0.408, 0.498, -0.045],
         };
         assert!(!reach.follows(reach.q0, &runaway));
-        assert!(reach.follows(reach.q0, &Condition::SHEET));
+        // The same step at wn = 1 (a peak of e0 / e, under 0.8 rad/s) is followed.
+        let slower = Condition {
+            wn: [1.0; 3],
+            ..runaway
+        };
+        assert!(reach.within(reach.q0, reach.joints(slower.target).unwrap(), slower.wn));
         // Braking speed Imax R / Kb of the lab's motors: 20 A x 0.12 ohm / 0.56 V s.
         assert!((reach.braking[0] - 20.0 * 0.12 / 0.56).abs() < 1e-12);
     }

@@ -22,6 +22,20 @@ use idlab_script::{RunError, Script, ScriptError, ScriptRunner, ScriptWarning, W
 /// responsive whatever the script (the budget's other limits apply as in the command line).
 pub const FRAME_SCRIPT_BUDGET: Duration = Duration::from_millis(250);
 
+/// Wall-clock seconds the script's calls may take per simulated second asked of one advance,
+/// beyond [`FRAME_SCRIPT_BUDGET`]: real time. A frame at 1x asks a few ms, so its budget is
+/// the frame's; `idlab.step(10.5)` asks 10.5 s at once and may take that long, as a script
+/// that keeps up with real time needs; one slower than real time is stopped either way.
+pub const SCRIPT_WALL_PER_SIM_S: f64 = 1.0;
+
+/// The budget of one advance of `duration_s` simulated seconds.
+pub fn advance_budget(duration_s: f64) -> Duration {
+    let extra = duration_s * SCRIPT_WALL_PER_SIM_S;
+    // NaN and negative times ask nothing beyond the frame's.
+    let extra = if extra > 0.0 { extra.min(3600.0) } else { 0.0 };
+    FRAME_SCRIPT_BUDGET + Duration::from_secs_f64(extra)
+}
+
 use crate::script::console::Console;
 
 /// The name the page's script goes by in its messages (`script.rhai:LINE:COL: ...`).
@@ -313,9 +327,12 @@ impl Scripted {
         };
         let dt = lab.session().config().dt_s;
         let steps = (duration_s / dt).round().max(0.0) as u64;
-        // The calls of one frame's advance share a time budget: a script that would hang the
-        // page is stopped with its line, and the PIDs take over.
-        runner.script().set_frame_budget(Some(FRAME_SCRIPT_BUDGET));
+        // The calls of one advance share a time budget (a frame's, and real time for the
+        // simulated time asked): a script that would hang the page is stopped with its line,
+        // and the PIDs take over.
+        runner
+            .script()
+            .set_frame_budget(Some(advance_budget(duration_s)));
         for done in 0..steps {
             let t = lab.session().t_s();
             self.now_s.set(t);

@@ -236,10 +236,19 @@ fn reset_leaves_the_script_applied_but_not_driving() {
 
 #[test]
 fn a_script_that_would_hang_a_frame_is_stopped_and_the_pids_take_over() {
-    // Within every count of the budget (about 180 000 operations a call), but far too slow
-    // for a frame at this speed: ten simulated seconds asked for in one advance.
+    // Within every count of the budget (about 180 000 operations a call), but called every
+    // millisecond far slower than real time: ten simulated seconds asked for in one advance
+    // would take minutes.
     let slow = "fn control(s) {\n    let x = 0;\n    for i in 0..60000 {\n        x += 1;\n    }\n    s.phi\n}\n";
-    let mut page = driven(slow);
+    let config = SessionConfig {
+        control_period_s: 0.001,
+        ..SessionConfig::default()
+    };
+    let mut page = Page::new();
+    page.lab = Lab::configured(Orientation::Vertical, PlantOptions::default(), config).unwrap();
+    page.apply_script(slow).unwrap();
+    page.lab.press(Button::IdToggle).unwrap();
+    page.sheet_changed();
     let start = Instant::now();
     page.advance(10.0, clock);
     let took = start.elapsed();
@@ -251,11 +260,25 @@ fn a_script_that_would_hang_a_frame_is_stopped_and_the_pids_take_over() {
     assert_eq!(page.lab.mode(), Mode::Pid, "the PIDs took over");
     // The frame's budget, the replay that finds the line, and the PIDs' rest of the run.
     assert!(
-        took < crate::script::scripted::FRAME_SCRIPT_BUDGET * 4 + Duration::from_secs(2),
+        took < crate::script::scripted::advance_budget(10.0) * 2 + Duration::from_secs(2),
         "{took:?}"
     );
     // The run went on to its end under the PIDs.
     assert!((page.lab.session().t_s() - 10.0).abs() < 1e-6);
+}
+
+/// A frame's budget is the frame's; an advance of many simulated seconds at once (as
+/// `idlab.step(10.5)`) gets real time for them on top.
+#[test]
+fn the_budget_of_an_advance_follows_the_simulated_time_asked() {
+    use crate::script::scripted::{advance_budget, FRAME_SCRIPT_BUDGET};
+    assert_eq!(advance_budget(0.0), FRAME_SCRIPT_BUDGET);
+    assert!(advance_budget(1.0 / 60.0) < FRAME_SCRIPT_BUDGET + Duration::from_millis(17));
+    assert_eq!(
+        advance_budget(10.5),
+        FRAME_SCRIPT_BUDGET + Duration::from_millis(10_500)
+    );
+    assert_eq!(advance_budget(f64::NAN), FRAME_SCRIPT_BUDGET);
 }
 
 #[test]

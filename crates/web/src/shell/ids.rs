@@ -148,6 +148,12 @@ pub enum Control {
     CompareUpload,
     /// The link that reopens the lab as it is (copied, and shown in `#share-link-url`).
     ShareLink,
+    /// Empties the script's console.
+    ScriptConsoleClear,
+    /// Copies the script's console's lines.
+    ScriptConsoleCopy,
+    /// Which watched number or Vector `#script-chart` plots (a `<select>`).
+    ScriptPlot,
 }
 
 /// An element the page writes into.
@@ -220,6 +226,16 @@ pub enum Output {
     ArmSummary,
     /// The live region a screen reader speaks from (ID on/off, a script's error, a check).
     Announce,
+    /// What the script prints, each line stamped with its simulated time.
+    ScriptConsole,
+    /// The console's heading.
+    ScriptConsoleLabel,
+    /// The values the script watches ("Your values").
+    ScriptValues,
+    /// That table's caption.
+    ScriptValuesLabel,
+    /// How to leave the editor by keyboard (Escape, then Tab).
+    ScriptKeys,
 }
 
 /// A structural element of the page.
@@ -255,6 +271,12 @@ pub enum Region {
     Equations,
     /// The ghost run's panel ("Compare with").
     PanelCompare,
+    /// The list of the page's shortcut keys (a `<details>`).
+    Keys,
+    /// Its summary line.
+    KeysHelp,
+    /// The chart of a watched value.
+    ScriptChart,
 }
 
 /// A chart (the container the chart library draws in), named after the series it shows.
@@ -282,7 +304,7 @@ use Joint::{J1, J2, J3};
 page_ids!(
     Control,
     "control",
-    20,
+    23,
     [
         (Control::RunToggle, "run-toggle"),
         (Control::StepOnce, "step-once"),
@@ -304,13 +326,16 @@ page_ids!(
         (Control::CompareWith, "compare-with"),
         (Control::CompareUpload, "compare-upload"),
         (Control::ShareLink, "share-link"),
+        (Control::ScriptConsoleClear, "script-console-clear"),
+        (Control::ScriptConsoleCopy, "script-console-copy"),
+        (Control::ScriptPlot, "script-plot"),
     ]
 );
 
 page_ids!(
     Output,
     "output",
-    49,
+    54,
     [
         (Output::Q(J1), "q-1"),
         (Output::Q(J2), "q-2"),
@@ -361,13 +386,18 @@ page_ids!(
         (Output::LinkStatus, "link-status"),
         (Output::ArmSummary, "arm-summary"),
         (Output::Announce, "announce"),
+        (Output::ScriptConsole, "script-console"),
+        (Output::ScriptConsoleLabel, "script-console-label"),
+        (Output::ScriptValues, "script-values"),
+        (Output::ScriptValuesLabel, "script-values-label"),
+        (Output::ScriptKeys, "script-keys"),
     ]
 );
 
 page_ids!(
     Region,
     "region",
-    15,
+    18,
     [
         (Region::View, "view"),
         (Region::Sheet, "sheet"),
@@ -384,6 +414,9 @@ page_ids!(
         (Region::GuideChecks, "guide-checks"),
         (Region::Equations, "equations"),
         (Region::PanelCompare, "panel-compare"),
+        (Region::Keys, "keys"),
+        (Region::KeysHelp, "keys-help"),
+        (Region::ScriptChart, "script-chart"),
     ]
 );
 

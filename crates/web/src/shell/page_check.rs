@@ -67,7 +67,9 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
             Control::Speed => ElementKind::Slider,
             Control::PenColor => ElementKind::ColorPicker,
             Control::DhFrames => ElementKind::Checkbox,
-            Control::ScriptExamples | Control::CompareWith => ElementKind::Select,
+            Control::ScriptExamples | Control::CompareWith | Control::ScriptPlot => {
+                ElementKind::Select
+            }
             Control::ScriptUpload | Control::GuideUpload | Control::CompareUpload => {
                 ElementKind::FileInput
             }
@@ -77,10 +79,10 @@ pub fn every_id() -> Vec<(&'static str, ElementKind)> {
     }));
     ids.extend(Output::ALL.map(|o| (o.id(), ElementKind::Any)));
     ids.extend(Region::ALL.map(|r| {
-        let kind = if r == Region::View {
-            ElementKind::Canvas
-        } else {
-            ElementKind::Any
+        let kind = match r {
+            Region::View => ElementKind::Canvas,
+            Region::ScriptChart => ElementKind::Div,
+            _ => ElementKind::Any,
         };
         (r.id(), kind)
     }));
