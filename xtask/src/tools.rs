@@ -83,10 +83,16 @@ fn tool_version(program: &str) -> Option<String> {
 /// not resolve (the registry here lacks a few locked versions, e.g. webpki-roots 1.0.11 for
 /// wasm-bindgen-cli 0.2.130), once more resolving afresh.
 fn cargo_install(krate: &str, version: Option<&str>) -> Result<(), ()> {
+    cargo_install_with(krate, version, &[])
+}
+
+/// [`cargo_install`] with `extra` arguments (features) after the crate's name and version.
+fn cargo_install_with(krate: &str, version: Option<&str>, extra: &[&str]) -> Result<(), ()> {
     let mut args = vec!["install", krate];
     if let Some(v) = version {
         args.extend(["--version", v]);
     }
+    args.extend(extra);
     let mut locked = args.clone();
     locked.push("--locked");
     if run("cargo", &locked).is_ok() {
@@ -142,7 +148,13 @@ pub fn ensure_mdbook() -> Result<(), ()> {
                 "xtask: mdbook {} found, {MDBOOK_VERSION} needed",
                 have.as_deref().unwrap_or("not")
             );
-            cargo_install("mdbook", Some(MDBOOK_VERSION))
+            // The book is only built here: without mdBook's `serve` and `watch` (a web server
+            // and a file watcher: tokio, axum, notify) it builds in far less time.
+            cargo_install_with(
+                "mdbook",
+                Some(MDBOOK_VERSION),
+                &["--no-default-features", "--features", "search"],
+            )
         }
     }
 }
