@@ -113,12 +113,17 @@ struct Scanned {
     anchors: HashSet<String>,
 }
 
+/// Folders that builds and installs make, not git: a path into one is not checked (a fresh
+/// clone has none of them when the book is checked).
+const BUILT: [&str; 4] = ["node_modules", "target/", "dist/", "artifacts/"];
+
 /// The repository path a code span names, if it is one: it starts with one of
 /// [`REPO_FOLDERS`] and is a plain path (no space, wildcard or placeholder), with a
 /// `:LINE` suffix dropped.
 fn repo_path(code: &str) -> Option<&str> {
     if !REPO_FOLDERS.iter().any(|f| code.starts_with(f))
         || code.contains(|c: char| c.is_whitespace() || "*<>{}[]$".contains(c))
+        || BUILT.iter().any(|b| code.contains(b))
     {
         return None;
     }
@@ -457,6 +462,13 @@ mod tests {
         assert_eq!(found.len(), 1, "{found:?}");
         assert_eq!(found[0].file, PathBuf::from("docs/orphan.md"));
         assert!(found[0].why.contains("SUMMARY.md"), "{}", found[0].why);
+    }
+
+    #[test]
+    fn paths_into_built_folders_are_not_repository_paths() {
+        assert_eq!(repo_path("web/node_modules/"), None);
+        assert_eq!(repo_path("crates/web/target/x"), None);
+        assert_eq!(repo_path("web/index.html:12"), Some("web/index.html"));
     }
 
     #[test]
