@@ -383,15 +383,10 @@ fn a_class_is_graded_into_a_gradebook_and_nothing_twice() {
     assert!(book["gravity_missing"]["first_error"].contains("gravity is not compensated"));
     // The loop is stopped by the script's own limits on each call: graded, every check
     // failed.
-    for slow in ["looping"] {
-        assert_eq!(status(slow), "graded", "{slow}");
-        assert_eq!(num(slow, "score"), 0.0, "{slow}");
-        assert_eq!(book[slow]["2c-set-point"], "fail", "{slow}");
-        assert!(
-            book[slow]["first_error"].starts_with("2c-set-point: "),
-            "{slow}"
-        );
-    }
+    assert_eq!(status("looping"), "graded");
+    assert_eq!(num("looping", "score"), 0.0);
+    assert_eq!(book["looping"]["2c-set-point"], "fail");
+    assert!(book["looping"]["first_error"].starts_with("2c-set-point: "));
     for bad in ["empty", "garbage"] {
         assert_eq!(status(bad), "compile-error", "{bad}");
         assert_eq!(num(bad, "score"), 0.0, "{bad}");

@@ -284,7 +284,11 @@ mod tests {
             wn: [1.0; 3],
             ..runaway
         };
-        assert!(reach.within(reach.q0, reach.joints(slower.target).unwrap(), slower.wn));
+        assert!(reach.within(
+            reach.q0,
+            reach.joints(slower.target).expect("in reach"),
+            slower.wn
+        ));
         // Braking speed Imax R / Kb of the lab's motors: 20 A x 0.12 ohm / 0.56 V s.
         assert!((reach.braking[0] - 20.0 * 0.12 / 0.56).abs() < 1e-12);
     }

@@ -89,7 +89,10 @@ pub fn click(document: &Document, page: &mut Page, charts: &SharedCharts, contro
         | Control::GuideUpload
         | Control::CompareWith
         | Control::CompareUpload
-        | Control::ShareLink => {}
+        | Control::ShareLink
+        | Control::ScriptConsoleClear
+        | Control::ScriptConsoleCopy
+        | Control::ScriptPlot => {}
     }
     outputs::refresh_now(document, page);
 }
