@@ -376,7 +376,7 @@ proptest! {
     }
 }
 
-/// The help parser finds the flags the README documents (so the fuzzing above reaches them).
+/// The help parser finds the flags the book documents (docs/cli.md) (so the fuzzing above reaches them).
 #[test]
 fn the_flags_come_from_each_subcommand_s_help() {
     let simulate: Vec<&str> = all_flags()[0].iter().map(|(n, _)| n.as_str()).collect();

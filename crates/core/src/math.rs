@@ -5,8 +5,8 @@
 mod imp {
     /// std's `sin_cos` is `(sin, cos)`, two argument reductions; on wasm32 (where std's `sin`
     /// and `cos` are the `libm` code anyway) the `libm` crate's `sincos` shares one: about
-    /// 20-38 against 30-65 ns per pair in V8, the lab step 2-3 % faster (README "The step in
-    /// the browser").
+    /// 20-38 against 30-65 ns per pair in V8, the lab step 2-3 % faster (docs/performance.md, "The step in
+    /// the browser, alone").
     #[cfg(target_arch = "wasm32")]
     #[inline]
     pub(crate) fn sin_cos(x: f64) -> (f64, f64) {

@@ -3,8 +3,8 @@
 //! Students' control scripts for idlab, in [Rhai](https://rhai.rs): a script defines
 //! `fn control(s)`, which is called once per control period with the measured state, the
 //! reference and the controller model's M, C, B, phi, and returns the joint torques (or
-//! `#{ voltage: [...] }`). The contract, with a complete example, is in the README's section
-//! "Control scripts"; the CLI (`idlab simulate --script`, `idlab check --script`) and the page
+//! `#{ voltage: [...] }`). The contract, with a complete example, is in the book,
+//! docs/scripts.md; the CLI (`idlab simulate --script`, `idlab check --script`) and the page
 //! use this crate alike. It lives outside idlab-core so that the core stays `no_std`.
 //!
 //! - [`Script`]: compiled and checked once when applied (syntax, `fn control(s)`, every called

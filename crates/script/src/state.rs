@@ -10,7 +10,7 @@ use crate::api::model::insert_terms;
 use crate::error::Failure;
 use crate::linalg::{Matrix, Vector};
 
-/// The names `s` holds, in the README's order.
+/// The names `s` holds, in docs/scripts.md's order.
 pub const STATE_FIELDS: [&str; 20] = [
     "t", "dt", "q", "qd", "q_d", "qd_d", "qdd_d", "wn", "vertical", "target", "x_d", "xd_d",
     "xdd_d", "pen", "M", "C", "B", "phi", "memory", "n",

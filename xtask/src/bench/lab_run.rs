@@ -3,7 +3,7 @@
 //!
 //! The machine's speed for the step changes by up to 2x from second to second, natively as
 //! much as in the page, with nothing else running in this machine: something outside it
-//! shares the cores' level-2 caches (README "The step in the browser"). A pointer chase
+//! shares the cores' level-2 caches (docs/performance.md, "The step in the browser, alone"). A pointer chase
 //! through 384 KB (inside the 512 KB level-2 cache of a core) slows with it, by as much; one
 //! through 16 KB does not. So the probe says for each batch whether the host was quiet, and
 //! the bench gives the batches timed on a quiet host beside all of them.
@@ -40,7 +40,7 @@ const _: () = assert!(LAB_RUN_SETTLE_S + LAB_RUN_BATCHES as f64 * LAB_RUN_BATCH_
 const LAB_RUN_QUIET_MS: u32 = 2000;
 
 /// A batch counts as timed on a quiet host when the probe, on both sides of it, took at most
-/// 1 / 0.75 of the bench's fastest probe (either backend's run). Batch by batch (README "The step in the browser"),
+/// 1 / 0.75 of the bench's fastest probe (either backend's run). Batch by batch (docs/performance.md, "The step in the browser, alone"),
 /// in node: the probe at 89-100 % of its best beside steps at 0.95-1.04 M steps/s, at 33-75 %
 /// beside 0.42-0.75 M; in the page (its first, shorter version): 65-100 % beside 1.0-1.25 M,
 /// 37-60 % beside 0.52-0.65 M.

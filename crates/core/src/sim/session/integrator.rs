@@ -235,7 +235,7 @@ impl Session {
         // Natively four calls, not a loop: each stage's branches and indices fold (the lab
         // step 7 % faster). In the page's wasm one copy of the stage in a loop instead of
         // four: the page 6.6 KB smaller gzipped, 2.3x fewer instruction-cache misses per step
-        // in V8 and no slower (README "The step in the browser"). The same operations either
+        // in V8 and no slower (docs/performance.md, "The step in the browser, alone"). The same operations either
         // way, so the same results to the bit.
         #[cfg(not(target_arch = "wasm32"))]
         {
