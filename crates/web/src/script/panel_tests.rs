@@ -3,7 +3,7 @@
 //! served page): typing, Apply, ID, the status and the mark, `window.idlab`'s script calls,
 //! and the text kept in localStorage.
 
-use idlab_core::lab::{Button, Mode, Switch};
+use idlab_core::lab::{Button, Cell, Mode, Switch};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 use web_sys::{HtmlSelectElement, HtmlTextAreaElement, KeyboardEvent, KeyboardEventInit};
@@ -192,27 +192,36 @@ fn apply_and_run(
 fn the_memory_bomb_and_the_product_loop_are_stopped_in_the_browser_and_the_pids_take_over() {
     // The same budget as the command line's (the engine is shared): 10 000 zeros(10000) held
     // at once would exhaust the tab's memory, 20 000 products of 100 x 100 matrices hang it.
-    for (text, lines, what) in [
+    // (script, its lines, the limit named, the control period in ms, the seconds run)
+    for (text, lines, what, period_ms, seconds) in [
         (
             "fn control(s) {\n    let a = [];\n    for i in 0..10000 {\n        a.push(zeros(10000));\n    }\n    s.phi\n}\n",
             ["3", "4"],
             // Whichever comes first in the browser: the memory it holds or the frame's time.
             "memory limit per call|frame",
+            "40",
+            5.0,
         ),
         (
             "fn control(s) {\n    let m = identity(100);\n    for i in 0..20000 {\n        m = m * m;\n    }\n    s.phi\n}\n",
             ["3", "4"],
             "flops",
+            "40",
+            5.0,
         ),
         (
-            // Within every count, but too slow for a frame: stopped by the frame's budget.
+            // Within every count, but called every millisecond far slower than real time:
+            // stopped by the budget of the advance (a frame's, and real time for the 1 s asked).
             "fn control(s) {\n    let x = 0;\n    for i in 0..60000 {\n        x += 1;\n    }\n    s.phi\n}\n",
             ["3", "4"],
             "frame",
+            "1",
+            1.0,
         ),
     ] {
         let m = mounted();
-        let took_ms = apply_and_run(&m.page, text, 5.0);
+        type_into(Cell::ControlPeriod, period_ms);
+        let took_ms = apply_and_run(&m.page, text, seconds);
         assert_eq!(script_field("status"), "error", "{text}");
         assert!(lines.contains(&script_field("line").as_str()), "{}", script_field("line"));
         let message = script_field("message");
