@@ -7,22 +7,10 @@ mod common;
 
 use common::{ok_json, TempFile};
 
-const GOLDEN: &str = include_str!("../../core/tests/golden_runs.txt");
+#[path = "../../core/tests/golden/hash.rs"]
+mod hash;
 
-/// FNV-1a, 64 bits (as the core's golden test).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-fn golden(name: &str) -> u64 {
-    let line = GOLDEN
-        .lines()
-        .find(|l| l.split_whitespace().next() == Some(name))
-        .unwrap_or_else(|| panic!("golden_runs.txt has no line for {name}"));
-    u64::from_str_radix(line.split_whitespace().nth(1).unwrap(), 16).unwrap()
-}
+use hash::{fnv1a, golden};
 
 fn assert_golden_csv(name: &str, flags: &[&str]) {
     let csv = TempFile::empty(name);

@@ -8,23 +8,10 @@
 use idlab_core::lab::scenario::{CircleSpec, ReferenceSpec, Scenario};
 use idlab_core::lab::{Button, Cell, Lab, Switch};
 
-const GOLDEN: &str = include_str!("golden_runs.txt");
+#[path = "golden/hash.rs"]
+mod hash;
 
-/// FNV-1a, 64 bits: enough to tell two logs apart, and no dependency.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-fn golden(name: &str) -> u64 {
-    let line = GOLDEN
-        .lines()
-        .find(|l| l.split_whitespace().next() == Some(name))
-        .unwrap_or_else(|| panic!("golden_runs.txt has no line for {name}"));
-    let hex = line.split_whitespace().nth(1).unwrap();
-    u64::from_str_radix(hex, 16).unwrap()
-}
+use hash::{fnv1a, golden};
 
 fn assert_golden(name: &str, csv: &str) {
     let rows = csv.lines().count();
